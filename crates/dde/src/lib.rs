@@ -1,0 +1,1 @@
+//! lacs-dde (placeholder).

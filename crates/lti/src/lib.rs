@@ -1,0 +1,1 @@
+//! lacs-lti (placeholder).

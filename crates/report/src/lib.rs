@@ -1,0 +1,1 @@
+//! lacs-report (placeholder).

@@ -1,0 +1,1 @@
+//! lacs-scenario (placeholder).
