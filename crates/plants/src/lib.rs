@@ -1,1 +1,53 @@
-//! lacs-plants (placeholder).
+//! The dissertation's plants, as the closed loop sees them: a state, a right-hand side driven by
+//! the (already delayed) control input, and a description of which components the controller may
+//! measure. Nothing in a plant reaches the controller except that measurement.
+//!
+//! - [`chapter4`]: the abstract systems `ṙ = A(t) r + B(ω u(t − ε) + η(t, r))` of Chapter 4,
+//!   (4.102) and (4.104)–(4.106).
+
+pub mod chapter4;
+
+/// How the controller's tracking vector r is formed from a plant state.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Measurement {
+    /// The plant is written directly in the tracking variable: r = x[..dim] (Chapters 4–5).
+    Direct {
+        /// Length of r.
+        dim: usize,
+    },
+    /// A Lagrangian plant with state [q, q̇]: the controller measures the actuated positions and
+    /// velocities at these state indices and forms the sliding variable (2.49).
+    Lagrangian {
+        /// State indices of the actuated positions q_a.
+        positions: Vec<usize>,
+        /// State indices of the actuated velocities q̇_a (same order).
+        velocities: Vec<usize>,
+    },
+}
+
+impl Measurement {
+    /// Length of the tracking vector r the controller works with.
+    pub fn r_dim(&self) -> usize {
+        match self {
+            Measurement::Direct { dim } => *dim,
+            Measurement::Lagrangian { positions, .. } => positions.len(),
+        }
+    }
+}
+
+/// A plant of the closed loop: `ẋ = f(t, x, u)`, where `u` is the control that reaches the plant
+/// (the simulator applies any input delay before calling [`Plant::rhs`]).
+pub trait Plant: Send + Sync {
+    /// Short identifier, e.g. `ch4-3d`.
+    fn name(&self) -> &str;
+    /// Plant state dimension.
+    fn state_dim(&self) -> usize;
+    /// Number of control inputs.
+    fn input_dim(&self) -> usize;
+    /// Names of the state components, in order, with units where they have one (`r1`, `q1_rad`).
+    fn state_names(&self) -> Vec<String>;
+    /// What the controller measures.
+    fn measurement(&self) -> Measurement;
+    /// Right-hand side ẋ = f(t, x, u). Must not allocate.
+    fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]);
+}
