@@ -1,1 +1,123 @@
-//! lacs-dde (placeholder).
+//! # lacs-dde: an integrator for delay differential equations with constant delays
+//!
+//! Solves x'(t) = f(t, x(t), x(t − d_1), …, x(t − d_m)) on [t0, t_end] from an initial history
+//! x(t), t ≤ t0. The right-hand side reads past states through a [`History`] handle, so it may
+//! use any number of delays (per-edge communication delays read from a file, an input delay, a
+//! predictor delay) and even distributed lookups, as long as every delay it uses is declared in
+//! [`DdeProblem::delays`]. This crate knows nothing about control.
+//!
+//! ## Why it is hand-written
+//!
+//! The only Rust DDE crate (`differential-equations` 0.7) gives wrong answers on its adaptive
+//! path (on x'(t) = −x(t − 1) its `dopri5` is off by 2 at t = 10) and fixes lags at compile
+//! time. The method here is the textbook one (Bellen & Zennaro, *Numerical Methods for Delay
+//! Differential Equations*, Ch. 3–4; Hairer–Nørsett–Wanner I, Sec. II.4–II.6 and II.17).
+//!
+//! ## Method
+//!
+//! * [`Method::DormandPrince45`]: Dormand–Prince 5(4), local extrapolation, FSAL, Hairer's PI
+//!   step-size control (safety 0.9, β = 0.04, step ratio in [0.2, 10]) with an RMS error norm
+//!   weighted by `atol + rtol · max(|x_n|, |x_{n+1}|)`, and Hairer's starting step. Each accepted
+//!   step stores the 4th-order continuous extension of DOPRI5, which serves both delayed values
+//!   and output sampling, so delayed values are as accurate as the steps.
+//! * [`Method::Rk4`]: classic RK4 with a fixed step and a cubic Hermite continuous extension
+//!   (one extra right-hand-side evaluation per step at the step end, reused as the next first
+//!   stage), for comparisons.
+//!
+//! ## Delays shorter than the step
+//!
+//! When a stage asks for x(s) with s beyond the last accepted time t_n (a delay shorter than the
+//! step), the history extrapolates the continuous extension of the last accepted step; if the
+//! step is then accepted, that value stands (as in many codes, e.g. Hairer's RETARD). The
+//! extrapolated quartic is accurate to O(h⁵) over one step, so the method keeps its order; the
+//! crate's tests check x'(t) = −x(t − 10⁻³) against its exact solution. The very first step is
+//! never longer than the smallest delay, so it only reads the initial history.
+//!
+//! ## Breakpoints
+//!
+//! Steps land exactly (never step over) on the user breakpoints and on t0 + every sum of up to
+//! [`Options::discontinuity_order`] delays inside the horizon, where the derivatives of x jump.
+//! A step that would come within 1 % of a breakpoint is stretched onto it. After landing on a
+//! breakpoint the first stage is re-evaluated instead of reused.
+//!
+//! ## History and memory
+//!
+//! Accepted steps live in a ring buffer; steps that ended more than the largest delay before the
+//! present are dropped, so memory is bounded by the largest delay, not by the horizon, and the
+//! ring's slots are reused once it reached its steady size (no allocation per step). Lookups are
+//! a binary search over the stored steps with a cached last-hit index. Because
+//! [`DdeProblem::rhs`] takes the problem mutably, the history cannot call back into
+//! [`DdeProblem::initial_history`] during a step: the initial history is tabulated once, before
+//! the first step, on [t0 − max delay, t0] by quartic pieces refined until they match it to
+//! min(10⁻¹² (1 + |x|), 10⁻³ (atol + rtol |x|)), which is exact for polynomial histories up to
+//! degree 4. x(t0) is [`DdeProblem::initial_state`] and the history is right-continuous there.
+//!
+//! ## Stop conditions
+//!
+//! Every stop is an [`Outcome`]: completed; diverged (monitor norm above
+//! [`Options::divergence_bound`] after an accepted step, or any non-finite state or derivative);
+//! step-size underflow; maximum number of steps; or invalid input, refused before the first step.
+
+mod breakpoints;
+mod history;
+mod options;
+mod problem;
+mod solution;
+mod solver;
+mod tableau;
+
+pub use options::{InputError, Method, Options};
+pub use problem::{DdeProblem, History};
+pub use solution::{DivergenceCause, Outcome, Solution, Stats};
+pub use solver::solve;
+
+/// Most points [`uniform_grid`] returns.
+pub const MAX_GRID_POINTS: usize = 1 << 28;
+
+/// Helper: uniform grid t0, t0+dt, ..., t_end (inclusive, robust to rounding).
+///
+/// Points are t0 + k·dt. t_end is the last point when (t_end − t0)/dt is an integer to within
+/// 10⁻⁹ (it is then stored exactly as t_end); otherwise the last point is the largest grid point
+/// below t_end. Empty for non-finite input, dt ≤ 0, t_end < t0, or more than
+/// [`MAX_GRID_POINTS`] points.
+pub fn uniform_grid(t0: f64, t_end: f64, dt: f64) -> Vec<f64> {
+    if !(t0.is_finite() && t_end.is_finite() && dt.is_finite() && dt > 0.0 && t_end >= t0) {
+        return Vec::new();
+    }
+    let ratio = (t_end - t0) / dt;
+    let nearest = ratio.round();
+    let (intervals, ends_on_grid) = if (ratio - nearest).abs() <= 1e-9 * nearest.max(1.0) {
+        (nearest, true)
+    } else {
+        (ratio.floor(), false)
+    };
+    if !(intervals < MAX_GRID_POINTS as f64) {
+        return Vec::new();
+    }
+    let n = intervals as usize;
+    let mut grid: Vec<f64> = (0..=n).map(|k| (t0 + k as f64 * dt).min(t_end)).collect();
+    if ends_on_grid {
+        grid[n] = t_end;
+    }
+    grid
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 0, 0.1, …, 1 has 11 points ending exactly at 1 despite 0.1 not being representable.
+    #[test]
+    fn uniform_grid_inclusive_and_exact_end() {
+        let g = uniform_grid(0.0, 1.0, 0.1);
+        assert_eq!(g.len(), 11);
+        assert_eq!(g[10], 1.0);
+        assert!((g[3] - 0.3).abs() < 1e-15);
+        let g = uniform_grid(0.0, 1.05, 0.1);
+        assert_eq!(g.len(), 11);
+        assert!(g[10] < 1.05);
+        assert!(uniform_grid(0.0, 1.0, 0.0).is_empty());
+        assert!(uniform_grid(1.0, 0.0, 0.1).is_empty());
+        assert_eq!(uniform_grid(2.0, 2.0, 0.1), vec![2.0]);
+    }
+}

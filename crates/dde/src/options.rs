@@ -1,0 +1,214 @@
+//! Solver settings and the validation of everything a caller passes in.
+
+/// The integration scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Method {
+    /// Adaptive Dormand–Prince 5(4) with FSAL, Hairer's step-size control and the 4th-order
+    /// continuous extension of Hairer–Nørsett–Wanner as dense history.
+    #[default]
+    DormandPrince45,
+    /// Classic fixed-step Runge–Kutta 4 with step `h` (seconds) and a cubic Hermite continuous
+    /// extension; steps are only shortened to land on breakpoints and on the end time.
+    Rk4 {
+        /// The fixed step (seconds, > 0).
+        h: f64,
+    },
+}
+
+/// Solver settings. `rtol`, `atol`, `h_max` and `h_init` only steer [`Method::DormandPrince45`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// The integration scheme.
+    pub method: Method,
+    /// Relative error tolerance per component (default 1e-6).
+    pub rtol: f64,
+    /// Absolute error tolerance per component (default 1e-9).
+    pub atol: f64,
+    /// Largest step (seconds, default ∞).
+    pub h_max: f64,
+    /// First step (seconds); `None` picks Hairer's automatic starting step. The first step is
+    /// never longer than the smallest positive delay.
+    pub h_init: Option<f64>,
+    /// Step-size underflow threshold relative to the time scale: the run stops with
+    /// [`crate::Outcome::StepSizeUnderflow`] when a rejected step asks for a step below
+    /// `h_min · max(1, |t|)` (default 1e-12). Breakpoints closer together than that are merged.
+    pub h_min: f64,
+    /// Largest number of attempted (accepted + rejected) steps (default 10 000 000).
+    pub max_steps: usize,
+    /// User times steps must land on (any order, duplicates allowed; times outside (t0, t_end)
+    /// are ignored).
+    pub breakpoints: Vec<f64>,
+    /// The run stops with [`crate::Outcome::Diverged`] when
+    /// [`crate::DdeProblem::monitor_norm`] exceeds this after an accepted step (default ∞).
+    pub divergence_bound: f64,
+    /// How many levels of propagated delay discontinuities t0 + d_i, t0 + d_i + d_j, … to land
+    /// steps on (default 5; 0 disables them).
+    pub discontinuity_order: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            method: Method::DormandPrince45,
+            rtol: 1e-6,
+            atol: 1e-9,
+            h_max: f64::INFINITY,
+            h_init: None,
+            h_min: 1e-12,
+            max_steps: 10_000_000,
+            breakpoints: Vec::new(),
+            divergence_bound: f64::INFINITY,
+            discontinuity_order: 5,
+        }
+    }
+}
+
+/// Why a solve was refused before the first step.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum InputError {
+    /// The interval is not finite or runs backwards.
+    #[error("the interval [{t0}, {t_end}] is not a finite interval with t_end >= t0")]
+    Interval {
+        /// Start time given.
+        t0: f64,
+        /// End time given.
+        t_end: f64,
+    },
+    /// The tolerances are negative, non-finite or both zero.
+    #[error(
+        "tolerances must be finite and non-negative, not both zero (rtol = {rtol}, atol = {atol})"
+    )]
+    Tolerance {
+        /// Relative tolerance given.
+        rtol: f64,
+        /// Absolute tolerance given.
+        atol: f64,
+    },
+    /// A scalar setting is out of range.
+    #[error("{name} = {value} is not allowed: it must be {requirement}")]
+    Setting {
+        /// The setting's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        requirement: &'static str,
+    },
+    /// A delay is negative or non-finite.
+    #[error("delay #{index} = {value} must be finite and non-negative")]
+    Delay {
+        /// Position in [`crate::DdeProblem::delays`].
+        index: usize,
+        /// The value given.
+        value: f64,
+    },
+    /// An output time is unsorted, non-finite or outside [t0, t_end].
+    #[error("output time #{index} = {value} is unsorted or outside [{t0}, {t_end}]")]
+    OutputTime {
+        /// Position in the output grid.
+        index: usize,
+        /// The value given.
+        value: f64,
+        /// Start of the interval.
+        t0: f64,
+        /// End of the interval.
+        t_end: f64,
+    },
+    /// A user breakpoint is not finite.
+    #[error("breakpoint #{index} = {value} is not finite")]
+    Breakpoint {
+        /// Position in [`Options::breakpoints`].
+        index: usize,
+        /// The value given.
+        value: f64,
+    },
+}
+
+fn check(
+    ok: bool,
+    name: &'static str,
+    value: f64,
+    requirement: &'static str,
+) -> Result<(), InputError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(InputError::Setting {
+            name,
+            value,
+            requirement,
+        })
+    }
+}
+
+impl Options {
+    /// Checks every setting on its own (the interval, delays and output grid are checked by
+    /// [`crate::solve`]).
+    pub fn validate(&self) -> Result<(), InputError> {
+        let tol_ok = |v: f64| v.is_finite() && v >= 0.0;
+        if !(tol_ok(self.rtol) && tol_ok(self.atol) && (self.rtol > 0.0 || self.atol > 0.0)) {
+            return Err(InputError::Tolerance {
+                rtol: self.rtol,
+                atol: self.atol,
+            });
+        }
+        check(self.h_max > 0.0, "h_max", self.h_max, "positive")?;
+        if let Some(h) = self.h_init {
+            check(h.is_finite() && h > 0.0, "h_init", h, "finite and positive")?;
+        }
+        check(
+            self.h_min.is_finite() && self.h_min >= 0.0,
+            "h_min",
+            self.h_min,
+            "finite and non-negative",
+        )?;
+        check(
+            self.divergence_bound > 0.0,
+            "divergence_bound",
+            self.divergence_bound,
+            "positive",
+        )?;
+        if let Method::Rk4 { h } = self.method {
+            check(h.is_finite() && h > 0.0, "Rk4 step h", h, "finite and positive")?;
+        }
+        if let Some((index, &value)) = self
+            .breakpoints
+            .iter()
+            .enumerate()
+            .find(|(_, b)| !b.is_finite())
+        {
+            return Err(InputError::Breakpoint { index, value });
+        }
+        Ok(())
+    }
+}
+
+/// Checks the interval, the delays and the output grid of one solve.
+pub(crate) fn validate_run(
+    t0: f64,
+    t_end: f64,
+    delays: &[f64],
+    output_times: &[f64],
+) -> Result<(), InputError> {
+    if !(t0.is_finite() && t_end.is_finite() && t_end >= t0) {
+        return Err(InputError::Interval { t0, t_end });
+    }
+    for (index, &value) in delays.iter().enumerate() {
+        if !(value.is_finite() && value >= 0.0 && (t0 - value).is_finite()) {
+            return Err(InputError::Delay { index, value });
+        }
+    }
+    let mut previous = t0;
+    for (index, &value) in output_times.iter().enumerate() {
+        if !(value >= previous && value <= t_end) {
+            return Err(InputError::OutputTime {
+                index,
+                value,
+                t0,
+                t_end,
+            });
+        }
+        previous = value;
+    }
+    Ok(())
+}

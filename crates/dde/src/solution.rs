@@ -1,0 +1,103 @@
+//! What a solve returns: the sampled trajectory, why it stopped and what it cost.
+
+use crate::options::InputError;
+
+/// Why a run was declared divergent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DivergenceCause {
+    /// [`crate::DdeProblem::monitor_norm`] exceeded [`crate::Options::divergence_bound`].
+    NormExceeded {
+        /// The norm that exceeded the bound.
+        norm: f64,
+    },
+    /// A state component or a derivative became NaN or infinite.
+    NonFinite,
+}
+
+/// Why the integration stopped.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// The end time was reached.
+    Completed,
+    /// The run diverged at time `t`: for [`DivergenceCause::NormExceeded`] the accepted step
+    /// ending at `t`; for [`DivergenceCause::NonFinite`] the step attempted from `t` (or the
+    /// discrete update at `t`).
+    Diverged {
+        /// Time of divergence (seconds).
+        t: f64,
+        /// What was detected.
+        cause: DivergenceCause,
+    },
+    /// A rejected step asked for a step below [`crate::Options::h_min`] · max(1, |t|).
+    StepSizeUnderflow {
+        /// Time reached (seconds).
+        t: f64,
+        /// The step size that was too small (seconds).
+        h: f64,
+    },
+    /// [`crate::Options::max_steps`] steps were attempted.
+    MaxStepsReached {
+        /// Time reached (seconds).
+        t: f64,
+    },
+    /// The inputs were refused before the first step; nothing was integrated.
+    InvalidInput(InputError),
+}
+
+impl Outcome {
+    /// True for [`Outcome::Completed`].
+    pub fn is_completed(&self) -> bool {
+        matches!(self, Outcome::Completed)
+    }
+}
+
+/// Work counters of one solve.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted steps.
+    pub accepted: usize,
+    /// Rejected steps.
+    pub rejected: usize,
+    /// Right-hand-side evaluations (including the starting-step estimate).
+    pub rhs_evals: usize,
+    /// Largest number of steps held in the dense history at once (bounded by the largest delay,
+    /// not by the horizon).
+    pub peak_history_steps: usize,
+}
+
+/// The sampled trajectory of one solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// State dimension.
+    pub dim: usize,
+    /// The output grid points actually reached.
+    pub t: Vec<f64>,
+    /// States at `t`, row-major (`t.len() * dim`).
+    pub x: Vec<f64>,
+    /// Why the integration stopped.
+    pub outcome: Outcome,
+    /// Work counters.
+    pub stats: Stats,
+    /// Time the integration stopped (seconds): `t_end` when completed, else the last accepted
+    /// time.
+    pub t_final: f64,
+}
+
+impl Solution {
+    /// x at `t[k]`. Panics if `k >= t.len()`, like slice indexing.
+    pub fn state(&self, k: usize) -> &[f64] {
+        &self.x[k * self.dim..(k + 1) * self.dim]
+    }
+
+    /// Component `i` along the output grid (empty if `i >= dim`).
+    pub fn component(&self, i: usize) -> impl Iterator<Item = f64> + '_ {
+        self.x
+            .chunks_exact(self.dim.max(1))
+            .filter_map(move |row| row.get(i).copied())
+    }
+
+    /// Time the integration stopped (seconds).
+    pub fn final_time(&self) -> f64 {
+        self.t_final
+    }
+}

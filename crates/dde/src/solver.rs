@@ -1,0 +1,499 @@
+//! The integration loops: adaptive Dormand–Prince 5(4) and fixed-step RK4, sharing the landing
+//! schedule, the dense history, output sampling and the stop conditions.
+
+use crate::breakpoints::landing_schedule;
+use crate::history::{DenseHistory, NCOEF, tabulate_initial};
+use crate::options::{Method, Options, validate_run};
+use crate::problem::DdeProblem;
+use crate::solution::{DivergenceCause, Outcome, Solution, Stats};
+use crate::tableau::*;
+
+fn all_finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+fn non_finite(t: f64) -> Outcome {
+    Outcome::Diverged {
+        t,
+        cause: DivergenceCause::NonFinite,
+    }
+}
+
+/// Samples the user grid as steps are accepted.
+struct Sampler<'a> {
+    times: &'a [f64],
+    next: usize,
+    dim: usize,
+    t: Vec<f64>,
+    x: Vec<f64>,
+}
+
+impl<'a> Sampler<'a> {
+    fn new(times: &'a [f64], dim: usize) -> Self {
+        Self {
+            times,
+            next: 0,
+            dim,
+            t: Vec::with_capacity(times.len()),
+            x: Vec::with_capacity(times.len() * dim),
+        }
+    }
+
+    /// Records every output time equal to `t` with state `x`.
+    fn at_point(&mut self, t: f64, x: &[f64]) {
+        while self.next < self.times.len() && self.times[self.next] <= t {
+            self.t.push(self.times[self.next]);
+            self.x.extend_from_slice(x);
+            self.next += 1;
+        }
+    }
+
+    /// Records the output times in (t_a, t_b) from the last step's continuous extension and
+    /// those equal to `t_b` with the accepted (post-update) state `x_b`.
+    fn over_step(&mut self, history: &DenseHistory, t_b: f64, x_b: &[f64]) {
+        while self.next < self.times.len() && self.times[self.next] < t_b {
+            let s = self.times[self.next];
+            let len = self.x.len();
+            self.x.resize(len + self.dim, 0.0);
+            history.eval_last(s, &mut self.x[len..]);
+            self.t.push(s);
+            self.next += 1;
+        }
+        self.at_point(t_b, x_b);
+    }
+}
+
+/// Stage buffers, allocated once per solve.
+struct Work {
+    k: [Vec<f64>; 7],
+    ys: Vec<f64>,
+    ynew: Vec<f64>,
+}
+
+impl Work {
+    fn new(dim: usize) -> Self {
+        Self {
+            k: std::array::from_fn(|_| vec![0.0; dim]),
+            ys: vec![0.0; dim],
+            ynew: vec![0.0; dim],
+        }
+    }
+}
+
+/// State of one solve.
+struct Run<'a> {
+    t_end: f64,
+    opts: &'a Options,
+    history: DenseHistory,
+    out: Sampler<'a>,
+    stats: Stats,
+    schedule: Vec<f64>,
+    next_landing: usize,
+    min_delay: f64,
+    t: f64,
+    x: Vec<f64>,
+}
+
+impl Run<'_> {
+    /// One right-hand-side evaluation against the current history.
+    fn eval<P: DdeProblem + ?Sized>(&mut self, problem: &mut P, t: f64, y: &[f64], dy: &mut [f64]) {
+        problem.rhs(t, y, &self.history, dy);
+        self.stats.rhs_evals += 1;
+    }
+
+    /// The end of the next step for a proposed step `h`: the next landing point if the step
+    /// would reach (or come within 1 % of) it, else t + h. The first step never exceeds the
+    /// smallest delay, so its delayed arguments all fall in the initial history.
+    fn plan(&self, h: f64, h_max: f64) -> (f64, bool) {
+        let target = self.schedule[self.next_landing];
+        let cap = if self.stats.accepted == 0 {
+            h_max.min(self.min_delay)
+        } else {
+            h_max
+        };
+        let h = h.min(cap);
+        if self.t + 1.01 * h >= target && target - self.t <= cap {
+            (target, true)
+        } else {
+            (self.t + h, false)
+        }
+    }
+
+    /// Bookkeeping after a step to `t_new` was accepted and recorded, with `self.x` holding the
+    /// new state: discrete update, output sampling, history pruning, the next first stage
+    /// (`fsal` reused unless the state jumped or a breakpoint was reached) and the stop checks.
+    fn accept<P: DdeProblem + ?Sized>(
+        &mut self,
+        problem: &mut P,
+        t_new: f64,
+        landing: bool,
+        work: &mut Work,
+        fsal: usize,
+    ) -> Result<(), Outcome> {
+        self.t = t_new;
+        self.history.set_now(t_new, &self.x);
+        let changed = problem.after_step(t_new, &mut self.x);
+        if changed {
+            self.history.record_jump(&self.x);
+        }
+        self.out.over_step(&self.history, t_new, &self.x);
+        self.stats.accepted += 1;
+        if landing {
+            self.next_landing += 1;
+        }
+        self.history.discard_old();
+        if changed && !all_finite(&self.x) {
+            return Err(non_finite(t_new));
+        }
+        if changed || landing {
+            if t_new < self.t_end {
+                let mut k1 = std::mem::take(&mut work.k[0]);
+                let x = std::mem::take(&mut self.x);
+                self.eval(problem, t_new, &x, &mut k1);
+                self.x = x;
+                let finite = all_finite(&k1);
+                work.k[0] = k1;
+                if !finite {
+                    return Err(non_finite(t_new));
+                }
+            }
+        } else {
+            work.k.swap(0, fsal);
+        }
+        let norm = problem.monitor_norm(t_new, &self.x);
+        if norm.is_nan() {
+            return Err(non_finite(t_new));
+        }
+        if norm > self.opts.divergence_bound {
+            return Err(Outcome::Diverged {
+                t: t_new,
+                cause: DivergenceCause::NormExceeded { norm },
+            });
+        }
+        Ok(())
+    }
+
+    /// Hairer's automatic starting step (HNW I, Sec. II.4, `HINIT`) for an order-5 method.
+    fn initial_step<P: DdeProblem + ?Sized>(&mut self, problem: &mut P, work: &mut Work) -> f64 {
+        let (rtol, atol) = (self.opts.rtol, self.opts.atol);
+        let (mut dnf, mut dny) = (0.0, 0.0);
+        for (x, f) in self.x.iter().zip(&work.k[0]) {
+            let sk = atol + rtol * x.abs();
+            dnf += (f / sk).powi(2);
+            dny += (x / sk).powi(2);
+        }
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
+        h = h.min(self.opts.h_max).min(self.min_delay);
+        for ((y, x), f) in work.ys.iter_mut().zip(&self.x).zip(&work.k[0]) {
+            *y = x + h * f;
+        }
+        let ys = std::mem::take(&mut work.ys);
+        let mut f1 = std::mem::take(&mut work.k[1]);
+        self.eval(problem, self.t + h, &ys, &mut f1);
+        let mut der2 = 0.0;
+        for ((x, f0), f1) in self.x.iter().zip(&work.k[0]).zip(&f1) {
+            let sk = atol + rtol * x.abs();
+            der2 += ((f1 - f0) / sk).powi(2);
+        }
+        work.ys = ys;
+        work.k[1] = f1;
+        let der12 = (der2.sqrt() / h).max(dnf.sqrt());
+        let h1 = if der12 > 1e-15 {
+            (0.01 / der12).powf(0.2)
+        } else {
+            (h * 1e-3).max(1e-6)
+        };
+        (100.0 * h).min(h1).min(self.opts.h_max)
+    }
+
+    /// Adaptive Dormand–Prince 5(4) with FSAL and Hairer's PI step-size control.
+    fn dormand_prince<P: DdeProblem + ?Sized>(&mut self, problem: &mut P) -> Outcome {
+        let dim = self.x.len();
+        let mut w = Work::new(dim);
+        let mut k1 = std::mem::take(&mut w.k[0]);
+        let x = std::mem::take(&mut self.x);
+        self.eval(problem, self.t, &x, &mut k1);
+        self.x = x;
+        w.k[0] = k1;
+        if !all_finite(&w.k[0]) {
+            return non_finite(self.t);
+        }
+        let opts = self.opts;
+        let mut h = match opts.h_init {
+            Some(h) => h,
+            None => self.initial_step(problem, &mut w),
+        };
+        let mut facold: f64 = 1e-4;
+        let mut last_rejected = false;
+        let mut attempts = 0usize;
+        loop {
+            if self.t >= self.t_end {
+                return Outcome::Completed;
+            }
+            if attempts >= opts.max_steps {
+                return Outcome::MaxStepsReached { t: self.t };
+            }
+            let (t_new, landing) = self.plan(h, opts.h_max);
+            let t = self.t;
+            let hh = t_new - t;
+            if !(hh > 0.0) {
+                return Outcome::StepSizeUnderflow { t, h: hh };
+            }
+            attempts += 1;
+            let Work { k, ys, ynew } = &mut w;
+            let [k1, k2, k3, k4, k5, k6, k7] = k;
+            let x = &self.x;
+            for i in 0..dim {
+                ys[i] = x[i] + hh * A21 * k1[i];
+            }
+            problem.rhs(t + C2 * hh, ys, &self.history, k2);
+            for i in 0..dim {
+                ys[i] = x[i] + hh * (A31 * k1[i] + A32 * k2[i]);
+            }
+            problem.rhs(t + C3 * hh, ys, &self.history, k3);
+            for i in 0..dim {
+                ys[i] = x[i] + hh * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+            }
+            problem.rhs(t + C4 * hh, ys, &self.history, k4);
+            for i in 0..dim {
+                ys[i] = x[i] + hh * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+            }
+            problem.rhs(t + C5 * hh, ys, &self.history, k5);
+            for i in 0..dim {
+                ys[i] = x[i]
+                    + hh * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            }
+            problem.rhs(t_new, ys, &self.history, k6);
+            for i in 0..dim {
+                ynew[i] = x[i]
+                    + hh * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+            }
+            problem.rhs(t_new, ynew, &self.history, k7);
+            self.stats.rhs_evals += 6;
+            let mut sum = 0.0;
+            for i in 0..dim {
+                let sk = opts.atol + opts.rtol * x[i].abs().max(ynew[i].abs());
+                let e = hh
+                    * (E1 * k1[i]
+                        + E3 * k3[i]
+                        + E4 * k4[i]
+                        + E5 * k5[i]
+                        + E6 * k6[i]
+                        + E7 * k7[i]);
+                sum += (e / sk).powi(2);
+            }
+            let err = if dim == 0 {
+                0.0
+            } else {
+                (sum / dim as f64).sqrt()
+            };
+            if !err.is_finite() || !all_finite(ynew) {
+                return non_finite(t);
+            }
+            let fac11 = err.powf(EXPO1);
+            if err <= 1.0 {
+                let fac = (fac11 / facold.powf(BETA) / SAFE).clamp(FACC2, FACC1);
+                let mut h_next = hh / fac;
+                facold = err.max(1e-4);
+                if last_rejected {
+                    h_next = h_next.min(hh);
+                }
+                if landing && hh < h {
+                    h_next = h_next.max(h);
+                }
+                h = h_next.min(opts.h_max);
+                last_rejected = false;
+                let slot = self.history.push_step(t, t_new);
+                for (i, c) in slot.chunks_exact_mut(NCOEF).enumerate() {
+                    let dy = ynew[i] - x[i];
+                    let bspl = hh * k1[i] - dy;
+                    c[0] = x[i];
+                    c[1] = dy;
+                    c[2] = bspl;
+                    c[3] = dy - hh * k7[i] - bspl;
+                    c[4] = hh
+                        * (D1 * k1[i]
+                            + D3 * k3[i]
+                            + D4 * k4[i]
+                            + D5 * k5[i]
+                            + D6 * k6[i]
+                            + D7 * k7[i]);
+                }
+                std::mem::swap(&mut self.x, ynew);
+                if let Err(outcome) = self.accept(problem, t_new, landing, &mut w, 6) {
+                    return outcome;
+                }
+            } else {
+                let h_next = hh / FACC1.min(fac11 / SAFE);
+                last_rejected = true;
+                self.stats.rejected += 1;
+                if h_next < opts.h_min * t.abs().max(1.0) {
+                    return Outcome::StepSizeUnderflow { t, h: h_next };
+                }
+                h = h_next;
+            }
+        }
+    }
+
+    /// Classic fixed-step RK4 with a cubic Hermite continuous extension.
+    fn rk4<P: DdeProblem + ?Sized>(&mut self, problem: &mut P, h: f64) -> Outcome {
+        let dim = self.x.len();
+        let mut w = Work::new(dim);
+        if self.t >= self.t_end {
+            return Outcome::Completed;
+        }
+        let mut k1 = std::mem::take(&mut w.k[0]);
+        let x = std::mem::take(&mut self.x);
+        self.eval(problem, self.t, &x, &mut k1);
+        self.x = x;
+        w.k[0] = k1;
+        if !all_finite(&w.k[0]) {
+            return non_finite(self.t);
+        }
+        let mut attempts = 0usize;
+        loop {
+            if self.t >= self.t_end {
+                return Outcome::Completed;
+            }
+            if attempts >= self.opts.max_steps {
+                return Outcome::MaxStepsReached { t: self.t };
+            }
+            let (t_new, landing) = self.plan(h, f64::INFINITY);
+            let t = self.t;
+            let hh = t_new - t;
+            if !(hh > 0.0) {
+                return Outcome::StepSizeUnderflow { t, h: hh };
+            }
+            attempts += 1;
+            let Work { k, ys, ynew } = &mut w;
+            let [k1, k2, k3, k4, f1, _, _] = k;
+            let x = &self.x;
+            let half = 0.5 * hh;
+            for i in 0..dim {
+                ys[i] = x[i] + half * k1[i];
+            }
+            problem.rhs(t + half, ys, &self.history, k2);
+            for i in 0..dim {
+                ys[i] = x[i] + half * k2[i];
+            }
+            problem.rhs(t + half, ys, &self.history, k3);
+            for i in 0..dim {
+                ys[i] = x[i] + hh * k3[i];
+            }
+            problem.rhs(t_new, ys, &self.history, k4);
+            for i in 0..dim {
+                ynew[i] = x[i] + hh / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            self.stats.rhs_evals += 3;
+            if !all_finite(ynew) {
+                return non_finite(t);
+            }
+            problem.rhs(t_new, ynew, &self.history, f1);
+            self.stats.rhs_evals += 1;
+            if !all_finite(f1) {
+                return non_finite(t);
+            }
+            let slot = self.history.push_step(t, t_new);
+            for (i, c) in slot.chunks_exact_mut(NCOEF).enumerate() {
+                let dy = ynew[i] - x[i];
+                let a = hh * k1[i] - dy;
+                c[0] = x[i];
+                c[1] = dy;
+                c[2] = a;
+                c[3] = dy - hh * f1[i] - a;
+                c[4] = 0.0;
+            }
+            std::mem::swap(&mut self.x, ynew);
+            if let Err(outcome) = self.accept(problem, t_new, landing, &mut w, 4) {
+                return outcome;
+            }
+        }
+    }
+}
+
+/// Integrate from t0 to t_end, sampling the dense solution at `output_times` (sorted, within
+/// [t0, t_end]; points after a divergence are not produced). Never panics on numerical failure:
+/// every stop is an [`Outcome`], and inputs that cannot be integrated give
+/// [`Outcome::InvalidInput`] with no output.
+///
+/// Output times inside a step are read from that step's continuous extension; an output time
+/// equal to a step end gives the state after [`DdeProblem::after_step`].
+pub fn solve<P: DdeProblem + ?Sized>(
+    problem: &mut P,
+    t0: f64,
+    t_end: f64,
+    output_times: &[f64],
+    options: &Options,
+) -> Solution {
+    let dim = problem.dim();
+    let delays = problem.delays();
+    if let Err(e) = options
+        .validate()
+        .and_then(|()| validate_run(t0, t_end, &delays, output_times))
+    {
+        return Solution {
+            dim,
+            t: Vec::new(),
+            x: Vec::new(),
+            outcome: Outcome::InvalidInput(e),
+            stats: Stats::default(),
+            t_final: t0,
+        };
+    }
+    let positive = delays.iter().copied().filter(|d| *d > 0.0);
+    let max_delay = positive.clone().fold(0.0, f64::max);
+    let min_delay = positive.fold(f64::INFINITY, f64::min);
+    let schedule = landing_schedule(
+        t0,
+        t_end,
+        &delays,
+        options.discontinuity_order,
+        &options.breakpoints,
+        options.h_min,
+    );
+    let initial = tabulate_initial(&*problem, dim, t0, max_delay, options.rtol, options.atol);
+    let mut x0 = vec![0.0; dim];
+    problem.initial_state(t0, &mut x0);
+    let mut run = Run {
+        t_end,
+        opts: options,
+        history: DenseHistory::new(initial, t0, &x0, max_delay),
+        out: Sampler::new(output_times, dim),
+        stats: Stats::default(),
+        schedule,
+        next_landing: 0,
+        min_delay,
+        t: t0,
+        x: x0,
+    };
+    run.out.at_point(t0, &run.x);
+    let norm0 = problem.monitor_norm(t0, &run.x);
+    let outcome = if !all_finite(&run.x) || norm0.is_nan() {
+        non_finite(t0)
+    } else if norm0 > options.divergence_bound {
+        Outcome::Diverged {
+            t: t0,
+            cause: DivergenceCause::NormExceeded { norm: norm0 },
+        }
+    } else if t0 >= t_end {
+        Outcome::Completed
+    } else {
+        match options.method {
+            Method::DormandPrince45 => run.dormand_prince(problem),
+            Method::Rk4 { h } => run.rk4(problem, h),
+        }
+    };
+    run.stats.peak_history_steps = run.history.peak();
+    Solution {
+        dim,
+        t: run.out.t,
+        x: run.out.x,
+        outcome,
+        stats: run.stats,
+        t_final: run.t,
+    }
+}
