@@ -172,7 +172,13 @@ pub fn arm_model(p: &ShipArm) -> Model {
 /// moment J_ship about w2; J about the other axes set to J_ship as well). Returns the ship body.
 pub fn add_ship(b: &mut ModelBuilder, p: &ShipArm) -> BodyId {
     let x = b
-        .add_prismatic("x_b", WORLD, Se3::identity(), Vector3::x(), BodyInertia::zero())
+        .add_prismatic(
+            "x_b",
+            WORLD,
+            Se3::identity(),
+            Vector3::x(),
+            BodyInertia::zero(),
+        )
         .unwrap();
     let z = b
         .add_prismatic("z_b", x, Se3::identity(), Vector3::z(), BodyInertia::zero())
@@ -195,7 +201,12 @@ pub fn add_ship(b: &mut ModelBuilder, p: &ShipArm) -> BodyId {
 pub fn ship_arm_model(p: &ShipArm) -> Model {
     let mut b = ModelBuilder::new();
     let ship = add_ship(&mut b, p);
-    add_arm(&mut b, ship, Se3::translation(Vector3::new(p.d_a, 0.0, 0.0)), p);
+    add_arm(
+        &mut b,
+        ship,
+        Se3::translation(Vector3::new(p.d_a, 0.0, 0.0)),
+        p,
+    );
     b.build()
 }
 
@@ -205,10 +216,18 @@ pub fn branched_tree(seed: u64) -> Model {
     let mut r = Rng::new(seed);
     let g = r.vector3(-1.0, 1.0).normalize() * 9.81;
     let mut b = ModelBuilder::new().gravity(g);
-    let mut place = |r: &mut Rng| {
+    let place = |r: &mut Rng| {
         Se3::from_xyz_rpy(
-            [r.uniform(-0.5, 0.5), r.uniform(-0.5, 0.5), r.uniform(-0.5, 0.5)],
-            [r.uniform(-3.0, 3.0), r.uniform(-1.5, 1.5), r.uniform(-3.0, 3.0)],
+            [
+                r.uniform(-0.5, 0.5),
+                r.uniform(-0.5, 0.5),
+                r.uniform(-0.5, 0.5),
+            ],
+            [
+                r.uniform(-3.0, 3.0),
+                r.uniform(-1.5, 1.5),
+                r.uniform(-3.0, 3.0),
+            ],
         )
     };
     let p0 = place(&mut r);
@@ -218,9 +237,11 @@ pub fn branched_tree(seed: u64) -> Model {
     for k in 0..3 {
         let (p, a, i) = (place(&mut r), r.vector3(-1.0, 1.0), r.inertia());
         parent = if k == 1 {
-            b.add_prismatic(&format!("left{k}"), parent, p, a, i).unwrap()
+            b.add_prismatic(&format!("left{k}"), parent, p, a, i)
+                .unwrap()
         } else {
-            b.add_revolute(&format!("left{k}"), parent, p, a, i).unwrap()
+            b.add_revolute(&format!("left{k}"), parent, p, a, i)
+                .unwrap()
         };
     }
     let (p, i) = (place(&mut r), r.inertia());
@@ -231,9 +252,11 @@ pub fn branched_tree(seed: u64) -> Model {
     for k in 0..2 {
         let (p, a, i) = (place(&mut r), r.vector3(-1.0, 1.0), r.inertia());
         parent = if k == 0 {
-            b.add_prismatic(&format!("right{k}"), parent, p, a, i).unwrap()
+            b.add_prismatic(&format!("right{k}"), parent, p, a, i)
+                .unwrap()
         } else {
-            b.add_revolute(&format!("right{k}"), parent, p, a, i).unwrap()
+            b.add_revolute(&format!("right{k}"), parent, p, a, i)
+                .unwrap()
         };
     }
     b.build()
