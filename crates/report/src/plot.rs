@@ -1,0 +1,391 @@
+//! Figures (panels of line/marker series) and their SVG rendering.
+
+use std::sync::OnceLock;
+
+use plotters::coord::Shift;
+use plotters::element::{Circle, EmptyElement, PathElement, Text};
+use plotters::prelude::{
+    ChartBuilder, Color, DashedLineSeries, DrawingArea, DrawingAreaErrorKind, DrawingBackend,
+    IntoDrawingArea, LineSeries, PointSeries, RGBColor, SVGBackend, SeriesLabelPosition,
+    ShapeStyle, TRANSPARENT, WHITE,
+};
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::{FontStyle, IntoFont, TextStyle};
+use serde::{Deserialize, Serialize};
+
+use crate::ReportError;
+use crate::scale::{Scale, to_plot};
+use crate::thin::thin_m4;
+
+/// The embedded DejaVu Sans, used to measure text for the layout.
+static DEJAVU_SANS: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+
+/// Width of every figure, in pixels.
+pub const WIDTH_PX: u32 = 900;
+/// Height of one panel, in pixels; panels are stacked vertically.
+pub const PANEL_HEIGHT_PX: u32 = 320;
+/// Height of the figure title strip, in pixels.
+const TITLE_HEIGHT_PX: u32 = 40;
+/// Series with more drawable points than this are thinned to their envelope per pixel column.
+pub const MAX_POINTS_BEFORE_THINNING: usize = 4000;
+/// Labelled ticks aimed for on x and y axes.
+const X_LABELS: usize = 10;
+/// Labelled ticks aimed for on y axes.
+const Y_LABELS: usize = 7;
+/// Font family name the embedded font is registered under.
+const FAMILY: &str = "sans-serif";
+
+/// The Okabe–Ito colour-blind-safe palette, reordered so that the first colours contrast most
+/// on white (yellow, the weakest, comes last).
+pub const OKABE_ITO: [(u8, u8, u8); 8] = [
+    (0, 114, 178),   // blue
+    (213, 94, 0),    // vermillion
+    (0, 158, 115),   // bluish green
+    (204, 121, 167), // reddish purple
+    (230, 159, 0),   // orange
+    (86, 180, 233),  // sky blue
+    (0, 0, 0),       // black
+    (240, 228, 66),  // yellow
+];
+
+/// The colour of the series at `index` in a panel (RGB), cycling through [`OKABE_ITO`].
+pub fn series_colour(index: usize) -> (u8, u8, u8) {
+    OKABE_ITO[index % OKABE_ITO.len()]
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LineStyle {
+    /// A continuous line.
+    Solid,
+    /// A dashed line (meant for references and bounds, which are smooth: dashes follow the
+    /// drawn path, so a dense oscillation makes many of them).
+    Dashed,
+    /// A marker at each point, no line.
+    Markers,
+}
+
+/// One curve: `y` against `x`, with a legend label (empty: no legend entry).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// Abscissae.
+    pub x: Vec<f64>,
+    /// Ordinates, as many as `x`.
+    pub y: Vec<f64>,
+    /// Line or markers.
+    pub style: LineStyle,
+}
+
+impl Series {
+    /// A series from its parts.
+    pub fn new(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>, style: LineStyle) -> Self {
+        Self {
+            label: label.into(),
+            x,
+            y,
+            style,
+        }
+    }
+}
+
+/// One set of axes with its series.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Panel {
+    /// Title above the axes.
+    pub title: String,
+    /// x-axis label, with unit (e.g. `t [s]`).
+    pub x_label: String,
+    /// y-axis label, with unit.
+    pub y_label: String,
+    /// The curves, coloured by index with [`series_colour`].
+    pub series: Vec<Series>,
+    /// Logarithmic x axis (points with x ≤ 0 are not drawn).
+    pub log_x: bool,
+    /// Logarithmic y axis (points with y ≤ 0 are not drawn).
+    pub log_y: bool,
+}
+
+impl Panel {
+    /// A panel with linear axes and no series yet.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..Self::default()
+        }
+    }
+}
+
+/// A figure: a title and panels stacked vertically, all [`WIDTH_PX`] wide.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Figure {
+    /// Title at the top.
+    pub title: String,
+    /// Panels, top to bottom.
+    pub panels: Vec<Panel>,
+}
+
+/// Registers the embedded font with `plotters` once per process.
+fn ensure_font() -> Result<(), ReportError> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FAMILY, FontStyle::Normal, DEJAVU_SANS).is_ok()
+    });
+    if ok { Ok(()) } else { Err(ReportError::Font) }
+}
+
+/// Renders to SVG text. Non-finite points are skipped (a diverged run has inf/NaN tails);
+/// empty panels render an axis with a "no data" note; ranges are padded and never degenerate.
+///
+/// Points that cannot be drawn (non-finite, or ≤ 0 on a log axis) break the line rather than
+/// being bridged. Series longer than [`MAX_POINTS_BEFORE_THINNING`] drawable points are thinned
+/// to first/min/max/last per pixel column, which keeps their envelope. A figure without panels
+/// renders one empty panel. The output is byte-identical for identical input.
+pub fn render_svg(figure: &Figure) -> Result<String, ReportError> {
+    ensure_font()?;
+    let placeholder = Panel::default();
+    let prepared: Vec<PreparedPanel> = if figure.panels.is_empty() {
+        vec![PreparedPanel::new(&placeholder)?]
+    } else {
+        figure
+            .panels
+            .iter()
+            .map(PreparedPanel::new)
+            .collect::<Result<_, _>>()?
+    };
+    let has_title = !figure.title.is_empty();
+    let height =
+        PANEL_HEIGHT_PX * prepared.len() as u32 + if has_title { TITLE_HEIGHT_PX } else { 0 };
+    let mut svg = String::new();
+    {
+        let render_error = |e: String| ReportError::Render {
+            figure: figure.title.clone(),
+            message: e,
+        };
+        let root = SVGBackend::with_string(&mut svg, (WIDTH_PX, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| render_error(e.to_string()))?;
+        let body = if has_title {
+            root.titled(&figure.title, (FAMILY, 28))
+                .map_err(|e| render_error(e.to_string()))?
+        } else {
+            root.clone()
+        };
+        let areas = body.split_evenly((prepared.len(), 1));
+        for (area, panel) in areas.iter().zip(&prepared) {
+            draw_panel(area, panel).map_err(|e| render_error(e.to_string()))?;
+        }
+        root.present().map_err(|e| render_error(e.to_string()))?;
+    }
+    Ok(svg)
+}
+
+/// A series reduced to drawable plot-space segments.
+struct PreparedSeries<'a> {
+    /// The source series.
+    series: &'a Series,
+    /// Runs of consecutive drawable points.
+    segments: Vec<Vec<(f64, f64)>>,
+    /// Number of drawable points over all segments.
+    points: usize,
+}
+
+/// A panel with its series in plot space and its axes.
+struct PreparedPanel<'a> {
+    /// The source panel.
+    panel: &'a Panel,
+    /// The series, in panel order.
+    series: Vec<PreparedSeries<'a>>,
+    /// The x axis.
+    x: Scale,
+    /// The y axis.
+    y: Scale,
+}
+
+impl<'a> PreparedPanel<'a> {
+    /// Checks lengths, splits series at undrawable points and fits the axes to what remains.
+    fn new(panel: &'a Panel) -> Result<Self, ReportError> {
+        let mut x_extent: Option<(f64, f64)> = None;
+        let mut y_extent: Option<(f64, f64)> = None;
+        let mut series = Vec::with_capacity(panel.series.len());
+        for s in &panel.series {
+            if s.x.len() != s.y.len() {
+                return Err(ReportError::SeriesLength {
+                    panel: panel.title.clone(),
+                    series: s.label.clone(),
+                    x_len: s.x.len(),
+                    y_len: s.y.len(),
+                });
+            }
+            let mut segments = Vec::new();
+            let mut current = Vec::new();
+            let mut points = 0;
+            for (&x, &y) in s.x.iter().zip(&s.y) {
+                match (to_plot(x, panel.log_x), to_plot(y, panel.log_y)) {
+                    (Some(px), Some(py)) => {
+                        extend(&mut x_extent, px);
+                        extend(&mut y_extent, py);
+                        current.push((px, py));
+                        points += 1;
+                    }
+                    _ => {
+                        if !current.is_empty() {
+                            segments.push(std::mem::take(&mut current));
+                        }
+                    }
+                }
+            }
+            if !current.is_empty() {
+                segments.push(current);
+            }
+            series.push(PreparedSeries {
+                series: s,
+                segments,
+                points,
+            });
+        }
+        Ok(Self {
+            panel,
+            series,
+            x: Scale::for_data(x_extent, panel.log_x, X_LABELS),
+            y: Scale::for_data(y_extent, panel.log_y, Y_LABELS),
+        })
+    }
+
+    /// Whether no series has a drawable point.
+    fn is_empty(&self) -> bool {
+        self.series.iter().all(|s| s.points == 0)
+    }
+}
+
+/// Widens `extent` to include `v`.
+fn extend(extent: &mut Option<(f64, f64)>, v: f64) {
+    *extent = Some(match *extent {
+        None => (v, v),
+        Some((lo, hi)) => (lo.min(v), hi.max(v)),
+    });
+}
+
+/// Draws one panel into `area`.
+fn draw_panel<'a, DB: DrawingBackend + 'a>(
+    area: &'a DrawingArea<DB, Shift>,
+    prepared: &PreparedPanel<'_>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let panel = prepared.panel;
+    let mut builder = ChartBuilder::on(area);
+    builder
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(70);
+    if !panel.title.is_empty() {
+        builder.caption(&panel.title, (FAMILY, 20));
+    }
+    let mut chart = builder.build_cartesian_2d(prepared.x.clone(), prepared.y.clone())?;
+    chart
+        .configure_mesh()
+        .x_labels(X_LABELS)
+        .y_labels(Y_LABELS)
+        .x_desc(panel.x_label.as_str())
+        .y_desc(panel.y_label.as_str())
+        .label_style((FAMILY, 15))
+        .axis_desc_style((FAMILY, 16))
+        .draw()?;
+
+    let plot_width = i64::from(chart.plotting_area().dim_in_pixel().0.max(1));
+    let mut thinned = Vec::new();
+    let mut any_label = false;
+    for (index, prepared_series) in prepared.series.iter().enumerate() {
+        let (r, g, b) = series_colour(index);
+        let colour = RGBColor(r, g, b);
+        let style = prepared_series.series.style;
+        let line = colour.stroke_width(2);
+        let mut label = prepared_series.series.label.clone();
+        if !label.is_empty() && prepared_series.points == 0 {
+            label.push_str(" (no drawable points)");
+        }
+        let mut first = true;
+        // A series with nothing to draw still gets its legend entry.
+        let empty = [Vec::new()];
+        let segments = if prepared_series.segments.is_empty() {
+            &empty[..]
+        } else {
+            &prepared_series.segments[..]
+        };
+        for segment in segments {
+            let points: &[(f64, f64)] = if prepared_series.points > MAX_POINTS_BEFORE_THINNING {
+                thinned.clear();
+                thin_m4(
+                    segment,
+                    |x| (prepared.x.fraction_of(x) * plot_width as f64).floor() as i64,
+                    &mut thinned,
+                );
+                &thinned
+            } else {
+                segment
+            };
+            let anno = match style {
+                LineStyle::Solid => {
+                    chart.draw_series(LineSeries::new(points.iter().copied(), line))?
+                }
+                LineStyle::Dashed => {
+                    chart.draw_series(DashedLineSeries::new(points.iter().copied(), 8, 5, line))?
+                }
+                LineStyle::Markers => chart.draw_series(PointSeries::of_element(
+                    points.iter().copied(),
+                    3,
+                    colour.filled(),
+                    &|c, s, st| Circle::new(c, s, st),
+                ))?,
+            };
+            if first && !label.is_empty() {
+                any_label = true;
+                let (left_len, left, right, marker) = legend_parts(style, colour);
+                anno.label(label.as_str()).legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (left_len, 0)], left)
+                        + PathElement::new(vec![(13, 0), (20, 0)], right)
+                        + Circle::new((10, 0), 3, marker)
+                });
+            }
+            first = false;
+        }
+    }
+    if any_label {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.8))
+            .border_style(RGBColor(0, 0, 0).mix(0.4))
+            .label_font((FAMILY, 15))
+            .draw()?;
+    }
+    if prepared.is_empty() {
+        let style = TextStyle::from((FAMILY, 20).into_font())
+            .pos(Pos::new(HPos::Center, VPos::Center))
+            .color(&RGBColor(110, 110, 110));
+        let centre = (prepared.x.middle(), prepared.y.middle());
+        chart
+            .plotting_area()
+            .draw(&Text::new("no data", centre, style))?;
+    }
+    Ok(())
+}
+
+/// The legend's sample of a series drawn as `style`: two line pieces and a marker, relative to
+/// the legend slot, with the parts the style does not use left transparent (and so not drawn).
+/// Returns the styles of the left piece (and its length), the right piece and the marker.
+fn legend_parts(style: LineStyle, colour: RGBColor) -> (i32, ShapeStyle, ShapeStyle, ShapeStyle) {
+    let line = colour.stroke_width(2);
+    let hidden: ShapeStyle = TRANSPARENT.into();
+    match style {
+        LineStyle::Solid => (20, line, hidden, hidden),
+        LineStyle::Dashed => (7, line, line, hidden),
+        LineStyle::Markers => (20, hidden, hidden, colour.filled()),
+    }
+}
