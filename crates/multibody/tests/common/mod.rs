@@ -279,3 +279,111 @@ pub fn richardson(f: &mut dyn FnMut(f64) -> f64, h: f64) -> f64 {
     let dh2 = d(f, h / 2.0);
     (4.0 * dh2 - dh) / 3.0
 }
+
+/// One classical fixed-step RK4 step of x' = f(x) (autonomous or with t captured in f).
+pub fn rk4_step(f: &mut dyn FnMut(f64, &[f64], &mut [f64]), t: f64, x: &mut [f64], h: f64) {
+    let n = x.len();
+    let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut y = vec![0.0; n];
+    f(t, x, &mut k1);
+    for i in 0..n {
+        y[i] = x[i] + 0.5 * h * k1[i];
+    }
+    f(t + 0.5 * h, &y, &mut k2);
+    for i in 0..n {
+        y[i] = x[i] + 0.5 * h * k2[i];
+    }
+    f(t + 0.5 * h, &y, &mut k3);
+    for i in 0..n {
+        y[i] = x[i] + h * k3[i];
+    }
+    f(t + h, &y, &mut k4);
+    for i in 0..n {
+        x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+}
+
+/// A rover-like platform with an arm (the structure of SPEC 2.2): x_v, y_v (prismatic along
+/// w1, w2), heading φ_h about w3, pitch φ_p about the heading frame's second axis (the platform
+/// body), then q1 about a2 at L_BA along a1 and q2 about link 1's second axis at L1.
+/// Coordinates [x_v, y_v, phi_h, phi_p, q1, q2].
+pub fn rover_model() -> Model {
+    let mut b = ModelBuilder::new();
+    let x = b
+        .add_prismatic(
+            "x_v",
+            WORLD,
+            Se3::identity(),
+            Vector3::x(),
+            BodyInertia::zero(),
+        )
+        .unwrap();
+    let y = b
+        .add_prismatic("y_v", x, Se3::identity(), Vector3::y(), BodyInertia::zero())
+        .unwrap();
+    let h = b
+        .add_revolute(
+            "phi_h",
+            y,
+            Se3::identity(),
+            Vector3::z(),
+            BodyInertia::zero(),
+        )
+        .unwrap();
+    let platform = b
+        .add_revolute(
+            "phi_p",
+            h,
+            Se3::identity(),
+            Vector3::y(),
+            BodyInertia::new(
+                20.0,
+                Vector3::zeros(),
+                Matrix3::from_diagonal(&Vector3::new(0.75, 1.75, 2.5)),
+            ),
+        )
+        .unwrap();
+    let l1 = b
+        .add_revolute(
+            "q1",
+            platform,
+            Se3::translation(Vector3::new(0.1, 0.0, 0.0)),
+            Vector3::y(),
+            BodyInertia::solid_cylinder_z(6.0, 0.05, 0.25),
+        )
+        .unwrap();
+    b.add_revolute(
+        "q2",
+        l1,
+        Se3::translation(Vector3::new(0.0, 0.0, 0.25)),
+        Vector3::y(),
+        BodyInertia::solid_cylinder_z(5.0, 0.04, 0.2)
+            .combined(&BodyInertia::point_mass(5.0, Vector3::new(0.0, 0.0, 0.2))),
+    )
+    .unwrap();
+    b.build()
+}
+
+/// No side slip of the rover: ẋ_v = s cos φ_h, ẏ_v = s sin φ_h; v = [s, φ̇_h, φ̇_p, q̇1, q̇2]
+/// ((2.98) with the remaining coordinates passed through).
+pub struct NoSideSlip;
+
+impl lacs_multibody::VelocityMap for NoSideSlip {
+    fn num_velocities(&self) -> usize {
+        5
+    }
+    fn s_matrix(&self, q: &[f64], s: &mut nalgebra::DMatrix<f64>) {
+        s.fill(0.0);
+        s[(0, 0)] = q[2].cos();
+        s[(1, 0)] = q[2].sin();
+        for k in 1..5 {
+            s[(k + 1, k)] = 1.0;
+        }
+    }
+    fn s_dot_v(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        // d/dt (cos φ_h) s = −sin φ_h φ̇_h s, d/dt (sin φ_h) s = cos φ_h φ̇_h s.
+        out[0] = -q[2].sin() * v[1] * v[0];
+        out[1] = q[2].cos() * v[1] * v[0];
+    }
+}
