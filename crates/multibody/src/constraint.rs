@@ -124,6 +124,8 @@ pub fn constrained_forward_dynamics<'c>(
     check_len("tau", tau.len(), n)?;
     let c = cdata;
     map.s_matrix(q, &mut c.s);
+    check_len("S(q) rows", c.s.nrows(), n)?;
+    check_len("S(q) columns", c.s.ncols(), c.k)?;
     map.s_dot_v(q, v, &mut c.sdv);
     for i in 0..n {
         c.qd[i] = (0..c.k).map(|j| c.s[(i, j)] * v[j]).sum();

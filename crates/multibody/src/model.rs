@@ -17,6 +17,11 @@ impl BodyId {
     pub fn index(self) -> usize {
         self.0
     }
+
+    /// The id with body-list index `index`; whether it exists is checked where it is used.
+    pub fn from_index(index: usize) -> Self {
+        BodyId(index)
+    }
 }
 
 /// How a body moves relative to its parent. The axis is expressed in the joint frame, which is

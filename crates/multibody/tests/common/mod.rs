@@ -281,7 +281,7 @@ pub fn richardson(f: &mut dyn FnMut(f64) -> f64, h: f64) -> f64 {
 }
 
 /// One classical fixed-step RK4 step of x' = f(x) (autonomous or with t captured in f).
-pub fn rk4_step(f: &mut dyn FnMut(f64, &[f64], &mut [f64]), t: f64, x: &mut [f64], h: f64) {
+pub fn rk4_step(f: &mut impl FnMut(f64, &[f64], &mut [f64]), t: f64, x: &mut [f64], h: f64) {
     let n = x.len();
     let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut y = vec![0.0; n];
