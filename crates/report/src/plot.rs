@@ -28,7 +28,14 @@ pub const PANEL_HEIGHT_PX: u32 = 320;
 const TITLE_HEIGHT_PX: u32 = 40;
 /// Series with more drawable points than this are thinned to their envelope per pixel column.
 pub const MAX_POINTS_BEFORE_THINNING: usize = 4000;
-/// Labelled ticks aimed for on x and y axes.
+/// Length of a dash, in pixels.
+const DASH_PX: i32 = 8;
+/// Gap between dashes, in pixels.
+const GAP_PX: i32 = 5;
+/// Dashes per segment above which the dash pattern is stretched: a dense oscillation drawn dashed
+/// would otherwise become tens of thousands of tiny SVG elements.
+const MAX_DASHES: f64 = 400.0;
+/// Labelled ticks aimed for on x axes.
 const X_LABELS: usize = 10;
 /// Labelled ticks aimed for on y axes.
 const Y_LABELS: usize = 7;
@@ -58,8 +65,8 @@ pub fn series_colour(index: usize) -> (u8, u8, u8) {
 pub enum LineStyle {
     /// A continuous line.
     Solid,
-    /// A dashed line (meant for references and bounds, which are smooth: dashes follow the
-    /// drawn path, so a dense oscillation makes many of them).
+    /// A dashed line (dashes follow the drawn path; on a very long path, such as a dense
+    /// oscillation, the dash pattern is stretched to keep the SVG small).
     Dashed,
     /// A marker at each point, no line.
     Markers,
@@ -161,8 +168,10 @@ pub fn render_svg(figure: &Figure) -> Result<String, ReportError> {
             .collect::<Result<_, _>>()?
     };
     let has_title = !figure.title.is_empty();
-    let height =
-        PANEL_HEIGHT_PX * prepared.len() as u32 + if has_title { TITLE_HEIGHT_PX } else { 0 };
+    let panels = u32::try_from(prepared.len()).unwrap_or(u32::MAX);
+    let height = PANEL_HEIGHT_PX
+        .saturating_mul(panels)
+        .saturating_add(if has_title { TITLE_HEIGHT_PX } else { 0 });
     let mut svg = String::new();
     {
         let render_error = |e: String| ReportError::Render {
@@ -264,6 +273,19 @@ impl<'a> PreparedPanel<'a> {
     }
 }
 
+/// Length in pixels of the polyline through plot-space `points` in a plotting area of
+/// `width` × `height` pixels.
+fn pixel_length(points: &[(f64, f64)], panel: &PreparedPanel<'_>, width: f64, height: f64) -> f64 {
+    points
+        .windows(2)
+        .map(|w| {
+            let dx = (panel.x.fraction_of(w[1].0) - panel.x.fraction_of(w[0].0)) * width;
+            let dy = (panel.y.fraction_of(w[1].1) - panel.y.fraction_of(w[0].1)) * height;
+            dx.hypot(dy)
+        })
+        .sum()
+}
+
 /// Widens `extent` to include `v`.
 fn extend(extent: &mut Option<(f64, f64)>, v: f64) {
     *extent = Some(match *extent {
@@ -297,7 +319,8 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
         .axis_desc_style((FAMILY, 16))
         .draw()?;
 
-    let plot_width = i64::from(chart.plotting_area().dim_in_pixel().0.max(1));
+    let (plot_width, plot_height) = chart.plotting_area().dim_in_pixel();
+    let (plot_width, plot_height) = (f64::from(plot_width.max(1)), f64::from(plot_height.max(1)));
     let mut thinned = Vec::new();
     let mut any_label = false;
     for (index, prepared_series) in prepared.series.iter().enumerate() {
@@ -322,7 +345,7 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
                 thinned.clear();
                 thin_m4(
                     segment,
-                    |x| (prepared.x.fraction_of(x) * plot_width as f64).floor() as i64,
+                    |x| (prepared.x.fraction_of(x) * plot_width).floor() as i64,
                     &mut thinned,
                 );
                 &thinned
@@ -334,7 +357,14 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
                     chart.draw_series(LineSeries::new(points.iter().copied(), line))?
                 }
                 LineStyle::Dashed => {
-                    chart.draw_series(DashedLineSeries::new(points.iter().copied(), 8, 5, line))?
+                    let length = pixel_length(points, prepared, plot_width, plot_height);
+                    let k = (length / (f64::from(DASH_PX + GAP_PX) * MAX_DASHES)).max(1.0) as i32;
+                    chart.draw_series(DashedLineSeries::new(
+                        points.iter().copied(),
+                        DASH_PX * k,
+                        GAP_PX * k,
+                        line,
+                    ))?
                 }
                 LineStyle::Markers => chart.draw_series(PointSeries::of_element(
                     points.iter().copied(),

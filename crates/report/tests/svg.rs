@@ -253,3 +253,24 @@ fn long_series_are_thinned_but_keep_their_envelope() {
         "spike drawn at y = {top}, tick 8 at y = {tick}"
     );
 }
+
+#[test]
+fn dense_dashed_series_stay_small() {
+    // A dashed 20 000-point oscillation: dashing the drawn path naively makes ~1 MB of SVG.
+    let n = 20_000;
+    let t: Vec<f64> = (0..n).map(|i| f64::from(i) / f64::from(n)).collect();
+    let y: Vec<f64> = t.iter().map(|&t| (2000.0 * t).sin()).collect();
+    let mut panel = Panel::new("Dense", "t [s]", "q [rad]");
+    panel.series = vec![Series::new("bound", t, y, LineStyle::Dashed)];
+    let svg = render_svg(&Figure {
+        title: "dashed".into(),
+        panels: vec![panel],
+    })
+    .unwrap();
+    assert!(svg.len() < 150_000, "SVG is {} bytes", svg.len());
+    let (r, g, b) = series_colour(0);
+    let dashes = svg
+        .matches(&format!("stroke=\"#{r:02X}{g:02X}{b:02X}\""))
+        .count();
+    assert!((20..=420).contains(&dashes), "{dashes} dashes");
+}
