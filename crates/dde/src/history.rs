@@ -249,7 +249,8 @@ pub(crate) fn tabulate_initial<P: DdeProblem + ?Sized>(
 }
 
 /// The history served to the right-hand side: tabulated initial history before t0, accepted
-/// steps after, extrapolation of the last step beyond the last accepted time.
+/// steps after, and beyond the last accepted time either the extrapolated last step or, once
+/// installed, the continuous extension of the step being attempted.
 #[derive(Debug)]
 pub(crate) struct DenseHistory {
     dim: usize,
@@ -264,6 +265,12 @@ pub(crate) struct DenseHistory {
     peak: usize,
     hint_initial: Cell<usize>,
     hint_steps: Cell<usize>,
+    /// Continuous extension of the step being attempted (one segment), serving times after the
+    /// present once set.
+    trial: Segments,
+    trial_active: bool,
+    /// Set when a lookup asked for a time after the present.
+    overlap: Cell<bool>,
 }
 
 impl DenseHistory {
@@ -283,7 +290,31 @@ impl DenseHistory {
             peak: 0,
             hint_initial: Cell::new(0),
             hint_steps: Cell::new(0),
+            trial: Segments::new(dim, 1),
+            trial_active: false,
+            overlap: Cell::new(false),
         }
+    }
+
+    /// Starts a step attempt: lookups after the present extrapolate the last accepted step again
+    /// and the overlap flag is cleared.
+    pub(crate) fn begin_attempt(&mut self) {
+        self.trial_active = false;
+        self.overlap.set(false);
+    }
+
+    /// True if a lookup since [`DenseHistory::begin_attempt`] asked for a time after the present
+    /// (a delay shorter than the step).
+    pub(crate) fn overlapped(&self) -> bool {
+        self.overlap.get()
+    }
+
+    /// Installs the continuous extension of the step being attempted over [present, end]; from
+    /// now on it serves lookups after the present. Returns its coefficient slot to fill.
+    pub(crate) fn set_trial(&mut self, end: f64) -> &mut [f64] {
+        self.trial.pop_front();
+        self.trial_active = true;
+        self.trial.push(self.t_now, end)
     }
 
     /// Appends the accepted step [start, end] and returns its coefficient slot.
@@ -338,7 +369,14 @@ impl History for DenseHistory {
             let j = self.initial.locate(t, &self.hint_initial);
             self.initial.eval(j, t, out);
         } else if t >= self.t_now {
-            if t == self.t_now || self.steps.len() == 0 {
+            if t == self.t_now {
+                out.copy_from_slice(&self.x_now[..n]);
+                return;
+            }
+            self.overlap.set(true);
+            if self.trial_active {
+                self.trial.eval(0, t, out);
+            } else if self.steps.len() == 0 {
                 out.copy_from_slice(&self.x_now[..n]);
             } else {
                 self.steps.eval(self.steps.len() - 1, t, out);
@@ -362,7 +400,13 @@ impl History for DenseHistory {
             let j = self.initial.locate(t, &self.hint_initial);
             self.initial.eval_component(j, t, i)
         } else if t >= self.t_now {
-            if t == self.t_now || self.steps.len() == 0 {
+            if t == self.t_now {
+                return self.x_now[i];
+            }
+            self.overlap.set(true);
+            if self.trial_active {
+                self.trial.eval_component(0, t, i)
+            } else if self.steps.len() == 0 {
                 self.x_now[i]
             } else {
                 let v = self.steps.eval_component(self.steps.len() - 1, t, i);

@@ -27,11 +27,14 @@
 //! ## Delays shorter than the step
 //!
 //! When a stage asks for x(s) with s beyond the last accepted time t_n (a delay shorter than the
-//! step), the history extrapolates the continuous extension of the last accepted step; if the
-//! step is then accepted, that value stands (as in many codes, e.g. Hairer's RETARD). The
-//! extrapolated quartic is accurate to O(h⁵) over one step, so the method keeps its order; the
-//! crate's tests check x'(t) = −x(t − 10⁻³) against its exact solution. The very first step is
-//! never longer than the smallest delay, so it only reads the initial history.
+//! step), the first pass extrapolates the continuous extension of the last accepted step. The
+//! history records that this happened, and the step is then iterated: its stages are recomputed
+//! with the step's own continuous extension until the new state moves by less than 10⁻³ of the
+//! tolerance (at most 8 passes; an adaptive step that does not settle is rejected and halved).
+//! Extrapolation alone is not enough: the error estimate cannot see the extrapolation error,
+//! and on x'(t) = −x(t − 10⁻³) it left errors 100–270 times the tolerance. Iterated, the errors
+//! are at the tolerance (see the crate's tests). The very first step is never longer than the
+//! smallest delay, so with delays alone it only reads the initial history.
 //!
 //! ## Breakpoints
 //!

@@ -10,18 +10,21 @@
 ///   contains `t`, found by binary search over the stored steps with a cached last-hit index.
 ///   At a step boundary the later step answers, so the history is right-continuous and a
 ///   discrete update made by [`DdeProblem::after_step`] at `t_n` is seen from `t_n` on.
-/// * `t ≥ t_n` (inside the step being attempted): `t = t_n` gives the accepted state; later times
-///   extrapolate the last accepted step's continuous extension (shifted by the discrete update
-///   made at `t_n`, if any). Before the first step is accepted they give `x(t0)`.
+/// * `t ≥ t_n` (inside the step being attempted): `t = t_n` gives the accepted state. Later
+///   times are first served by extrapolating the last accepted step's continuous extension
+///   (shifted by the discrete update made at `t_n`, if any; `x(t0)` before the first step); the
+///   solver notices such a lookup and re-runs the step with the current step's own continuous
+///   extension serving those times, until the step settles (see the crate docs).
 ///
 /// Times older than `t_n − max_delay` are no longer stored; they are answered by extrapolating the
 /// oldest stored step backwards, which is only accurate if every delay the right-hand side uses is
 /// declared in [`DdeProblem::delays`].
 pub trait History {
     /// Writes x(t) into `out` for any t up to the current integration time
-    /// (the initial history for t ≤ t0). Inside a step, times later than the last accepted point
-    /// are served by extrapolating the last step's interpolant. If `out` is shorter than the
-    /// state, only its leading components are written.
+    /// (the initial history for t < t0). Inside a step, times later than the last accepted point
+    /// are served by extrapolating the last step's interpolant, then by the current step's own
+    /// continuous extension while the step is iterated. If `out` is shorter than the state, only
+    /// its leading components are written.
     fn state(&self, t: f64, out: &mut [f64]);
     /// One component x_i(t) (same rules), without touching the others; NaN for `i ≥ dim`.
     fn component(&self, t: f64, i: usize) -> f64;

@@ -68,6 +68,7 @@ struct Work {
     k: [Vec<f64>; 7],
     ys: Vec<f64>,
     ynew: Vec<f64>,
+    yprev: Vec<f64>,
 }
 
 impl Work {
@@ -76,6 +77,7 @@ impl Work {
             k: std::array::from_fn(|_| vec![0.0; dim]),
             ys: vec![0.0; dim],
             ynew: vec![0.0; dim],
+            yprev: vec![0.0; dim],
         }
     }
 }
@@ -210,7 +212,11 @@ impl Run<'_> {
         (100.0 * h).min(h1).min(self.opts.h_max)
     }
 
-    /// Adaptive Dormand–Prince 5(4) with FSAL and Hairer's PI step-size control.
+    /// Adaptive Dormand–Prince 5(4) with FSAL and Hairer's PI step-size control. A step whose
+    /// stages read the history after the present (a delay shorter than the step) is iterated:
+    /// the stages are recomputed with the step's own continuous extension until the new state
+    /// changes by less than [`FIXED_POINT_TOL`] in error-norm units; a step whose iteration does
+    /// not settle within [`FIXED_POINT_ITERS`] passes is rejected and halved.
     fn dormand_prince<P: DdeProblem + ?Sized>(&mut self, problem: &mut P) -> Outcome {
         let dim = self.x.len();
         let mut w = Work::new(dim);
@@ -244,55 +250,37 @@ impl Run<'_> {
                 return Outcome::StepSizeUnderflow { t, h: hh };
             }
             attempts += 1;
-            let Work { k, ys, ynew } = &mut w;
-            let [k1, k2, k3, k4, k5, k6, k7] = k;
-            let x = &self.x;
-            for i in 0..dim {
-                ys[i] = x[i] + hh * A21 * k1[i];
+            self.history.begin_attempt();
+            self.dp5_stages(problem, t_new, &mut w);
+            let mut settled = true;
+            if self.history.overlapped() {
+                settled = false;
+                for _ in 0..FIXED_POINT_ITERS {
+                    if !all_finite(&w.ynew) {
+                        break;
+                    }
+                    let slot = self.history.set_trial(t_new);
+                    dp5_dense(slot, &self.x, &w, hh);
+                    w.yprev.copy_from_slice(&w.ynew);
+                    self.dp5_stages(problem, t_new, &mut w);
+                    if self.scaled_rms(&w.yprev, &w.ynew) <= FIXED_POINT_TOL {
+                        settled = true;
+                        break;
+                    }
+                }
             }
-            problem.rhs(t + C2 * hh, ys, &self.history, k2);
-            for i in 0..dim {
-                ys[i] = x[i] + hh * (A31 * k1[i] + A32 * k2[i]);
-            }
-            problem.rhs(t + C3 * hh, ys, &self.history, k3);
-            for i in 0..dim {
-                ys[i] = x[i] + hh * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-            }
-            problem.rhs(t + C4 * hh, ys, &self.history, k4);
-            for i in 0..dim {
-                ys[i] = x[i] + hh * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-            }
-            problem.rhs(t + C5 * hh, ys, &self.history, k5);
-            for i in 0..dim {
-                ys[i] = x[i]
-                    + hh * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-            }
-            problem.rhs(t_new, ys, &self.history, k6);
-            for i in 0..dim {
-                ynew[i] = x[i]
-                    + hh * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-            }
-            problem.rhs(t_new, ynew, &self.history, k7);
-            self.stats.rhs_evals += 6;
-            let mut sum = 0.0;
-            for i in 0..dim {
-                let sk = opts.atol + opts.rtol * x[i].abs().max(ynew[i].abs());
-                let e = hh
-                    * (E1 * k1[i]
-                        + E3 * k3[i]
-                        + E4 * k4[i]
-                        + E5 * k5[i]
-                        + E6 * k6[i]
-                        + E7 * k7[i]);
-                sum += (e / sk).powi(2);
-            }
-            let err = if dim == 0 {
-                0.0
-            } else {
-                (sum / dim as f64).sqrt()
-            };
-            if !err.is_finite() || !all_finite(ynew) {
+            let err = self.dp5_error(&w, hh);
+            if !err.is_finite() || !all_finite(&w.ynew) {
                 return non_finite(t);
+            }
+            if !settled {
+                last_rejected = true;
+                self.stats.rejected += 1;
+                h = 0.5 * hh;
+                if h < opts.h_min * t.abs().max(1.0) {
+                    return Outcome::StepSizeUnderflow { t, h };
+                }
+                continue;
             }
             let fac11 = err.powf(EXPO1);
             if err <= 1.0 {
@@ -308,22 +296,8 @@ impl Run<'_> {
                 h = h_next.min(opts.h_max);
                 last_rejected = false;
                 let slot = self.history.push_step(t, t_new);
-                for (i, c) in slot.chunks_exact_mut(NCOEF).enumerate() {
-                    let dy = ynew[i] - x[i];
-                    let bspl = hh * k1[i] - dy;
-                    c[0] = x[i];
-                    c[1] = dy;
-                    c[2] = bspl;
-                    c[3] = dy - hh * k7[i] - bspl;
-                    c[4] = hh
-                        * (D1 * k1[i]
-                            + D3 * k3[i]
-                            + D4 * k4[i]
-                            + D5 * k5[i]
-                            + D6 * k6[i]
-                            + D7 * k7[i]);
-                }
-                std::mem::swap(&mut self.x, ynew);
+                dp5_dense(slot, &self.x, &w, hh);
+                std::mem::swap(&mut self.x, &mut w.ynew);
                 if let Err(outcome) = self.accept(problem, t_new, landing, &mut w, 6) {
                     return outcome;
                 }
@@ -339,13 +313,110 @@ impl Run<'_> {
         }
     }
 
-    /// Classic fixed-step RK4 with a cubic Hermite continuous extension.
+    /// RMS over components of (a − b) / (atol + rtol · max(|x|, |b|)).
+    fn scaled_rms(&self, a: &[f64], b: &[f64]) -> f64 {
+        let dim = self.x.len();
+        if dim == 0 {
+            return 0.0;
+        }
+        let mut sum = 0.0;
+        for ((a, b), x) in a.iter().zip(b).zip(&self.x) {
+            let sk = self.opts.atol + self.opts.rtol * x.abs().max(b.abs());
+            sum += ((a - b) / sk).powi(2);
+        }
+        (sum / dim as f64).sqrt()
+    }
+
+    /// The DOPRI5 error estimate of the step in `w`: RMS of (y5 − y4) / sk.
+    fn dp5_error(&self, w: &Work, hh: f64) -> f64 {
+        let dim = self.x.len();
+        if dim == 0 {
+            return 0.0;
+        }
+        let [k1, _, k3, k4, k5, k6, k7] = &w.k;
+        let mut sum = 0.0;
+        for i in 0..dim {
+            let sk = self.opts.atol + self.opts.rtol * self.x[i].abs().max(w.ynew[i].abs());
+            let e = hh
+                * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            sum += (e / sk).powi(2);
+        }
+        (sum / dim as f64).sqrt()
+    }
+
+    /// Stages 2–7 and the 5th-order state of a DOPRI5 step from the present to `t_new`
+    /// (stage 1 is `w.k[0]`).
+    fn dp5_stages<P: DdeProblem + ?Sized>(&mut self, problem: &mut P, t_new: f64, w: &mut Work) {
+        let t = self.t;
+        let hh = t_new - t;
+        let Work { k, ys, ynew, .. } = w;
+        let [k1, k2, k3, k4, k5, k6, k7] = k;
+        let x = &self.x;
+        let history = &self.history;
+        for i in 0..x.len() {
+            ys[i] = x[i] + hh * A21 * k1[i];
+        }
+        problem.rhs(t + C2 * hh, ys, history, k2);
+        for i in 0..x.len() {
+            ys[i] = x[i] + hh * (A31 * k1[i] + A32 * k2[i]);
+        }
+        problem.rhs(t + C3 * hh, ys, history, k3);
+        for i in 0..x.len() {
+            ys[i] = x[i] + hh * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+        }
+        problem.rhs(t + C4 * hh, ys, history, k4);
+        for i in 0..x.len() {
+            ys[i] = x[i] + hh * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+        }
+        problem.rhs(t + C5 * hh, ys, history, k5);
+        for i in 0..x.len() {
+            ys[i] = x[i]
+                + hh * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+        }
+        problem.rhs(t_new, ys, history, k6);
+        for i in 0..x.len() {
+            ynew[i] =
+                x[i] + hh * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+        }
+        problem.rhs(t_new, ynew, history, k7);
+        self.stats.rhs_evals += 6;
+    }
+
+    /// Stages 2–4, the new state and the derivative there (`w.k[4]`) of an RK4 step.
+    fn rk4_stages<P: DdeProblem + ?Sized>(&mut self, problem: &mut P, t_new: f64, w: &mut Work) {
+        let t = self.t;
+        let hh = t_new - t;
+        let half = 0.5 * hh;
+        let Work { k, ys, ynew, .. } = w;
+        let [k1, k2, k3, k4, f1, _, _] = k;
+        let x = &self.x;
+        let history = &self.history;
+        for i in 0..x.len() {
+            ys[i] = x[i] + half * k1[i];
+        }
+        problem.rhs(t + half, ys, history, k2);
+        for i in 0..x.len() {
+            ys[i] = x[i] + half * k2[i];
+        }
+        problem.rhs(t + half, ys, history, k3);
+        for i in 0..x.len() {
+            ys[i] = x[i] + hh * k3[i];
+        }
+        problem.rhs(t_new, ys, history, k4);
+        for i in 0..x.len() {
+            ynew[i] = x[i] + hh / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        problem.rhs(t_new, ynew, history, f1);
+        self.stats.rhs_evals += 4;
+    }
+
+    /// Classic fixed-step RK4 with a cubic Hermite continuous extension. A step that reads the
+    /// history after the present is iterated with its own Hermite interpolant as for DOPRI5; as
+    /// the step is fixed, the last iterate is taken if it has not settled after
+    /// [`FIXED_POINT_ITERS`] passes.
     fn rk4<P: DdeProblem + ?Sized>(&mut self, problem: &mut P, h: f64) -> Outcome {
         let dim = self.x.len();
         let mut w = Work::new(dim);
-        if self.t >= self.t_end {
-            return Outcome::Completed;
-        }
         let mut k1 = std::mem::take(&mut w.k[0]);
         let x = std::mem::take(&mut self.x);
         self.eval(problem, self.t, &x, &mut k1);
@@ -369,49 +440,68 @@ impl Run<'_> {
                 return Outcome::StepSizeUnderflow { t, h: hh };
             }
             attempts += 1;
-            let Work { k, ys, ynew } = &mut w;
-            let [k1, k2, k3, k4, f1, _, _] = k;
-            let x = &self.x;
-            let half = 0.5 * hh;
-            for i in 0..dim {
-                ys[i] = x[i] + half * k1[i];
+            self.history.begin_attempt();
+            self.rk4_stages(problem, t_new, &mut w);
+            if self.history.overlapped() {
+                for _ in 0..FIXED_POINT_ITERS {
+                    if !all_finite(&w.ynew) || !all_finite(&w.k[4]) {
+                        break;
+                    }
+                    let slot = self.history.set_trial(t_new);
+                    hermite(slot, &self.x, &w.ynew, &w.k[0], &w.k[4], hh);
+                    w.yprev.copy_from_slice(&w.ynew);
+                    self.rk4_stages(problem, t_new, &mut w);
+                    if self.scaled_rms(&w.yprev, &w.ynew) <= FIXED_POINT_TOL {
+                        break;
+                    }
+                }
             }
-            problem.rhs(t + half, ys, &self.history, k2);
-            for i in 0..dim {
-                ys[i] = x[i] + half * k2[i];
-            }
-            problem.rhs(t + half, ys, &self.history, k3);
-            for i in 0..dim {
-                ys[i] = x[i] + hh * k3[i];
-            }
-            problem.rhs(t_new, ys, &self.history, k4);
-            for i in 0..dim {
-                ynew[i] = x[i] + hh / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-            self.stats.rhs_evals += 3;
-            if !all_finite(ynew) {
-                return non_finite(t);
-            }
-            problem.rhs(t_new, ynew, &self.history, f1);
-            self.stats.rhs_evals += 1;
-            if !all_finite(f1) {
+            if !all_finite(&w.ynew) || !all_finite(&w.k[4]) {
                 return non_finite(t);
             }
             let slot = self.history.push_step(t, t_new);
-            for (i, c) in slot.chunks_exact_mut(NCOEF).enumerate() {
-                let dy = ynew[i] - x[i];
-                let a = hh * k1[i] - dy;
-                c[0] = x[i];
-                c[1] = dy;
-                c[2] = a;
-                c[3] = dy - hh * f1[i] - a;
-                c[4] = 0.0;
-            }
-            std::mem::swap(&mut self.x, ynew);
+            hermite(slot, &self.x, &w.ynew, &w.k[0], &w.k[4], hh);
+            std::mem::swap(&mut self.x, &mut w.ynew);
             if let Err(outcome) = self.accept(problem, t_new, landing, &mut w, 4) {
                 return outcome;
             }
         }
+    }
+}
+
+/// Most fixed-point passes for a step that overlaps its own delayed arguments.
+const FIXED_POINT_ITERS: usize = 8;
+/// A fixed-point pass has settled when the new state moved by at most this, in the units of the
+/// error norm (where 1 is the tolerance).
+const FIXED_POINT_TOL: f64 = 1e-3;
+
+/// Writes the DOPRI5 continuous extension (HNW I, Sec. II.6) of the step from `x` in `w` (state
+/// `w.ynew`, stages `w.k`) into a coefficient slot.
+fn dp5_dense(slot: &mut [f64], x: &[f64], w: &Work, hh: f64) {
+    let [k1, _, k3, k4, k5, k6, k7] = &w.k;
+    for (i, c) in slot.chunks_exact_mut(NCOEF).enumerate() {
+        let dy = w.ynew[i] - x[i];
+        let bspl = hh * k1[i] - dy;
+        c[0] = x[i];
+        c[1] = dy;
+        c[2] = bspl;
+        c[3] = dy - hh * k7[i] - bspl;
+        c[4] = hh
+            * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+    }
+}
+
+/// Writes the cubic Hermite interpolant through (x, f0) and (y, f1) over a step `hh` into a
+/// coefficient slot (the quartic form with r5 = 0).
+fn hermite(slot: &mut [f64], x: &[f64], y: &[f64], f0: &[f64], f1: &[f64], hh: f64) {
+    for (i, c) in slot.chunks_exact_mut(NCOEF).enumerate() {
+        let dy = y[i] - x[i];
+        let a = hh * f0[i] - dy;
+        c[0] = x[i];
+        c[1] = dy;
+        c[2] = a;
+        c[3] = dy - hh * f1[i] - a;
+        c[4] = 0.0;
     }
 }
 
