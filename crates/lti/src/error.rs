@@ -23,6 +23,9 @@ pub enum LtiError {
     /// An iterative linear-algebra kernel (eigenvalues, SVD) did not converge.
     #[error("no convergence: {0}")]
     NoConvergence(String),
+    /// A bound could not be certified (e.g. no exponential-decay rate could be verified).
+    #[error("bound not certified: {0}")]
+    Uncertified(String),
     /// A transfer function is improper (numerator degree above denominator degree) where a
     /// proper one is needed.
     #[error("improper transfer function: numerator degree {num} > denominator degree {den}")]

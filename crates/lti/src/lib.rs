@@ -19,7 +19,10 @@
 //! (`ss`, `tf`, `freqresp`, `pade`, `sigma`) the API follows.
 
 pub mod error;
+pub mod expm;
 pub mod freq;
+pub mod l1;
+pub mod lyap;
 pub mod matrix;
 pub mod pade;
 pub mod poly;
@@ -27,8 +30,11 @@ pub mod ss;
 pub mod tf;
 
 pub use error::{LtiError, Result};
+pub use expm::{balance, expm};
 pub use faer::c64;
 pub use freq::{crossing_of, gain_crossover, logspace, sigma, sigma_max};
+pub use l1::{L1Bounds, L1Options, RowBounds, impulse, l1_norm};
+pub use lyap::lyapunov;
 pub use matrix::{CMatrix, Dense, Matrix, Scalar};
 pub use pade::{pade, pade_tf};
 pub use ss::Ss;
