@@ -1,1 +1,7 @@
-//! lacs-analysis (placeholder).
+//! Analyses of simulated closed loops: performance metrics and delay margins by simulation.
+
+pub mod critical_delay;
+pub mod metrics;
+
+pub use critical_delay::{CriticalDelay, CriticalDelayOptions, critical_delay};
+pub use metrics::{RunMetrics, run_metrics};

@@ -1,1 +1,191 @@
-fn main() {}
+//! `lacs`: model-free adaptive control of underactuated robots with delays — simulate a scenario,
+//! analyse its delay robustness, and reproduce the dissertation's figures.
+
+mod commands;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Exit code for bad input (malformed scenario, invalid parameter, unknown preset).
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit code when the simulated system diverged (results are still written).
+pub const EXIT_DIVERGED: u8 = 1;
+
+#[derive(Parser)]
+#[command(
+    name = "lacs",
+    version,
+    about = "Model-free adaptive control of underactuated robots with delays"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Scenario overrides shared by the commands that run a scenario.
+#[derive(clap::Args, Clone, Default)]
+pub struct Overrides {
+    /// Input delay ε (s): the plant receives u(t − ε).
+    #[arg(long, value_name = "SECONDS")]
+    pub input_delay: Option<f64>,
+    /// Adaptive gain Γ.
+    #[arg(long)]
+    pub gamma: Option<f64>,
+    /// First-order filter bandwidth k (rad/s).
+    #[arg(long, value_name = "RAD_PER_S")]
+    pub bandwidth: Option<f64>,
+    /// Simulation horizon (s).
+    #[arg(long, value_name = "SECONDS")]
+    pub horizon: Option<f64>,
+    /// Seed of the measurement noise.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Any scenario key, e.g. `--set controller.eps=0.05` (repeatable).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl Overrides {
+    /// All overrides as `key.path=value` strings, first-class flags first.
+    pub fn to_set_list(&self) -> Vec<String> {
+        let mut v = Vec::new();
+        if let Some(x) = self.input_delay {
+            v.push(format!("delay.input={x:?}"));
+        }
+        if let Some(x) = self.gamma {
+            v.push(format!("controller.gamma={x:?}"));
+        }
+        if let Some(x) = self.bandwidth {
+            v.push(format!("controller.bandwidth={x:?}"));
+        }
+        if let Some(x) = self.horizon {
+            v.push(format!("simulation.horizon={x:?}"));
+        }
+        if let Some(x) = self.seed {
+            v.push(format!("noise.seed={x}"));
+        }
+        v.extend(self.set.iter().cloned());
+        v
+    }
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate a scenario (a preset name or a TOML file) and write its results.
+    Run {
+        /// Preset name (see `lacs scenarios`) or path to a scenario TOML file.
+        scenario: String,
+        /// Output directory (default: out/<scenario name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print one JSON object on stdout instead of the summary.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        overrides: Overrides,
+    },
+    /// List the built-in scenarios.
+    Scenarios,
+    /// Inspect built-in scenarios.
+    Scenario {
+        #[command(subcommand)]
+        action: ScenarioAction,
+    },
+    /// Delay-robustness analyses.
+    Delay {
+        #[command(subcommand)]
+        action: DelayAction,
+    },
+    /// Regenerate the dissertation's figures and claims, side by side with the paper.
+    Reproduce {
+        /// Output directory.
+        #[arg(long, default_value = "out/reproduce")]
+        out: PathBuf,
+        /// Cheap subset: claims needing long sweeps are marked not run.
+        #[arg(long)]
+        quick: bool,
+        /// Run only studies whose id starts with this (e.g. `fig4`).
+        #[arg(long)]
+        only: Option<String>,
+    },
+}
+
+#[derive(Subcommand)]
+enum ScenarioAction {
+    /// Print a preset's TOML (which `lacs run` accepts unchanged).
+    Show {
+        /// Preset name.
+        preset: String,
+    },
+}
+
+#[derive(Subcommand)]
+enum DelayAction {
+    /// The largest input delay for which the response stays within a bound over the horizon.
+    Critical {
+        /// Preset name or scenario file.
+        scenario: String,
+        /// Bound on the monitored norm (‖q_a‖∞ for arms, ‖r‖∞ for Chapter 4 systems).
+        #[arg(long, default_value_t = 10.0)]
+        bound: f64,
+        /// Horizon (s).
+        #[arg(long, default_value_t = 20.0)]
+        horizon: f64,
+        /// Bisection resolution (s).
+        #[arg(long, default_value_t = 5e-4)]
+        tol: f64,
+        /// Largest delay scanned (s).
+        #[arg(long, default_value_t = 0.5)]
+        max_delay: f64,
+        /// Number of coarse scan intervals before bisection.
+        #[arg(long, default_value_t = 50)]
+        scan: usize,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        overrides: Overrides,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run {
+            scenario,
+            out,
+            json,
+            overrides,
+        } => commands::run(&scenario, out, json, &overrides),
+        Command::Scenarios => commands::list_scenarios(),
+        Command::Scenario {
+            action: ScenarioAction::Show { preset },
+        } => commands::show_scenario(&preset),
+        Command::Delay {
+            action:
+                DelayAction::Critical {
+                    scenario,
+                    bound,
+                    horizon,
+                    tol,
+                    max_delay,
+                    scan,
+                    json,
+                    overrides,
+                },
+        } => commands::critical(
+            &scenario, bound, horizon, tol, max_delay, scan, json, &overrides,
+        ),
+        Command::Reproduce { out, quick, only } => {
+            commands::reproduce(&out, quick, only.as_deref())
+        }
+    };
+    match result {
+        Ok(code) => ExitCode::from(code),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(EXIT_BAD_INPUT)
+        }
+    }
+}

@@ -1,1 +1,14 @@
-//! lacs-sim (placeholder).
+//! The closed-loop simulator: a plant from `lacs-plants`, the adaptive controller from
+//! `lacs-control` and a desired trajectory, wired into one delay-differential equation and
+//! integrated by `lacs-dde`.
+
+pub mod closed_loop;
+pub mod noise;
+pub mod run;
+pub mod signal;
+
+pub use closed_loop::{ClosedLoop, LoopConfig, Signals, WiringError};
+pub use lacs_dde::{DivergenceCause, Outcome, Stats};
+pub use noise::HeldNoise;
+pub use run::{SimOptions, SimResult, Trajectory, simulate};
+pub use signal::{Reference, Signal};

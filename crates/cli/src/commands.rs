@@ -1,0 +1,228 @@
+//! The commands: each parses its input, calls into the libraries, and prints or writes results.
+
+use crate::{EXIT_DIVERGED, Overrides};
+use anyhow::{Context, Result};
+use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
+use lacs_analysis::run_metrics;
+use lacs_report::output::OutputDir;
+use lacs_report::render_svg;
+use lacs_reproduce::artifacts::{run_figures, trajectory_csv};
+use lacs_reproduce::{Status, StudyContext};
+use lacs_scenario::presets::PRESETS;
+use lacs_sim::{Outcome, simulate};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+fn outcome_json(outcome: &Outcome) -> serde_json::Value {
+    match outcome {
+        Outcome::Completed => json!({"status": "completed"}),
+        Outcome::Diverged { t, cause } => {
+            json!({"status": "diverged", "diverged_at_s": t, "cause": format!("{cause:?}")})
+        }
+        Outcome::StepSizeUnderflow { t, h } => {
+            json!({"status": "step-size-underflow", "at_s": t, "h": h})
+        }
+        Outcome::MaxStepsReached { t } => json!({"status": "max-steps", "at_s": t}),
+        Outcome::InvalidInput(msg) => {
+            json!({"status": "invalid-input", "message": msg.to_string()})
+        }
+    }
+}
+
+/// `lacs run`.
+pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) -> Result<u8> {
+    let sc = lacs_scenario::load(scenario, &ov.to_set_list())?;
+    let mut cl = sc.build_loop().context("building the closed loop")?;
+    let start = std::time::Instant::now();
+    let res = simulate(&mut cl, &sc.simulation);
+    let wall = start.elapsed().as_secs_f64();
+    let metrics = run_metrics(&res);
+    let status = match res.outcome {
+        Outcome::Completed => "completed",
+        Outcome::Diverged { .. } => "diverged",
+        _ => "failed",
+    };
+    let out_dir = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
+    let dir = OutputDir::create(&out_dir)?;
+    dir.write(
+        "trajectory.csv",
+        trajectory_csv(&res, &cl.plant().state_names())?.as_bytes(),
+    )?;
+    let report = json!({
+        "scenario": sc.name,
+        "status": status,
+        "diverged_at_s": res.diverged_at_s(),
+        "outcome": outcome_json(&res.outcome),
+        "input_delay_s": sc.input_delay_s,
+        "metrics": metrics,
+        "integrator": {
+            "accepted_steps": res.stats.accepted,
+            "rejected_steps": res.stats.rejected,
+            "rhs_evaluations": res.stats.rhs_evals,
+        },
+    });
+    dir.write(
+        "metrics.json",
+        serde_json::to_string_pretty(&report)?.as_bytes(),
+    )?;
+    for (name, fig) in run_figures(&sc, &res) {
+        dir.write(&name, render_svg(&fig)?.as_bytes())?;
+    }
+    let written = dir.commit()?;
+    if as_json {
+        let mut r = report;
+        r["output_dir"] = json!(written.display().to_string());
+        println!("{}", serde_json::to_string(&r)?);
+    } else {
+        println!(
+            "{}: {status}{}",
+            sc.name,
+            match res.diverged_at_s() {
+                Some(t) => format!(" (diverged at t = {t:.3} s)"),
+                None => String::new(),
+            }
+        );
+        let fmt = |v: &[Option<f64>]| {
+            v.iter()
+                .map(|x| x.map_or("—".to_string(), |x| format!("{x:.3}")))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        println!("  overshoot %      [{}]", fmt(&metrics.overshoot_pct));
+        println!("  settling time s  [{}]", fmt(&metrics.settling_time_s));
+        println!("  RMSD %           [{}]", fmt(&metrics.rmsd_pct));
+        println!(
+            "  final error      [{}]",
+            metrics
+                .final_error
+                .iter()
+                .map(|e| format!("{e:.3e}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        println!(
+            "  max |u|          [{}]",
+            metrics
+                .max_abs_u
+                .iter()
+                .map(|e| format!("{e:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        println!("  max ‖r̃‖∞         {:.3e}", metrics.max_prediction_error);
+        println!(
+            "  {} accepted / {} rejected steps, {} rhs evaluations, {wall:.2} s",
+            res.stats.accepted, res.stats.rejected, res.stats.rhs_evals
+        );
+        println!("  wrote {}", written.display());
+    }
+    Ok(if res.diverged_at_s().is_some() {
+        EXIT_DIVERGED
+    } else {
+        0
+    })
+}
+
+/// `lacs scenarios`.
+pub fn list_scenarios() -> Result<u8> {
+    for p in PRESETS {
+        let sc = lacs_scenario::parse(&format!("preset:{}", p.name), p.toml)?;
+        println!("{:<16} {}", p.name, sc.description);
+    }
+    Ok(0)
+}
+
+/// `lacs scenario show`.
+pub fn show_scenario(name: &str) -> Result<u8> {
+    let p = lacs_scenario::presets::find(name).with_context(|| {
+        let names: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
+        format!("no preset `{name}` (presets: {})", names.join(", "))
+    })?;
+    print!("{}", p.toml);
+    Ok(0)
+}
+
+/// `lacs delay critical`.
+#[allow(clippy::too_many_arguments)]
+pub fn critical(
+    scenario: &str,
+    bound: f64,
+    horizon: f64,
+    tol: f64,
+    max_delay: f64,
+    scan: usize,
+    as_json: bool,
+    ov: &Overrides,
+) -> Result<u8> {
+    let sc = lacs_scenario::load(scenario, &ov.to_set_list())?;
+    let opts = CriticalDelayOptions {
+        d_max: max_delay,
+        scan_intervals: scan,
+        tol,
+        bound,
+        horizon,
+    };
+    let cd = critical_delay(&sc, &opts)?;
+    if as_json {
+        println!(
+            "{}",
+            serde_json::to_string(
+                &json!({"scenario": sc.name, "options": opts, "result": cd, "critical_delay_s": cd.critical_delay_s})
+            )?
+        );
+    } else {
+        println!(
+            "{}: critical input delay {:.4} s",
+            sc.name, cd.critical_delay_s
+        );
+        match cd.first_unstable_s {
+            Some(d) => println!("  first unstable delay {d:.4} s (bound {bound} over {horizon} s)"),
+            None => println!("  stable over the whole scanned range [0, {max_delay}] s"),
+        }
+        if cd.non_monotone {
+            let back: Vec<String> = cd
+                .scan
+                .windows(2)
+                .filter(|w| !w[0].1 && w[1].1)
+                .map(|w| format!("{:.4}", w[1].0))
+                .collect();
+            println!("  non-monotone: stable again from {} s", back.join(", "));
+        }
+        println!("  {} simulations", cd.simulations);
+    }
+    Ok(0)
+}
+
+/// `lacs reproduce`.
+pub fn reproduce(out: &Path, quick: bool, only: Option<&str>) -> Result<u8> {
+    let start = std::time::Instant::now();
+    let (summary, path) =
+        lacs_reproduce::reproduce(out, &StudyContext { quick }, only, |i, n, s| {
+            eprintln!(
+                "[{}/{}] {} ({:.1} s)",
+                i + 1,
+                n,
+                s.title(),
+                start.elapsed().as_secs_f64()
+            );
+        })?;
+    println!(
+        "{} claims: {} reproduced, {} differ, {} not run — {}",
+        summary.claims.len(),
+        summary.count(Status::Reproduced),
+        summary.count(Status::Differs),
+        summary.count(Status::NotRun),
+        path.join("index.html").display()
+    );
+    for c in summary
+        .claims
+        .iter()
+        .filter(|c| c.status == Status::Differs)
+    {
+        println!(
+            "  differs: {} — paper {}, ours {}",
+            c.id, c.paper, c.measured
+        );
+    }
+    Ok(0)
+}

@@ -1,0 +1,667 @@
+//! A validated scenario: everything needed to build and run one closed loop.
+
+use crate::error::ScenarioError;
+use crate::schema::{RawMatrix, RawScenario, RawSignal};
+use lacs_control::adaptive::{
+    AdaptiveController, AdaptiveParams, Variant, default_a_sp, reference_gain,
+};
+use lacs_control::filter::LowPassFilter;
+use lacs_control::lyapunov::is_hurwitz;
+use lacs_plants::Plant;
+use lacs_plants::chapter4::{Chapter4Plant, Example, LinearPart};
+use lacs_sim::{ClosedLoop, HeldNoise, LoopConfig, Reference, Signal, SimOptions};
+use nalgebra::DMatrix;
+use std::ops::Range;
+use toml::Spanned;
+
+/// The plant of a scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlantSpec {
+    /// A Chapter 4 system.
+    Chapter4 {
+        /// Which example.
+        example: Example,
+        /// Linear part integrated by the plant.
+        linear: LinearPart,
+        /// Input gain ω.
+        omega: DMatrix<f64>,
+    },
+}
+
+impl PlantSpec {
+    /// Instantiates the plant.
+    pub fn build(&self) -> Box<dyn Plant> {
+        match self {
+            PlantSpec::Chapter4 {
+                example,
+                linear,
+                omega,
+            } => Box::new(Chapter4Plant::with_omega(*example, *linear, omega)),
+        }
+    }
+
+    /// The output matrix D for direct plants (None: y = r or y = q_a).
+    pub fn output_matrix(&self) -> Option<DMatrix<f64>> {
+        match self {
+            PlantSpec::Chapter4 { example, .. } => Some(example.d()),
+        }
+    }
+
+    /// The input matrix B the controller uses.
+    pub fn input_matrix(&self) -> DMatrix<f64> {
+        match self {
+            PlantSpec::Chapter4 { example, .. } => example.b(),
+        }
+    }
+}
+
+/// The low-pass filter of every control channel.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FilterSpec {
+    /// k/(s + k), k in rad/s.
+    FirstOrder {
+        /// Bandwidth k (rad/s).
+        bandwidth: f64,
+    },
+    /// num(s)/den(s), highest power first.
+    TransferFunction {
+        /// Numerator.
+        num: Vec<f64>,
+        /// Denominator.
+        den: Vec<f64>,
+    },
+}
+
+/// Controller tuning.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerSpec {
+    /// Filtered or model-reference.
+    pub variant: Variant,
+    /// Adaptive gain Γ.
+    pub gamma: f64,
+    /// A_m.
+    pub a_m: DMatrix<f64>,
+    /// A_sp; `None` means the default −0.1 √Γ I, recomputed whenever Γ changes.
+    pub a_sp: Option<DMatrix<f64>>,
+    /// θ_b.
+    pub theta_b: f64,
+    /// σ_b.
+    pub sigma_b: f64,
+    /// Projection tolerance ε.
+    pub eps: f64,
+    /// Filter of each channel.
+    pub filter: FilterSpec,
+    /// λ of the sliding variable (2.49).
+    pub lambda: f64,
+    /// Whether the K_d y_d term (4.69) is used.
+    pub reference_gain: bool,
+    /// θ̂(0).
+    pub theta0: Vec<f64>,
+    /// σ̂(0).
+    pub sigma0: Vec<f64>,
+}
+
+impl ControllerSpec {
+    /// A_sp in effect: the given matrix or −0.1 √Γ I.
+    pub fn a_sp(&self) -> DMatrix<f64> {
+        self.a_sp
+            .clone()
+            .unwrap_or_else(|| default_a_sp(self.a_m.nrows(), self.gamma))
+    }
+}
+
+/// A validated scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// Name.
+    pub name: String,
+    /// One-line description.
+    pub description: String,
+    /// The plant.
+    pub plant: PlantSpec,
+    /// Initial plant state.
+    pub initial_state: Vec<f64>,
+    /// Controller tuning.
+    pub controller: ControllerSpec,
+    /// Input delay ε (s).
+    pub input_delay_s: f64,
+    /// Predictor delay (s).
+    pub predictor_delay_s: f64,
+    /// Desired trajectory.
+    pub reference: Reference,
+    /// Measurement noise.
+    pub noise: Option<HeldNoise>,
+    /// Integration and output settings.
+    pub simulation: SimOptions,
+}
+
+/// An error building a loop from a scenario changed in code (e.g. by a sweep).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct BuildError(pub String);
+
+impl Scenario {
+    /// Builds the closed loop (a fresh one per run).
+    pub fn build_loop(&self) -> Result<ClosedLoop, BuildError> {
+        let c = &self.controller;
+        let b = self.plant.input_matrix();
+        let m = b.ncols();
+        let filters = (0..m)
+            .map(|_| match &c.filter {
+                FilterSpec::FirstOrder { bandwidth } => LowPassFilter::first_order(*bandwidth),
+                FilterSpec::TransferFunction { num, den } => {
+                    LowPassFilter::from_transfer_function(num, den)
+                }
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| BuildError(e.to_string()))?;
+        let k_d = match (c.reference_gain, self.plant.output_matrix()) {
+            (true, Some(d)) => {
+                Some(reference_gain(&c.a_m, &b, &d).map_err(|e| BuildError(e.to_string()))?)
+            }
+            _ => None,
+        };
+        let params = AdaptiveParams {
+            a_m: c.a_m.clone(),
+            a_sp: c.a_sp(),
+            b,
+            gamma: c.gamma,
+            theta_b: c.theta_b,
+            sigma_b: c.sigma_b,
+            eps: c.eps,
+            filters,
+            k_d,
+            variant: c.variant,
+            theta0: c.theta0.clone(),
+            sigma0: c.sigma0.clone(),
+        };
+        let controller = AdaptiveController::new(params).map_err(|e| BuildError(e.to_string()))?;
+        let config = LoopConfig {
+            input_delay_s: self.input_delay_s,
+            predictor_delay_s: self.predictor_delay_s,
+            lambda: c.lambda,
+            output_matrix: self.plant.output_matrix(),
+            reference: self.reference.clone(),
+            noise: self.noise.clone(),
+        };
+        ClosedLoop::new(
+            self.plant.build(),
+            self.initial_state.clone(),
+            controller,
+            config,
+        )
+        .map_err(|e| BuildError(e.to_string()))
+    }
+}
+
+/// Validation context: the source text and its name, for located errors.
+struct Ctx<'a> {
+    source: &'a str,
+    text: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, span: Range<usize>, key: &str, msg: impl Into<String>) -> ScenarioError {
+        ScenarioError::at(self.source, self.text, Some(span), key, msg)
+    }
+
+    fn finite(&self, v: &Spanned<f64>, key: &str) -> Result<f64, ScenarioError> {
+        let x = *v.get_ref();
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self.err(v.span(), key, format!("must be a finite number, got {x}")))
+        }
+    }
+
+    fn positive(&self, v: &Spanned<f64>, key: &str) -> Result<f64, ScenarioError> {
+        let x = self.finite(v, key)?;
+        if x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.err(v.span(), key, format!("must be > 0, got {x}")))
+        }
+    }
+
+    fn non_negative(&self, v: &Spanned<f64>, key: &str) -> Result<f64, ScenarioError> {
+        let x = self.finite(v, key)?;
+        if x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.err(v.span(), key, format!("must be ≥ 0, got {x}")))
+        }
+    }
+
+    fn opt(
+        &self,
+        v: &Option<Spanned<f64>>,
+        key: &str,
+        default: f64,
+        check: impl Fn(&Self, &Spanned<f64>, &str) -> Result<f64, ScenarioError>,
+    ) -> Result<f64, ScenarioError> {
+        match v {
+            Some(s) => check(self, s, key),
+            None => Ok(default),
+        }
+    }
+
+    fn vector(
+        &self,
+        v: &Spanned<Vec<f64>>,
+        key: &str,
+        len: usize,
+    ) -> Result<Vec<f64>, ScenarioError> {
+        let x = v.get_ref();
+        if x.len() != len {
+            return Err(self.err(
+                v.span(),
+                key,
+                format!("must have {len} entries, got {}", x.len()),
+            ));
+        }
+        if let Some(bad) = x.iter().find(|e| !e.is_finite()) {
+            return Err(self.err(v.span(), key, format!("entries must be finite, got {bad}")));
+        }
+        Ok(x.clone())
+    }
+
+    fn matrix(
+        &self,
+        v: &Spanned<RawMatrix>,
+        key: &str,
+        n: usize,
+    ) -> Result<DMatrix<f64>, ScenarioError> {
+        let m = match v.get_ref() {
+            RawMatrix::Scalar(a) => DMatrix::from_diagonal_element(n, n, *a),
+            RawMatrix::Diagonal(d) => {
+                if d.len() != n {
+                    return Err(self.err(
+                        v.span(),
+                        key,
+                        format!("diagonal must have {n} entries, got {}", d.len()),
+                    ));
+                }
+                DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(d))
+            }
+            RawMatrix::Full(rows) => {
+                if rows.len() != n || rows.iter().any(|r| r.len() != n) {
+                    let shape: Vec<usize> = rows.iter().map(Vec::len).collect();
+                    return Err(self.err(
+                        v.span(),
+                        key,
+                        format!(
+                            "must be {n}×{n}, got {} rows of lengths {shape:?}",
+                            rows.len()
+                        ),
+                    ));
+                }
+                DMatrix::from_fn(n, n, |i, j| rows[i][j])
+            }
+        };
+        if m.iter().any(|e| !e.is_finite()) {
+            return Err(self.err(v.span(), key, "entries must be finite"));
+        }
+        Ok(m)
+    }
+}
+
+const MODELS: &[&str] = &["ch4-3d", "ch4-unbounded", "ch4-finite"];
+
+/// Validates a parsed file.
+pub(crate) fn validate(
+    raw: &RawScenario,
+    source: &str,
+    text: &str,
+) -> Result<Scenario, ScenarioError> {
+    let cx = Ctx { source, text };
+    // plant
+    let p = raw.plant.get_ref();
+    let model = p.model.get_ref().as_str();
+    let example = Example::from_id(model).ok_or_else(|| {
+        cx.err(
+            p.model.span(),
+            "plant.model",
+            format!("unknown model `{model}`; known: {}", MODELS.join(", ")),
+        )
+    })?;
+    let linear = match &p.linear_part {
+        None => LinearPart::Design,
+        Some(s) => match s.get_ref().as_str() {
+            "printed" => LinearPart::Printed,
+            "design" => LinearPart::Design,
+            other => {
+                return Err(cx.err(
+                    s.span(),
+                    "plant.linear_part",
+                    format!("must be `printed` or `design`, got `{other}`"),
+                ));
+            }
+        },
+    };
+    let (n, m) = (example.n(), example.m());
+    let omega = match &p.omega {
+        Some(o) => cx.matrix(o, "plant.omega", m)?,
+        None => example.omega(),
+    };
+    let initial_state = match &p.initial_state {
+        Some(v) => cx.vector(v, "plant.initial_state", n)?,
+        None => example.r0().as_slice().to_vec(),
+    };
+    let plant = PlantSpec::Chapter4 {
+        example,
+        linear,
+        omega,
+    };
+    let p_out = plant.output_matrix().map_or(n, |d| d.nrows());
+
+    // controller
+    let default_ctrl = Default::default();
+    let (c, c_span) = match &raw.controller {
+        Some(c) => (c.get_ref(), c.span()),
+        None => (&default_ctrl, 0..0),
+    };
+    let variant = match &c.variant {
+        None => Variant::Filtered,
+        Some(s) => match s.get_ref().as_str() {
+            "filtered" => Variant::Filtered,
+            "model-reference" => Variant::ModelReference,
+            other => {
+                return Err(cx.err(
+                    s.span(),
+                    "controller.variant",
+                    format!("must be `filtered` or `model-reference`, got `{other}`"),
+                ));
+            }
+        },
+    };
+    let gamma = cx.opt(&c.gamma, "controller.gamma", 1e5, Ctx::positive)?;
+    let a_m = match &c.a_m {
+        Some(a) => cx.matrix(a, "controller.a_m", n)?,
+        None => example.a_m(),
+    };
+    if !is_hurwitz(&a_m) {
+        let span = c.a_m.as_ref().map_or(c_span.clone(), |a| a.span());
+        return Err(cx.err(
+            span,
+            "controller.a_m",
+            "A_m must be Hurwitz (all eigenvalues in the open left half-plane)",
+        ));
+    }
+    let a_sp = match &c.a_sp {
+        Some(a) => {
+            let mat = cx.matrix(a, "controller.a_sp", n)?;
+            if !is_hurwitz(&mat) {
+                return Err(cx.err(
+                    a.span(),
+                    "controller.a_sp",
+                    "A_sp must be Hurwitz (all eigenvalues in the open left half-plane)",
+                ));
+            }
+            Some(mat)
+        }
+        None => None,
+    };
+    let theta_b = cx.opt(&c.theta_b, "controller.theta_b", 100.0, Ctx::positive)?;
+    let sigma_b = cx.opt(&c.sigma_b, "controller.sigma_b", 100.0, Ctx::positive)?;
+    let eps = cx.opt(&c.eps, "controller.eps", 0.1, Ctx::positive)?;
+    if eps >= theta_b.min(sigma_b) {
+        let span = c.eps.as_ref().map_or(c_span.clone(), |s| s.span());
+        return Err(cx.err(
+            span,
+            "controller.eps",
+            format!(
+                "must be smaller than θ_b and σ_b ({})",
+                theta_b.min(sigma_b)
+            ),
+        ));
+    }
+    let filter = match &c.filter {
+        Some(f) => {
+            let fr = f.get_ref();
+            let num = cx.vector(&fr.num, "controller.filter.num", fr.num.get_ref().len())?;
+            let den = cx.vector(&fr.den, "controller.filter.den", fr.den.get_ref().len())?;
+            if let Err(e) = LowPassFilter::from_transfer_function(&num, &den) {
+                return Err(cx.err(f.span(), "controller.filter", e.to_string()));
+            }
+            FilterSpec::TransferFunction { num, den }
+        }
+        None => FilterSpec::FirstOrder {
+            bandwidth: cx.opt(&c.bandwidth, "controller.bandwidth", 10.0, Ctx::positive)?,
+        },
+    };
+    let lambda = cx.opt(&c.lambda, "controller.lambda", 2.0, Ctx::positive)?;
+    let reference_gain = c.reference_gain.as_ref().is_none_or(|b| *b.get_ref());
+    let theta0 = match &c.theta0 {
+        Some(v) => cx.vector(v, "controller.theta0", m)?,
+        None => vec![0.0; m],
+    };
+    let sigma0 = match &c.sigma0 {
+        Some(v) => cx.vector(v, "controller.sigma0", m)?,
+        None => vec![0.0; m],
+    };
+    for (v, b, key, raw_v) in [
+        (&theta0, theta_b, "controller.theta0", &c.theta0),
+        (&sigma0, sigma_b, "controller.sigma0", &c.sigma0),
+    ] {
+        let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if norm > b {
+            let span = raw_v.as_ref().map_or(c_span.clone(), |s| s.span());
+            return Err(cx.err(
+                span,
+                key,
+                format!("initial estimate has norm {norm}, above its bound {b}"),
+            ));
+        }
+    }
+    let controller = ControllerSpec {
+        variant,
+        gamma,
+        a_m,
+        a_sp,
+        theta_b,
+        sigma_b,
+        eps,
+        filter,
+        lambda,
+        reference_gain,
+        theta0,
+        sigma0,
+    };
+
+    // delays
+    let (input_delay_s, predictor_delay_s) = match &raw.delay {
+        Some(d) => {
+            let d = d.get_ref();
+            (
+                cx.opt(&d.input, "delay.input", 0.0, Ctx::non_negative)?,
+                cx.opt(&d.predictor, "delay.predictor", 0.0, Ctx::non_negative)?,
+            )
+        }
+        None => (0.0, 0.0),
+    };
+
+    // reference
+    let rr = raw.reference.get_ref();
+    let reference = match (&rr.values, &rr.channels) {
+        (Some(v), None) => Reference::constant(&cx.vector(v, "reference.values", p_out)?),
+        (None, Some(ch)) => {
+            if ch.get_ref().len() != p_out {
+                return Err(cx.err(
+                    ch.span(),
+                    "reference.channels",
+                    format!(
+                        "must have {p_out} channels (one per output), got {}",
+                        ch.get_ref().len()
+                    ),
+                ));
+            }
+            let channels = ch
+                .get_ref()
+                .iter()
+                .enumerate()
+                .map(|(i, s)| signal(&cx, s, i))
+                .collect::<Result<Vec<_>, _>>()?;
+            Reference { channels }
+        }
+        _ => {
+            return Err(cx.err(
+                raw.reference.span(),
+                "reference",
+                "give exactly one of `values` (a constant) or `channels` (one signal per output)",
+            ));
+        }
+    };
+
+    // noise
+    let noise = match &raw.noise {
+        Some(nz) => {
+            let nzr = nz.get_ref();
+            let amplitude = cx.opt(&nzr.amplitude, "noise.amplitude", 0.0, Ctx::non_negative)?;
+            let hold_s = cx.opt(&nzr.hold, "noise.hold", 0.01, Ctx::positive)?;
+            let seed = match &nzr.seed {
+                Some(s) if *s.get_ref() < 0 => {
+                    return Err(cx.err(s.span(), "noise.seed", "must be ≥ 0"));
+                }
+                Some(s) => *s.get_ref() as u64,
+                None => 0,
+            };
+            (amplitude > 0.0).then_some(HeldNoise {
+                amplitude,
+                hold_s,
+                seed,
+            })
+        }
+        None => None,
+    };
+
+    // simulation
+    let d = SimOptions::default();
+    let default_sim = Default::default();
+    let s = raw
+        .simulation
+        .as_ref()
+        .map_or(&default_sim, |s| s.get_ref());
+    let divergence_bound = match &s.divergence_bound {
+        Some(v) if v.get_ref().is_nan() || *v.get_ref() <= 0.0 => {
+            return Err(cx.err(
+                v.span(),
+                "simulation.divergence_bound",
+                "must be > 0 (inf allowed)",
+            ));
+        }
+        Some(v) => *v.get_ref(),
+        None => d.divergence_bound,
+    };
+    let simulation = SimOptions {
+        t_end: cx.opt(&s.horizon, "simulation.horizon", d.t_end, Ctx::positive)?,
+        dt_out: cx.opt(&s.dt_out, "simulation.dt_out", d.dt_out, Ctx::positive)?,
+        rtol: cx.opt(&s.rtol, "simulation.rtol", d.rtol, Ctx::positive)?,
+        atol: cx.opt(&s.atol, "simulation.atol", d.atol, Ctx::positive)?,
+        h_max: cx.opt(&s.h_max, "simulation.h_max", d.h_max, Ctx::positive)?,
+        divergence_bound,
+        fixed_step: match &s.fixed_step {
+            Some(h) => Some(cx.positive(h, "simulation.fixed_step")?),
+            None => None,
+        },
+    };
+    if simulation.dt_out > simulation.t_end {
+        let span = s.dt_out.as_ref().map_or(0..0, |v| v.span());
+        return Err(cx.err(span, "simulation.dt_out", "must not exceed the horizon"));
+    }
+
+    Ok(Scenario {
+        name: raw
+            .name
+            .as_ref()
+            .map_or_else(|| model.to_string(), |n| n.get_ref().clone()),
+        description: raw
+            .description
+            .as_ref()
+            .map_or_else(String::new, |d| d.get_ref().clone()),
+        plant,
+        initial_state,
+        controller,
+        input_delay_s,
+        predictor_delay_s,
+        reference,
+        noise,
+        simulation,
+    })
+}
+
+fn signal(cx: &Ctx, s: &Spanned<RawSignal>, i: usize) -> Result<Signal, ScenarioError> {
+    let r = s.get_ref();
+    let key = |k: &str| format!("reference.channels[{i}].{k}");
+    let need = |v: &Option<Spanned<f64>>, k: &str| -> Result<f64, ScenarioError> {
+        match v {
+            Some(v) => cx.finite(v, &key(k)),
+            None => Err(cx.err(
+                s.span(),
+                &key(k),
+                format!("`{}` signals need `{k}`", r.kind.get_ref()),
+            )),
+        }
+    };
+    let or0 = |v: &Option<Spanned<f64>>, k: &str| -> Result<f64, ScenarioError> {
+        v.as_ref().map_or(Ok(0.0), |v| cx.finite(v, &key(k)))
+    };
+    let allowed: &[&str] = match r.kind.get_ref().as_str() {
+        "constant" => &["value"],
+        "sine" | "cosine" => &["amplitude", "freq", "phase", "offset"],
+        "growing-sine" => &["amplitude", "rate", "freq"],
+        "ramp" => &["slope", "offset"],
+        other => {
+            return Err(cx.err(
+                r.kind.span(),
+                &key("kind"),
+                format!("unknown signal kind `{other}`; known: constant, sine, cosine, growing-sine, ramp"),
+            ));
+        }
+    };
+    for (name, present) in [
+        ("value", r.value.is_some()),
+        ("amplitude", r.amplitude.is_some()),
+        ("freq", r.freq.is_some()),
+        ("phase", r.phase.is_some()),
+        ("offset", r.offset.is_some()),
+        ("rate", r.rate.is_some()),
+        ("slope", r.slope.is_some()),
+    ] {
+        if present && !allowed.contains(&name) {
+            return Err(cx.err(
+                s.span(),
+                &key(name),
+                format!(
+                    "`{}` signals take only {}",
+                    r.kind.get_ref(),
+                    allowed.join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(match r.kind.get_ref().as_str() {
+        "constant" => Signal::Constant(need(&r.value, "value")?),
+        "sine" | "cosine" => {
+            let shift = if r.kind.get_ref() == "cosine" {
+                std::f64::consts::FRAC_PI_2
+            } else {
+                0.0
+            };
+            Signal::Sine {
+                amplitude: need(&r.amplitude, "amplitude")?,
+                freq: need(&r.freq, "freq")?,
+                phase: or0(&r.phase, "phase")? + shift,
+                offset: or0(&r.offset, "offset")?,
+            }
+        }
+        "growing-sine" => Signal::GrowingSine {
+            amplitude: need(&r.amplitude, "amplitude")?,
+            rate: need(&r.rate, "rate")?,
+            freq: need(&r.freq, "freq")?,
+        },
+        _ => Signal::Ramp {
+            slope: need(&r.slope, "slope")?,
+            offset: or0(&r.offset, "offset")?,
+        },
+    })
+}

@@ -1,0 +1,175 @@
+//! The scenario file as written: every key optional where a default exists, unknown keys
+//! rejected, every value carrying its source span for error messages. `docs/scenario.md`
+//! documents each key, its unit and its default.
+
+use serde::Deserialize;
+use toml::Spanned;
+
+/// A matrix given in full (`[[a, b], [c, d]]`), as its diagonal (`[a, b]`), or as a scalar
+/// multiple of the identity (`a`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum RawMatrix {
+    /// Rows.
+    Full(Vec<Vec<f64>>),
+    /// The diagonal.
+    Diagonal(Vec<f64>),
+    /// a·I.
+    Scalar(f64),
+}
+
+/// The whole file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawScenario {
+    /// Scenario name.
+    pub name: Option<Spanned<String>>,
+    /// One-line description.
+    pub description: Option<Spanned<String>>,
+    /// `[plant]`.
+    pub plant: Spanned<RawPlant>,
+    /// `[controller]`.
+    #[serde(default)]
+    pub controller: Option<Spanned<RawController>>,
+    /// `[delay]`.
+    #[serde(default)]
+    pub delay: Option<Spanned<RawDelay>>,
+    /// `[reference]`.
+    pub reference: Spanned<RawReference>,
+    /// `[noise]`.
+    #[serde(default)]
+    pub noise: Option<Spanned<RawNoise>>,
+    /// `[simulation]`.
+    #[serde(default)]
+    pub simulation: Option<Spanned<RawSimulation>>,
+}
+
+/// `[plant]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPlant {
+    /// Built-in model name.
+    pub model: Spanned<String>,
+    /// Chapter 4 models: `printed` (A(t)) or `design` (A_m).
+    pub linear_part: Option<Spanned<String>>,
+    /// Initial plant state.
+    pub initial_state: Option<Spanned<Vec<f64>>>,
+    /// Chapter 4 models: input gain ω.
+    pub omega: Option<Spanned<RawMatrix>>,
+}
+
+/// `[controller]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawController {
+    /// `filtered` or `model-reference`.
+    pub variant: Option<Spanned<String>>,
+    /// Γ.
+    pub gamma: Option<Spanned<f64>>,
+    /// A_m.
+    pub a_m: Option<Spanned<RawMatrix>>,
+    /// A_sp (default −0.1 √Γ I).
+    pub a_sp: Option<Spanned<RawMatrix>>,
+    /// θ_b.
+    pub theta_b: Option<Spanned<f64>>,
+    /// σ_b.
+    pub sigma_b: Option<Spanned<f64>>,
+    /// Projection tolerance ε (ν in Chapter 4).
+    pub eps: Option<Spanned<f64>>,
+    /// First-order filter bandwidth k (rad/s).
+    pub bandwidth: Option<Spanned<f64>>,
+    /// A general filter C(s) = num/den, overriding `bandwidth`.
+    pub filter: Option<Spanned<RawFilter>>,
+    /// λ of the sliding variable (Lagrangian plants).
+    pub lambda: Option<Spanned<f64>>,
+    /// Whether to use the K_d y_d term (4.69).
+    pub reference_gain: Option<Spanned<bool>>,
+    /// θ̂(0).
+    pub theta0: Option<Spanned<Vec<f64>>>,
+    /// σ̂(0).
+    pub sigma0: Option<Spanned<Vec<f64>>>,
+}
+
+/// `[controller.filter]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawFilter {
+    /// Numerator coefficients, highest power first.
+    pub num: Spanned<Vec<f64>>,
+    /// Denominator coefficients, highest power first.
+    pub den: Spanned<Vec<f64>>,
+}
+
+/// `[delay]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDelay {
+    /// Input delay ε (s).
+    pub input: Option<Spanned<f64>>,
+    /// Predictor delay (s).
+    pub predictor: Option<Spanned<f64>>,
+}
+
+/// `[reference]`: either `values` (constant) or `channels`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawReference {
+    /// A constant desired output.
+    pub values: Option<Spanned<Vec<f64>>>,
+    /// One signal per channel.
+    pub channels: Option<Spanned<Vec<Spanned<RawSignal>>>>,
+}
+
+/// One channel of `[reference]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSignal {
+    /// `constant`, `sine`, `cosine`, `growing-sine`, `ramp`.
+    pub kind: Spanned<String>,
+    /// Constant value.
+    pub value: Option<Spanned<f64>>,
+    /// Amplitude.
+    pub amplitude: Option<Spanned<f64>>,
+    /// Angular frequency (rad/s).
+    pub freq: Option<Spanned<f64>>,
+    /// Phase (rad).
+    pub phase: Option<Spanned<f64>>,
+    /// Offset.
+    pub offset: Option<Spanned<f64>>,
+    /// Growth rate (1/s).
+    pub rate: Option<Spanned<f64>>,
+    /// Slope (unit/s).
+    pub slope: Option<Spanned<f64>>,
+}
+
+/// `[noise]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawNoise {
+    /// Half-width of the uniform noise.
+    pub amplitude: Option<Spanned<f64>>,
+    /// Hold interval (s).
+    pub hold: Option<Spanned<f64>>,
+    /// Seed.
+    pub seed: Option<Spanned<i64>>,
+}
+
+/// `[simulation]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSimulation {
+    /// Horizon (s).
+    pub horizon: Option<Spanned<f64>>,
+    /// Output interval (s).
+    pub dt_out: Option<Spanned<f64>>,
+    /// Relative tolerance.
+    pub rtol: Option<Spanned<f64>>,
+    /// Absolute tolerance.
+    pub atol: Option<Spanned<f64>>,
+    /// Largest step (s).
+    pub h_max: Option<Spanned<f64>>,
+    /// Divergence bound on the monitored norm.
+    pub divergence_bound: Option<Spanned<f64>>,
+    /// Fixed RK4 step (s) instead of adaptive Dormand–Prince.
+    pub fixed_step: Option<Spanned<f64>>,
+}

@@ -1,0 +1,142 @@
+//! Simulating a closed loop over a horizon and collecting its signals on an output grid.
+
+use crate::closed_loop::ClosedLoop;
+use lacs_dde::{Method, Options, Outcome, Stats, solve, uniform_grid};
+
+/// How to integrate a closed loop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimOptions {
+    /// Horizon (s), > 0.
+    pub t_end: f64,
+    /// Output sampling interval (s).
+    pub dt_out: f64,
+    /// Relative tolerance of the Dormand–Prince step control.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Largest step (s).
+    pub h_max: f64,
+    /// Bound on the monitored norm (‖r‖∞ for direct plants, ‖q_a‖∞ for Lagrangian ones) above which
+    /// the run counts as diverged.
+    pub divergence_bound: f64,
+    /// Fixed-step RK4 with this step instead of Dormand–Prince 5(4), for comparisons.
+    pub fixed_step: Option<f64>,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        Self {
+            t_end: 20.0,
+            dt_out: 0.01,
+            rtol: 1e-6,
+            atol: 1e-8,
+            h_max: 0.01,
+            divergence_bound: 1e3,
+            fixed_step: None,
+        }
+    }
+}
+
+/// Signals of a run on the output grid, channel-major (`y[i][k]` is output i at `t[k]`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trajectory {
+    /// Output times (s).
+    pub t: Vec<f64>,
+    /// Plant state components.
+    pub plant: Vec<Vec<f64>>,
+    /// Tracking vector r (as measured, with noise).
+    pub r: Vec<Vec<f64>>,
+    /// Outputs y.
+    pub y: Vec<Vec<f64>>,
+    /// Desired outputs y_d.
+    pub y_d: Vec<Vec<f64>>,
+    /// Commanded control u.
+    pub u: Vec<Vec<f64>>,
+    /// Prediction error r̃.
+    pub r_tilde: Vec<Vec<f64>>,
+    /// Estimates θ̂.
+    pub theta_hat: Vec<Vec<f64>>,
+    /// Estimates σ̂.
+    pub sigma_hat: Vec<Vec<f64>>,
+    /// Running maximum ‖r_t‖∞.
+    pub r_max: Vec<f64>,
+}
+
+/// The result of one simulation.
+#[derive(Debug, Clone)]
+pub struct SimResult {
+    /// The sampled signals (up to the divergence time, if any).
+    pub trajectory: Trajectory,
+    /// How the integration ended.
+    pub outcome: Outcome,
+    /// Integrator work.
+    pub stats: Stats,
+}
+
+impl SimResult {
+    /// The divergence time, if the run diverged.
+    pub fn diverged_at_s(&self) -> Option<f64> {
+        match self.outcome {
+            Outcome::Diverged { t, .. } => Some(t),
+            _ => None,
+        }
+    }
+}
+
+/// Integrates the loop from t = 0 to `options.t_end`.
+pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
+    let grid = uniform_grid(0.0, options.t_end, options.dt_out);
+    let method = match options.fixed_step {
+        Some(h) => Method::Rk4 { h },
+        None => Method::DormandPrince45,
+    };
+    let opts = Options {
+        method,
+        rtol: options.rtol,
+        atol: options.atol,
+        h_max: options.h_max,
+        breakpoints: cl.breakpoints(0.0, options.t_end),
+        divergence_bound: options.divergence_bound,
+        ..Options::default()
+    };
+    let sol = solve(cl, 0.0, options.t_end, &grid, &opts);
+    let mut tr = Trajectory {
+        t: sol.t.clone(),
+        ..Trajectory::default()
+    };
+    let cols = |n: usize| vec![Vec::with_capacity(sol.t.len()); n];
+    tr.plant = cols(cl.plant_range().len());
+    tr.r = cols(cl.r_dim());
+    tr.y = cols(cl.output_dim());
+    tr.y_d = cols(cl.output_dim());
+    tr.u = cols(cl.input_dim());
+    tr.r_tilde = cols(cl.r_dim());
+    tr.theta_hat = cols(cl.input_dim());
+    tr.sigma_hat = cols(cl.input_dim());
+    for (k, &t) in sol.t.iter().enumerate() {
+        let x = sol.state(k);
+        for (col, &v) in tr.plant.iter_mut().zip(&x[cl.plant_range()]) {
+            col.push(v);
+        }
+        let s = cl.signals(t, x);
+        push_all(&mut tr.r, &s.r);
+        push_all(&mut tr.y, &s.y);
+        push_all(&mut tr.y_d, &s.y_d);
+        push_all(&mut tr.u, &s.u);
+        push_all(&mut tr.r_tilde, &s.r_tilde);
+        push_all(&mut tr.theta_hat, &s.theta_hat);
+        push_all(&mut tr.sigma_hat, &s.sigma_hat);
+        tr.r_max.push(s.r_max);
+    }
+    SimResult {
+        trajectory: tr,
+        outcome: sol.outcome,
+        stats: sol.stats,
+    }
+}
+
+fn push_all(cols: &mut [Vec<f64>], values: &[f64]) {
+    for (c, &v) in cols.iter_mut().zip(values) {
+        c.push(v);
+    }
+}

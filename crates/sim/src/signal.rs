@@ -1,0 +1,147 @@
+//! Desired trajectories y_d(t) (and their derivatives), one expression per channel.
+
+/// One channel of a desired trajectory, with an analytic first derivative.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Signal {
+    /// y_d(t) = value.
+    Constant(f64),
+    /// y_d(t) = offset + amplitude · sin(freq · t + phase), freq in rad/s.
+    Sine {
+        /// Amplitude.
+        amplitude: f64,
+        /// Angular frequency (rad/s).
+        freq: f64,
+        /// Phase (rad): a cosine is a sine with phase π/2.
+        phase: f64,
+        /// Constant offset.
+        offset: f64,
+    },
+    /// y_d(t) = amplitude · (1 − e^{−rate·t}) · sin(freq · t), the growing sine of Fig 4.5.
+    GrowingSine {
+        /// Final amplitude.
+        amplitude: f64,
+        /// Growth rate (1/s).
+        rate: f64,
+        /// Angular frequency (rad/s).
+        freq: f64,
+    },
+    /// y_d(t) = slope · t + offset (the rover's speed s_d = 0.5 t, Sec 2.6).
+    Ramp {
+        /// Slope (unit/s).
+        slope: f64,
+        /// Value at t = 0.
+        offset: f64,
+    },
+}
+
+impl Signal {
+    /// y_d(t).
+    pub fn value(&self, t: f64) -> f64 {
+        match *self {
+            Signal::Constant(c) => c,
+            Signal::Sine {
+                amplitude,
+                freq,
+                phase,
+                offset,
+            } => offset + amplitude * (freq * t + phase).sin(),
+            Signal::GrowingSine {
+                amplitude,
+                rate,
+                freq,
+            } => amplitude * (1.0 - (-rate * t).exp()) * (freq * t).sin(),
+            Signal::Ramp { slope, offset } => slope * t + offset,
+        }
+    }
+
+    /// dy_d/dt (t).
+    pub fn derivative(&self, t: f64) -> f64 {
+        match *self {
+            Signal::Constant(_) => 0.0,
+            Signal::Sine {
+                amplitude,
+                freq,
+                phase,
+                ..
+            } => amplitude * freq * (freq * t + phase).cos(),
+            Signal::GrowingSine {
+                amplitude,
+                rate,
+                freq,
+            } => {
+                let e = (-rate * t).exp();
+                amplitude * (rate * e * (freq * t).sin() + (1.0 - e) * freq * (freq * t).cos())
+            }
+            Signal::Ramp { slope, .. } => slope,
+        }
+    }
+}
+
+/// A desired trajectory: one [`Signal`] per output channel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// The channels, in output order.
+    pub channels: Vec<Signal>,
+}
+
+impl Reference {
+    /// A constant reference.
+    pub fn constant(values: &[f64]) -> Self {
+        Self {
+            channels: values.iter().map(|&v| Signal::Constant(v)).collect(),
+        }
+    }
+
+    /// Number of channels.
+    pub fn dim(&self) -> usize {
+        self.channels.len()
+    }
+
+    /// y_d(t) into `out`.
+    pub fn value(&self, t: f64, out: &mut [f64]) {
+        for (o, s) in out.iter_mut().zip(&self.channels) {
+            *o = s.value(t);
+        }
+    }
+
+    /// ẏ_d(t) into `out`.
+    pub fn derivative(&self, t: f64, out: &mut [f64]) {
+        for (o, s) in out.iter_mut().zip(&self.channels) {
+            *o = s.derivative(t);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derivatives_match_central_differences() {
+        let sigs = [
+            Signal::Constant(2.0),
+            Signal::Sine {
+                amplitude: 1.5,
+                freq: 0.4,
+                phase: 0.3,
+                offset: 0.2,
+            },
+            Signal::GrowingSine {
+                amplitude: 5.0,
+                rate: 0.2,
+                freq: 2.0,
+            },
+            Signal::Ramp {
+                slope: 0.5,
+                offset: 1.0,
+            },
+        ];
+        for s in &sigs {
+            for &t in &[0.0, 0.7, 3.1] {
+                let h = 1e-6;
+                let fd = (s.value(t + h) - s.value(t - h)) / (2.0 * h);
+                assert!((fd - s.derivative(t)).abs() < 1e-7, "{s:?} at {t}");
+            }
+        }
+    }
+}
