@@ -575,22 +575,34 @@ impl AdaptiveController {
     }
 
     /// The predictor state r̂ inside a controller state.
+    ///
+    /// # Panics
+    /// If `xc` is shorter than the layout on the type requires.
     pub fn r_hat<'a>(&self, xc: &'a [f64]) -> &'a [f64] {
         &xc[..self.n]
     }
 
     /// The estimate θ̂ inside a controller state.
+    ///
+    /// # Panics
+    /// If `xc` is shorter than the layout on the type requires.
     pub fn theta_hat<'a>(&self, xc: &'a [f64]) -> &'a [f64] {
         &xc[self.n..self.n + self.m]
     }
 
     /// The estimate σ̂ inside a controller state.
+    ///
+    /// # Panics
+    /// If `xc` is shorter than the layout on the type requires.
     pub fn sigma_hat<'a>(&self, xc: &'a [f64]) -> &'a [f64] {
         &xc[self.n + self.m..self.n + 2 * self.m]
     }
 
     /// The state of channel `j`'s filter inside a controller state (empty for the model-reference
     /// variant or j ≥ m).
+    ///
+    /// # Panics
+    /// If `xc` is shorter than the layout on the type requires.
     pub fn filter_state<'a>(&self, xc: &'a [f64], j: usize) -> &'a [f64] {
         match (self.filter_offsets.get(j), self.params.filters.get(j)) {
             (Some(&off), Some(f)) => &xc[off..off + f.order()],

@@ -25,6 +25,29 @@
 //! a fully pivoted LU factorisation is exact up to rounding and cheap; it runs once per controller,
 //! never per step. Filter stability is decided exactly by the Routh–Hurwitz criterion on the
 //! denominator coefficients.
+//!
+//! # Example
+//!
+//! ```
+//! use lacs_control::{AdaptiveController, AdaptiveParams};
+//! use nalgebra::DMatrix;
+//!
+//! // Ship-arm tuning of Sec 2.5.2: Γ = 1e6, A_m = −diag(30, 20, 15), k = 10, θ_b = σ_b = 100, ε = 0.1.
+//! let a_m = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![-30.0, -20.0, -15.0]));
+//! let params = AdaptiveParams::chapter2(a_m, 1e6, 10.0, 100.0, 100.0, 0.1)?;
+//! let ctrl = AdaptiveController::new(params)?;
+//! let r = [0.1, -0.2, 0.3];
+//! let mut xc = vec![0.0; ctrl.state_dim()];
+//! ctrl.initial_state(&r, &mut xc);
+//! let r_max = 0.3; // running maximum of ‖r‖∞, kept by the caller
+//! let (mut u, mut dxc) = ([0.0; 3], vec![0.0; ctrl.state_dim()]);
+//! ctrl.control(&xc, r_max, &[], &mut u);
+//! ctrl.derivative(&xc, &r, r_max, &u, &[], &mut dxc);
+//! assert_eq!(u, [0.0; 3]); // u(0) = 0 (2.73)
+//! # Ok::<(), lacs_control::ControlError>(())
+//! ```
+
+#![warn(missing_docs)]
 
 pub mod adaptive;
 mod error;
