@@ -88,7 +88,7 @@ impl LowPassFilter {
     ///
     /// # Errors
     /// [`ControlError::Empty`] for an empty polynomial, [`ControlError::NonFinite`],
-    /// [`ControlError::ZeroLeadingCoefficient`] when den[0] = 0, [`ControlError::ZeroNumerator`],
+    /// [`ControlError::ZeroLeadingCoefficient`] when `den[0] == 0`, [`ControlError::ZeroNumerator`],
     /// [`ControlError::NotStrictlyProper`] unless deg num < deg den, and
     /// [`ControlError::UnstableFilter`] when the denominator fails the Routh–Hurwitz test.
     pub fn from_transfer_function(num: &[f64], den: &[f64]) -> Result<Self, ControlError> {
