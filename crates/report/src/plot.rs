@@ -361,8 +361,8 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
                     let k = (length / (f64::from(DASH_PX + GAP_PX) * MAX_DASHES)).max(1.0) as i32;
                     chart.draw_series(DashedLineSeries::new(
                         points.iter().copied(),
-                        DASH_PX * k,
-                        GAP_PX * k,
+                        DASH_PX.saturating_mul(k),
+                        GAP_PX.saturating_mul(k),
                         line,
                     ))?
                 }
