@@ -25,7 +25,7 @@ fn kinematics_positions(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 1..model.bodies.len() {
         let b = &model.bodies[i];
         let qi = b.coordinate.map_or(0.0, |j| q[j]);
-        let li = b.placement.compose(&b.joint.transform(qi));
+        let li = b.joint_placement(qi);
         data.li_m_i[i] = li;
         data.o_m_i[i] = data.o_m_i[b.parent.0].compose(&li);
     }
@@ -56,9 +56,8 @@ fn rnea_core(
             Some(j) => (q[j], qd[j], qdd.map_or(0.0, |x| x[j])),
             None => (0.0, 0.0, 0.0),
         };
-        let li = b.placement.compose(&b.joint.transform(qi));
+        let li = b.joint_placement(qi);
         data.li_m_i[i] = li;
-        data.o_m_i[i] = data.o_m_i[p].compose(&li);
         let s = b.joint.subspace();
         let vj = s * qdi;
         let v = li.act_inv_motion(&data.v[p]) + vj;
@@ -122,6 +121,14 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
     Ok(())
 }
 
+/// Parent-relative placements only (all that CRBA needs); lengths checked by the caller.
+fn kinematics_local(model: &Model, data: &mut Data, q: &[f64]) {
+    for i in 1..model.bodies.len() {
+        let b = &model.bodies[i];
+        data.li_m_i[i] = b.joint_placement(b.coordinate.map_or(0.0, |j| q[j]));
+    }
+}
+
 /// World position of the point `point` (body frame of `body`) at configuration q.
 pub fn point_position(
     model: &Model,
@@ -159,7 +166,7 @@ fn velocity_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> Resul
         let b = &model.bodies[i];
         let p = b.parent.0;
         let (qi, qdi) = b.coordinate.map_or((0.0, 0.0), |j| (q[j], qd[j]));
-        let li = b.placement.compose(&b.joint.transform(qi));
+        let li = b.joint_placement(qi);
         data.li_m_i[i] = li;
         data.o_m_i[i] = data.o_m_i[p].compose(&li);
         data.v[i] = li.act_inv_motion(&data.v[p]) + b.joint.subspace() * qdi;
@@ -170,7 +177,9 @@ fn velocity_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> Resul
 /// Joint-space mass matrix M(q) by the composite-rigid-body algorithm (Featherstone 2008,
 /// Table 6.2); the full symmetric matrix is returned (and kept in [`Data::mass_matrix`]).
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64>> {
-    forward_kinematics(model, data, q)?;
+    check_data(model, data)?;
+    check_len("q", q.len(), model.nv())?;
+    kinematics_local(model, data, q);
     crba_core(model, data);
     Ok(&data.m)
 }

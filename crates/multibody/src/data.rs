@@ -87,7 +87,8 @@ impl Data {
         &self.tau_prescribed
     }
 
-    /// World placement of `body` from the last kinematics pass (any algorithm taking q runs one).
+    /// World placement of `body` from the last [`crate::forward_kinematics`], [`crate::point_position`],
+    /// [`crate::point_velocity`], [`crate::kinetic_energy`] or [`crate::potential_energy`] call.
     pub fn placement(&self, body: BodyId) -> Option<&Se3> {
         self.o_m_i.get(body.0)
     }

@@ -52,16 +52,6 @@ impl JointKind {
         }
     }
 
-    /// Placement of the body frame in the joint frame at coordinate value `q`.
-    #[inline]
-    pub(crate) fn transform(&self, q: f64) -> Se3 {
-        match self {
-            JointKind::Revolute { axis } => Se3::rotation(axis, q),
-            JointKind::Prismatic { axis } => Se3::translation(axis.into_inner() * q),
-            JointKind::Fixed => Se3::identity(),
-        }
-    }
-
     /// The joint's motion subspace S (angular, linear), the same in the joint and body frames.
     #[inline]
     pub(crate) fn subspace(&self) -> crate::spatial::Motion {
@@ -186,9 +176,61 @@ pub struct Body {
     pub(crate) body_inertia: BodyInertia,
     /// Spatial inertia about the body frame origin.
     pub(crate) inertia: Inertia,
+    /// Cached factors of the parent-to-body placement, see [`Body::joint_placement`].
+    pub(crate) cache: PlacementCache,
+}
+
+/// Precomputed factors of X(q) = placement ∘ joint(q). Revolute about k (Rodrigues,
+/// R_j = c I + s [k]ₓ + (1 − c) k kᵀ): R = c R_p + s R_p[k]ₓ + (1 − c) R_p k kᵀ, p = p_p.
+/// Prismatic along k: R = R_p, p = p_p + (R_p k) q.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PlacementCache {
+    rp_k: Matrix3<f64>,
+    rp_kk: Matrix3<f64>,
+    rp_axis: Vector3<f64>,
+}
+
+impl PlacementCache {
+    fn new(placement: &Se3, joint: &JointKind) -> Self {
+        match joint {
+            JointKind::Revolute { axis } | JointKind::Prismatic { axis } => {
+                let k = axis.into_inner();
+                Self {
+                    rp_k: placement.rot * crate::spatial::skew(&k),
+                    rp_kk: placement.rot * (k * k.transpose()),
+                    rp_axis: placement.rot * k,
+                }
+            }
+            JointKind::Fixed => Self {
+                rp_k: Matrix3::zeros(),
+                rp_kk: Matrix3::zeros(),
+                rp_axis: Vector3::zeros(),
+            },
+        }
+    }
 }
 
 impl Body {
+    /// Placement of the body frame in the parent body frame at joint coordinate `q`.
+    #[inline]
+    pub(crate) fn joint_placement(&self, q: f64) -> Se3 {
+        let c = &self.cache;
+        match self.joint {
+            JointKind::Revolute { .. } => {
+                let (sn, cs) = q.sin_cos();
+                Se3 {
+                    rot: self.placement.rot * cs + c.rp_k * sn + c.rp_kk * (1.0 - cs),
+                    trans: self.placement.trans,
+                }
+            }
+            JointKind::Prismatic { .. } => Se3 {
+                rot: self.placement.rot,
+                trans: self.placement.trans + c.rp_axis * q,
+            },
+            JointKind::Fixed => self.placement,
+        }
+    }
+
     /// Body (link) name.
     pub fn name(&self) -> &str {
         &self.name
@@ -316,6 +358,7 @@ impl ModelBuilder {
             coordinate: None,
             body_inertia: BodyInertia::zero(),
             inertia: Inertia::default(),
+            cache: PlacementCache::new(&Se3::identity(), &JointKind::Fixed),
         };
         Self {
             model: Model {
@@ -447,6 +490,7 @@ impl ModelBuilder {
             coordinate,
             body_inertia: inertia,
             inertia: inertia.to_spatial(),
+            cache: PlacementCache::new(&placement, &joint),
         });
         Ok(id)
     }

@@ -118,16 +118,20 @@ impl Se3 {
         }
     }
 
-    /// Maps a spatial inertia from the child frame to the parent frame.
+    /// Maps a spatial inertia from the child frame to the parent frame:
+    /// h' = R h + m p, I_o' = R I_o Rᵀ + m (pᵀp 𝟙 − p pᵀ) + 2 (Rh·p) 𝟙 − p (Rh)ᵀ − (Rh) pᵀ
+    /// (the parallel-axis terms of −m[p]ₓ² − [Rh]ₓ[p]ₓ − [p]ₓ[Rh]ₓ, written as outer products).
     #[inline]
     pub(crate) fn act_inertia(&self, i: &Inertia) -> Inertia {
         let rh = self.rot * i.h;
-        let p = skew(&self.trans);
-        let srh = skew(&rh);
+        let p = &self.trans;
+        let diag = i.mass * p.dot(p) + 2.0 * rh.dot(p);
+        let outer = i.mass * p * p.transpose() + p * rh.transpose() + rh * p.transpose();
         Inertia {
             mass: i.mass,
-            h: rh + i.mass * self.trans,
-            i_o: self.rot * i.i_o * self.rot.transpose() - i.mass * p * p - srh * p - p * srh,
+            h: rh + i.mass * p,
+            i_o: self.rot * i.i_o * self.rot.transpose() - outer
+                + Matrix3::from_diagonal_element(diag),
         }
     }
 }
