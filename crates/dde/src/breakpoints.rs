@@ -63,7 +63,14 @@ mod tests {
     /// fall outside), plus the user point 0.25 and the end 4.
     #[test]
     fn sums_of_delays_sorted_and_merged() {
-        let s = landing_schedule(0.0, 4.0, &[1.5, 1.0, 0.0, 1.0], 3, &[0.25, 9.0, -1.0], 1e-12);
+        let s = landing_schedule(
+            0.0,
+            4.0,
+            &[1.5, 1.0, 0.0, 1.0],
+            3,
+            &[0.25, 9.0, -1.0],
+            1e-12,
+        );
         assert_eq!(s, vec![0.25, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0]);
     }
 

@@ -32,6 +32,8 @@ pub(crate) struct Segments {
     len: usize,
     start: Vec<f64>,
     end: Vec<f64>,
+    /// Whether the state jumped (a discrete update) at the segment's start.
+    jump: Vec<bool>,
     coef: Vec<f64>,
 }
 
@@ -46,6 +48,7 @@ impl Segments {
             len: 0,
             start: vec![0.0; cap],
             end: vec![0.0; cap],
+            jump: vec![false; cap],
             coef: vec![0.0; cap * NCOEF * dim],
         }
     }
@@ -72,8 +75,15 @@ impl Segments {
         self.end[self.phys(i)]
     }
 
-    /// Appends a segment over [start, end] and returns its coefficient slot to fill.
-    pub(crate) fn push(&mut self, start: f64, end: f64) -> &mut [f64] {
+    /// True if the state jumped at the start of segment `i`.
+    #[inline]
+    pub(crate) fn jumps_at_start(&self, i: usize) -> bool {
+        self.jump[self.phys(i)]
+    }
+
+    /// Appends a segment over [start, end] (`jump`: the state jumped at `start`) and returns its
+    /// coefficient slot to fill.
+    pub(crate) fn push(&mut self, start: f64, end: f64, jump: bool) -> &mut [f64] {
         if self.len == self.cap {
             self.grow();
         }
@@ -81,6 +91,7 @@ impl Segments {
         self.len += 1;
         self.start[p] = start;
         self.end[p] = end;
+        self.jump[p] = jump;
         let stride = NCOEF * self.dim;
         &mut self.coef[p * stride..(p + 1) * stride]
     }
@@ -90,18 +101,22 @@ impl Segments {
         let new_cap = self.cap * 2;
         let mut start = Vec::with_capacity(new_cap);
         let mut end = Vec::with_capacity(new_cap);
+        let mut jump = Vec::with_capacity(new_cap);
         let mut coef = Vec::with_capacity(new_cap * stride);
         for i in 0..self.len {
             let p = self.phys(i);
             start.push(self.start[p]);
             end.push(self.end[p]);
+            jump.push(self.jump[p]);
             coef.extend_from_slice(&self.coef[p * stride..(p + 1) * stride]);
         }
         start.resize(new_cap, 0.0);
         end.resize(new_cap, 0.0);
+        jump.resize(new_cap, false);
         coef.resize(new_cap * stride, 0.0);
         self.start = start;
         self.end = end;
+        self.jump = jump;
         self.coef = coef;
         self.cap = new_cap;
         self.head = 0;
@@ -203,7 +218,7 @@ pub(crate) fn tabulate_initial<P: DdeProblem + ?Sized>(
     let mut samples = vec![0.0; 9 * dim];
     if max_delay <= 0.0 {
         problem.initial_history(t0, &mut samples[..dim]);
-        let slot = table.push(t0 - 1.0, t0);
+        let slot = table.push(t0 - 1.0, t0, false);
         for (c, v) in slot.chunks_exact_mut(NCOEF).zip(&samples[..dim]) {
             c.copy_from_slice(&[*v, 0.0, 0.0, 0.0, 0.0]);
         }
@@ -228,14 +243,13 @@ pub(crate) fn tabulate_initial<P: DdeProblem + ?Sized>(
             for (k, th) in THETAS.iter().enumerate().skip(5) {
                 let exact = samples[k * dim + i];
                 let tol = (1e-12 * (1.0 + exact.abs())).min(1e-3 * (atol + rtol * exact.abs()));
-                if !((quartic(fit, *th) - exact).abs() <= tol) {
-                    accurate = false;
-                }
+                let close = (quartic(fit, *th) - exact).abs() <= tol;
+                accurate &= close;
             }
         }
         let budget_left = table.len() + stack.len() + 2 < MAX_TABULATION_PIECES;
         if accurate || depth >= MAX_TABULATION_DEPTH || !budget_left {
-            let slot = table.push(a, b);
+            let slot = table.push(a, b, false);
             for (c, fit) in slot.chunks_exact_mut(NCOEF).zip(&fits) {
                 c.copy_from_slice(fit);
             }
@@ -271,6 +285,11 @@ pub(crate) struct DenseHistory {
     trial_active: bool,
     /// Set when a lookup asked for a time after the present.
     overlap: Cell<bool>,
+    /// While set, a lookup exactly at a discrete update (or at t0) returns the value just before
+    /// it: stages at the end of a step integrate the left limit of the delayed term.
+    left_limit: Cell<bool>,
+    /// Set when a left-limit lookup landed exactly on a discrete update (or on t0).
+    hit_jump: Cell<bool>,
 }
 
 impl DenseHistory {
@@ -293,7 +312,38 @@ impl DenseHistory {
             trial: Segments::new(dim, 1),
             trial_active: false,
             overlap: Cell::new(false),
+            left_limit: Cell::new(false),
+            hit_jump: Cell::new(false),
         }
+    }
+
+    /// Switches left-limit lookups on (for stages at the end of a step) or off.
+    pub(crate) fn set_left_limit(&self, on: bool) {
+        self.left_limit.set(on);
+    }
+
+    /// True if a left-limit lookup since [`DenseHistory::begin_attempt`] landed exactly on a
+    /// discrete update or on t0, so the end-of-step derivative is not the one to start the next
+    /// step with.
+    pub(crate) fn hit_jump(&self) -> bool {
+        self.hit_jump.get()
+    }
+
+    /// The stored step to read at `t` (t0 ≤ t < t_now) and the time to read it at: normally the
+    /// step containing `t`; in left-limit mode, at the start of a step that follows a discrete
+    /// update, the previous step at its end.
+    #[inline]
+    fn step_for(&self, t: f64) -> usize {
+        let j = self.steps.locate(t, &self.hint_steps);
+        if self.left_limit.get()
+            && j > 0
+            && self.steps.start(j) == t
+            && self.steps.jumps_at_start(j)
+        {
+            self.hit_jump.set(true);
+            return j - 1;
+        }
+        j
     }
 
     /// Starts a step attempt: lookups after the present extrapolate the last accepted step again
@@ -301,6 +351,7 @@ impl DenseHistory {
     pub(crate) fn begin_attempt(&mut self) {
         self.trial_active = false;
         self.overlap.set(false);
+        self.hit_jump.set(false);
     }
 
     /// True if a lookup since [`DenseHistory::begin_attempt`] asked for a time after the present
@@ -314,13 +365,13 @@ impl DenseHistory {
     pub(crate) fn set_trial(&mut self, end: f64) -> &mut [f64] {
         self.trial.pop_front();
         self.trial_active = true;
-        self.trial.push(self.t_now, end)
+        self.trial.push(self.t_now, end, false)
     }
 
     /// Appends the accepted step [start, end] and returns its coefficient slot.
     pub(crate) fn push_step(&mut self, start: f64, end: f64) -> &mut [f64] {
         self.peak = self.peak.max(self.steps.len + 1);
-        self.steps.push(start, end)
+        self.steps.push(start, end, self.jumped)
     }
 
     /// Evaluates the most recent step's interpolant at `t`.
@@ -365,12 +416,22 @@ impl History for DenseHistory {
     fn state(&self, t: f64, out: &mut [f64]) {
         let n = out.len().min(self.dim);
         let out = &mut out[..n];
-        if t < self.t0 {
+        let left = self.left_limit.get();
+        if t < self.t0 || (left && t == self.t0) {
+            if t == self.t0 {
+                self.hit_jump.set(true);
+            }
             let j = self.initial.locate(t, &self.hint_initial);
             self.initial.eval(j, t, out);
         } else if t >= self.t_now {
             if t == self.t_now {
                 out.copy_from_slice(&self.x_now[..n]);
+                if left && self.jumped {
+                    self.hit_jump.set(true);
+                    for (o, j) in out.iter_mut().zip(&self.jump) {
+                        *o -= j;
+                    }
+                }
                 return;
             }
             self.overlap.set(true);
@@ -387,8 +448,7 @@ impl History for DenseHistory {
                 }
             }
         } else {
-            let j = self.steps.locate(t, &self.hint_steps);
-            self.steps.eval(j, t, out);
+            self.steps.eval(self.step_for(t), t, out);
         }
     }
 
@@ -396,11 +456,19 @@ impl History for DenseHistory {
         if i >= self.dim {
             return f64::NAN;
         }
-        if t < self.t0 {
+        let left = self.left_limit.get();
+        if t < self.t0 || (left && t == self.t0) {
+            if t == self.t0 {
+                self.hit_jump.set(true);
+            }
             let j = self.initial.locate(t, &self.hint_initial);
             self.initial.eval_component(j, t, i)
         } else if t >= self.t_now {
             if t == self.t_now {
+                if left && self.jumped {
+                    self.hit_jump.set(true);
+                    return self.x_now[i] - self.jump[i];
+                }
                 return self.x_now[i];
             }
             self.overlap.set(true);
@@ -413,8 +481,7 @@ impl History for DenseHistory {
                 if self.jumped { v + self.jump[i] } else { v }
             }
         } else {
-            let j = self.steps.locate(t, &self.hint_steps);
-            self.steps.eval_component(j, t, i)
+            self.steps.eval_component(self.step_for(t), t, i)
         }
     }
 }
@@ -443,7 +510,7 @@ mod tests {
         let mut s = Segments::new(1, 4);
         let hint = Cell::new(0);
         for k in 0..20 {
-            let slot = s.push(k as f64, k as f64 + 1.0);
+            let slot = s.push(k as f64, k as f64 + 1.0, false);
             slot.copy_from_slice(&[k as f64, 1.0, 0.0, 0.0, 0.0]);
             if k % 3 == 2 {
                 s.pop_front();

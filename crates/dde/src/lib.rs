@@ -53,7 +53,10 @@
 //! [`DdeProblem::initial_history`] during a step: the initial history is tabulated once, before
 //! the first step, on [t0 − max delay, t0] by quartic pieces refined until they match it to
 //! min(10⁻¹² (1 + |x|), 10⁻³ (atol + rtol |x|)), which is exact for polynomial histories up to
-//! degree 4. x(t0) is [`DdeProblem::initial_state`] and the history is right-continuous there.
+//! degree 4. x(t0) is [`DdeProblem::initial_state`] and the history is right-continuous there
+//! and at every discrete update made by [`DdeProblem::after_step`], except for the stages at the
+//! end of a step: they integrate over the step, so a lookup exactly at t0 or at a discrete update
+//! returns the value just before it (and the next step then starts from a fresh first stage).
 //!
 //! ## Stop conditions
 //!
@@ -94,7 +97,7 @@ pub fn uniform_grid(t0: f64, t_end: f64, dt: f64) -> Vec<f64> {
     } else {
         (ratio.floor(), false)
     };
-    if !(intervals < MAX_GRID_POINTS as f64) {
+    if intervals.is_nan() || intervals >= MAX_GRID_POINTS as f64 {
         return Vec::new();
     }
     let n = intervals as usize;

@@ -169,7 +169,12 @@ impl Options {
             "positive",
         )?;
         if let Method::Rk4 { h } = self.method {
-            check(h.is_finite() && h > 0.0, "Rk4 step h", h, "finite and positive")?;
+            check(
+                h.is_finite() && h > 0.0,
+                "Rk4 step h",
+                h,
+                "finite and positive",
+            )?;
         }
         if let Some((index, &value)) = self
             .breakpoints

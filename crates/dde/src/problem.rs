@@ -9,7 +9,9 @@
 /// * `t0 ≤ t < t_n` (the last accepted time): the continuous extension of the accepted step that
 ///   contains `t`, found by binary search over the stored steps with a cached last-hit index.
 ///   At a step boundary the later step answers, so the history is right-continuous and a
-///   discrete update made by [`DdeProblem::after_step`] at `t_n` is seen from `t_n` on.
+///   discrete update made by [`DdeProblem::after_step`] at `t_n` is seen from `t_n` on — except
+///   for the stages evaluated at the end of a step, which read left limits at t0 and at discrete
+///   updates.
 /// * `t ≥ t_n` (inside the step being attempted): `t = t_n` gives the accepted state. Later
 ///   times are first served by extrapolating the last accepted step's continuous extension
 ///   (shifted by the discrete update made at `t_n`, if any; `x(t0)` before the first step); the

@@ -123,7 +123,8 @@ impl Run<'_> {
 
     /// Bookkeeping after a step to `t_new` was accepted and recorded, with `self.x` holding the
     /// new state: discrete update, output sampling, history pruning, the next first stage
-    /// (`fsal` reused unless the state jumped or a breakpoint was reached) and the stop checks.
+    /// (`fsal` reused unless the state jumped, a breakpoint was reached, or the end-of-step
+    /// stages read the left limit of a jump) and the stop checks.
     fn accept<P: DdeProblem + ?Sized>(
         &mut self,
         problem: &mut P,
@@ -132,6 +133,7 @@ impl Run<'_> {
         work: &mut Work,
         fsal: usize,
     ) -> Result<(), Outcome> {
+        let stale_fsal = self.history.hit_jump();
         self.t = t_new;
         self.history.set_now(t_new, &self.x);
         let changed = problem.after_step(t_new, &mut self.x);
@@ -147,7 +149,7 @@ impl Run<'_> {
         if changed && !all_finite(&self.x) {
             return Err(non_finite(t_new));
         }
-        if changed || landing {
+        if changed || landing || stale_fsal {
             if t_new < self.t_end {
                 let mut k1 = std::mem::take(&mut work.k[0]);
                 let x = std::mem::take(&mut self.x);
@@ -246,7 +248,7 @@ impl Run<'_> {
             let (t_new, landing) = self.plan(h, opts.h_max);
             let t = self.t;
             let hh = t_new - t;
-            if !(hh > 0.0) {
+            if hh.is_nan() || hh <= 0.0 {
                 return Outcome::StepSizeUnderflow { t, h: hh };
             }
             attempts += 1;
@@ -337,8 +339,8 @@ impl Run<'_> {
         let mut sum = 0.0;
         for i in 0..dim {
             let sk = self.opts.atol + self.opts.rtol * self.x[i].abs().max(w.ynew[i].abs());
-            let e = hh
-                * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            let e =
+                hh * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
             sum += (e / sk).powi(2);
         }
         (sum / dim as f64).sqrt()
@@ -370,15 +372,17 @@ impl Run<'_> {
         }
         problem.rhs(t + C5 * hh, ys, history, k5);
         for i in 0..x.len() {
-            ys[i] = x[i]
-                + hh * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            ys[i] =
+                x[i] + hh * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
         }
+        history.set_left_limit(true);
         problem.rhs(t_new, ys, history, k6);
         for i in 0..x.len() {
             ynew[i] =
                 x[i] + hh * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
         }
         problem.rhs(t_new, ynew, history, k7);
+        history.set_left_limit(false);
         self.stats.rhs_evals += 6;
     }
 
@@ -402,11 +406,13 @@ impl Run<'_> {
         for i in 0..x.len() {
             ys[i] = x[i] + hh * k3[i];
         }
+        history.set_left_limit(true);
         problem.rhs(t_new, ys, history, k4);
         for i in 0..x.len() {
             ynew[i] = x[i] + hh / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
         problem.rhs(t_new, ynew, history, f1);
+        history.set_left_limit(false);
         self.stats.rhs_evals += 4;
     }
 
@@ -436,7 +442,7 @@ impl Run<'_> {
             let (t_new, landing) = self.plan(h, f64::INFINITY);
             let t = self.t;
             let hh = t_new - t;
-            if !(hh > 0.0) {
+            if hh.is_nan() || hh <= 0.0 {
                 return Outcome::StepSizeUnderflow { t, h: hh };
             }
             attempts += 1;
@@ -486,8 +492,7 @@ fn dp5_dense(slot: &mut [f64], x: &[f64], w: &Work, hh: f64) {
         c[1] = dy;
         c[2] = bspl;
         c[3] = dy - hh * k7[i] - bspl;
-        c[4] = hh
-            * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+        c[4] = hh * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
     }
 }
 

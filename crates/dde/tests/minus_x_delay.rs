@@ -99,7 +99,10 @@ fn rk4_order_four_on_dde() {
         .collect();
     for w in errors.windows(2) {
         let order = (w[0] / w[1]).log2();
-        assert!((3.7..4.3).contains(&order), "errors {errors:?}, order {order}");
+        assert!(
+            (3.7..4.3).contains(&order),
+            "errors {errors:?}, order {order}"
+        );
     }
 }
 
@@ -132,6 +135,10 @@ fn tiny_delay_inside_step_matches_exact() {
         // The overlapping steps were iterated: more than the 6 evaluations per attempted step
         // (plus the first stage, the starting-step estimate and re-evaluations at breakpoints).
         let attempts = sol.stats.accepted + sol.stats.rejected;
-        assert!(sol.stats.rhs_evals > 6 * attempts + 2 + 5, "{:?}", sol.stats);
+        assert!(
+            sol.stats.rhs_evals > 6 * attempts + 2 + 5,
+            "{:?}",
+            sol.stats
+        );
     }
 }

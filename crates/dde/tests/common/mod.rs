@@ -85,7 +85,10 @@ pub fn eval_pieces(pieces: &[Vec<Ratio>], t: f64) -> f64 {
     }
     let k = (t.floor() as usize).min(pieces.len() - 1);
     let s = t - k as f64;
-    pieces[k].iter().rev().fold(0.0, |acc, c| acc * s + c.to_f64())
+    pieces[k]
+        .iter()
+        .rev()
+        .fold(0.0, |acc, c| acc * s + c.to_f64())
 }
 
 /// Closed form of the same problem for any τ: x(t) = Σ_{k=0}^{n} (−1)^k (t − (k−1)τ)^k / k!
