@@ -15,7 +15,8 @@
 //! Design (as in Pinocchio): a constant [`Model`] built with [`ModelBuilder`], a reusable
 //! [`Data`] workspace, and free functions such as [`crba`]`(&model, &mut data, q)` that write
 //! into `data` and allocate nothing per call. Coordinates are indexed like q; every joint has
-//! one coordinate (revolute or prismatic) or none (fixed).
+//! one coordinate (revolute or prismatic) or none (fixed). The modules' pages give the
+//! equations each part implements; everything is also re-exported at the crate root.
 //!
 //! ```
 //! use lacs_multibody::{BodyInertia, Data, ModelBuilder, Se3, WORLD, forward_dynamics};
@@ -32,16 +33,16 @@
 //! assert_eq!(qdd.len(), 2);
 //! ```
 
-mod algorithms;
-mod constraint;
-mod data;
-mod error;
-mod forces;
+pub mod algorithms;
+pub mod constraint;
+pub mod data;
+pub mod error;
+pub mod forces;
 mod linalg;
-mod model;
-mod prescribed;
-mod spatial;
-mod urdf;
+pub mod model;
+pub mod prescribed;
+pub mod spatial;
+pub mod urdf;
 
 pub use algorithms::{
     bias_forces, coriolis_forces, crba, forward_dynamics, forward_dynamics_forced,
