@@ -357,3 +357,114 @@ fn reference_gain_errors() {
     let k_d = reference_gain(&a_m, &DMatrix::identity(3, 3), &DMatrix::identity(3, 3)).unwrap();
     assert!((k_d + DMatrix::identity(3, 3) * 2.0).amax() < 1e-15);
 }
+
+mod dense_reference {
+    //! The derivative checked against a direct dense-matrix evaluation of (4.69)–(4.72) for
+    //! random, non-diagonal tunings (the hand-computed cases above use mostly diagonal matrices).
+
+    use super::*;
+    use lacs_control::projection::proj;
+    use proptest::prelude::*;
+
+    fn mat(n: usize, m: usize, e: &[f64]) -> DMatrix<f64> {
+        DMatrix::from_column_slice(n, m, &e[..n * m])
+    }
+
+    fn hurwitz(n: usize, m: &[f64], s: &[f64], shift: f64) -> DMatrix<f64> {
+        let m = mat(n, n, m);
+        let s = mat(n, n, s);
+        -(m.transpose() * &m + DMatrix::identity(n, n) * shift) + (&s - s.transpose())
+    }
+
+    fn entries() -> impl Strategy<Value = Vec<f64>> {
+        prop::collection::vec(-1.0f64..1.0, 25)
+    }
+
+    proptest! {
+        #[test]
+        fn derivative_equals_dense_evaluation_of_4_69_to_4_72(
+            n in 1usize..5, m_sel in 0usize..5, e1 in entries(), e2 in entries(), e3 in entries(),
+            e4 in entries(), e5 in entries(), state in prop::collection::vec(-1.0f64..1.0, 40),
+            r in prop::collection::vec(-2.0f64..2.0, 5), y_d in prop::collection::vec(-2.0f64..2.0, 5),
+            shell in 0.0f64..1.0, r_extra in 0.0f64..1.0, model_ref in any::<bool>(),
+        ) {
+            let m = 1 + m_sel % n;
+            let p_dim = m;
+            let a_m = hurwitz(n, &e1, &e2, 1.0);
+            let a_sp = hurwitz(n, &e2, &e3, 5.0);
+            // B = [I; 0] + small perturbation keeps full column rank.
+            let mut b = DMatrix::zeros(n, m);
+            for j in 0..m { b[(j, j)] = 1.0; }
+            b += mat(n, m, &e4) * 0.3;
+            let k_d = mat(m, p_dim, &e5);
+            let filters: Vec<LowPassFilter> = (0..m)
+                .map(|j| if j % 2 == 0 {
+                    LowPassFilter::first_order(10.0 + j as f64).unwrap()
+                } else {
+                    LowPassFilter::from_transfer_function(&[13.0, 2.0], &[1.0, 13.0, 2.0]).unwrap()
+                })
+                .collect();
+            let (gamma, theta_b, sigma_b, eps) = (1e4, 5.0, 3.0, 0.5);
+            let params = AdaptiveParams {
+                a_m: a_m.clone(), a_sp: a_sp.clone(), b: b.clone(), gamma, theta_b, sigma_b, eps,
+                filters: filters.clone(), k_d: Some(k_d.clone()),
+                variant: if model_ref { Variant::ModelReference } else { Variant::Filtered },
+                theta0: vec![0.0; m], sigma0: vec![0.0; m],
+            };
+            let c = AdaptiveController::new(params).unwrap();
+            let mut xc: Vec<f64> = state[..c.state_dim()].to_vec();
+            // Put θ̂ in the projection shell (radius between θ_b − ε and θ_b).
+            let th_norm = xc[n..n + m].iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-9);
+            let radius = theta_b - eps + shell * eps;
+            for v in &mut xc[n..n + m] { *v *= radius / th_norm; }
+            let r = &r[..n];
+            let y_d = &y_d[..p_dim];
+            let r_max = r.iter().fold(0.0f64, |a, v| a.max(v.abs())) + r_extra;
+
+            // Dense reference.
+            let rv = DVector::from_column_slice(r);
+            let rhat = DVector::from_column_slice(&xc[..n]);
+            let th = DVector::from_column_slice(&xc[n..n + m]);
+            let sg = DVector::from_column_slice(&xc[n + m..n + 2 * m]);
+            let kdy = &k_d * DVector::from_column_slice(y_d);
+            let u_pred = DVector::from_fn(m, |j, _| 0.3 * j as f64 - 0.1);
+            let rt = &rhat - &rv;
+            let p = lacs_control::solve_lyapunov(&a_sp, &DMatrix::identity(n, n)).unwrap();
+            let g = b.transpose() * &p * &rt;
+            let d_rhat = &a_m * &rv + &a_sp * &rt + &b * (&u_pred + &th * r_max + &sg);
+            let y_th: Vec<f64> = g.iter().map(|v| -v * r_max).collect();
+            let y_sg: Vec<f64> = g.iter().map(|v| -v).collect();
+            let (mut d_th, mut d_sg) = (vec![0.0; m], vec![0.0; m]);
+            proj(&xc[n..n + m], &y_th, theta_b, eps, &mut d_th);
+            proj(&xc[n + m..n + 2 * m], &y_sg, sigma_b, eps, &mut d_sg);
+
+            let mut dxc = vec![0.0; c.state_dim()];
+            c.derivative(&xc, r, r_max, u_pred.as_slice(), y_d, &mut dxc);
+            let scale = 1.0 + d_rhat.amax();
+            for i in 0..n {
+                prop_assert!((dxc[i] - d_rhat[i]).abs() <= 1e-12 * scale, "r̂'[{}]", i);
+            }
+            for j in 0..m {
+                prop_assert!((dxc[n + j] - gamma * d_th[j]).abs() <= 1e-12 * gamma * (1.0 + d_th[j].abs()));
+                prop_assert!((dxc[n + m + j] - gamma * d_sg[j]).abs() <= 1e-12 * gamma * (1.0 + d_sg[j].abs()));
+            }
+            let mut u = vec![0.0; m];
+            c.control(&xc, r_max, y_d, &mut u);
+            let mut off = n + 2 * m;
+            for (j, f) in filters.iter().enumerate() {
+                let e = -(th[j] * r_max + sg[j] + kdy[j]);
+                if model_ref {
+                    prop_assert!((u[j] - e).abs() <= 1e-12 * (1.0 + e.abs()));
+                } else {
+                    let order = f.order();
+                    let mut dxf = vec![0.0; order];
+                    f.derivative(&xc[off..off + order], e, &mut dxf);
+                    prop_assert_eq!(&dxc[off..off + order], &dxf[..]);
+                    prop_assert_eq!(u[j], f.output(&xc[off..off + order]));
+                    off += order;
+                }
+            }
+            prop_assert_eq!(off, if model_ref { n + 2 * m } else { c.state_dim() });
+        }
+    }
+}
