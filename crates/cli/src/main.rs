@@ -27,22 +27,26 @@ struct Cli {
 #[derive(clap::Args, Clone, Default)]
 pub struct Overrides {
     /// Input delay ε (s): the plant receives u(t − ε).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub input_delay: Option<f64>,
     /// Adaptive gain Γ.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub gamma: Option<f64>,
     /// First-order filter bandwidth k (rad/s).
-    #[arg(long, value_name = "RAD_PER_S")]
+    #[arg(long, value_name = "RAD_PER_S", allow_hyphen_values = true)]
     pub bandwidth: Option<f64>,
     /// Simulation horizon (s).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub horizon: Option<f64>,
     /// Seed of the measurement noise.
     #[arg(long)]
     pub seed: Option<u64>,
     /// Any scenario key, e.g. `--set controller.eps=0.05` (repeatable).
-    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    #[arg(
+        long = "set",
+        value_name = "KEY.PATH=VALUE",
+        allow_hyphen_values = true
+    )]
     pub set: Vec<String>,
 }
 
