@@ -15,14 +15,40 @@ pub enum Measurement {
         /// Length of r.
         dim: usize,
     },
-    /// A Lagrangian plant with state [q, q̇]: the controller measures the actuated positions and
-    /// velocities at these state indices and forms the sliding variable (2.49).
+    /// A Lagrangian plant: one [`Channel`] per actuated degree of freedom, from which the closed
+    /// loop forms the sliding variable (2.49) (or, for rate channels, the rate error (2.102)).
     Lagrangian {
-        /// State indices of the actuated positions q_a.
-        positions: Vec<usize>,
-        /// State indices of the actuated velocities q̇_a (same order).
-        velocities: Vec<usize>,
+        /// The measured channels, in control-input order.
+        channels: Vec<Channel>,
     },
+}
+
+/// One measured channel of a Lagrangian plant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Channel {
+    /// An actuated coordinate: r = q̇ − q̇_d + λ (q − q_d); the output is the position q.
+    Position {
+        /// State index of the position q.
+        q: usize,
+        /// State index of its velocity q̇.
+        qd: usize,
+    },
+    /// An actuated rate without a position target (the rover's speed s, (2.102)): r = v − v_d;
+    /// the output is the rate v.
+    Rate {
+        /// State index of the rate v.
+        v: usize,
+    },
+}
+
+impl Channel {
+    /// State index of the channel's output (the position, or the rate).
+    pub fn output_index(&self) -> usize {
+        match *self {
+            Channel::Position { q, .. } => q,
+            Channel::Rate { v } => v,
+        }
+    }
 }
 
 impl Measurement {
@@ -30,7 +56,7 @@ impl Measurement {
     pub fn r_dim(&self) -> usize {
         match self {
             Measurement::Direct { dim } => *dim,
-            Measurement::Lagrangian { positions, .. } => positions.len(),
+            Measurement::Lagrangian { channels } => channels.len(),
         }
     }
 }

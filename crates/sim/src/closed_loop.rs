@@ -10,7 +10,7 @@ use crate::noise::HeldNoise;
 use crate::signal::Reference;
 use lacs_control::adaptive::AdaptiveController;
 use lacs_dde::{DdeProblem, History};
-use lacs_plants::{Measurement, Plant};
+use lacs_plants::{Channel, Measurement, Plant};
 use nalgebra::DMatrix;
 
 /// The loop's configuration besides the plant and the controller.
@@ -207,15 +207,16 @@ impl ClosedLoop {
                     }
                 }
             }
-            Measurement::Lagrangian {
-                positions,
-                velocities,
-            } => {
+            Measurement::Lagrangian { channels } => {
                 config.reference.derivative(t, yd_dot);
-                for i in 0..r.len() {
+                for (i, ch) in channels.iter().enumerate() {
                     let noise = config.noise.as_ref().map_or(0.0, |n| n.sample(t, i));
-                    let qd = x[velocities[i]] + noise;
-                    r[i] = qd - yd_dot[i] + config.lambda * (x[positions[i]] - yd[i]);
+                    r[i] = match *ch {
+                        Channel::Position { q, qd } => {
+                            x[qd] + noise - yd_dot[i] + config.lambda * (x[q] - yd[i])
+                        }
+                        Channel::Rate { v } => x[v] + noise - yd[i],
+                    };
                 }
             }
         }
@@ -252,7 +253,8 @@ impl ClosedLoop {
         }
     }
 
-    /// y from the loop state: D r (direct plants, noise-free) or q_a (Lagrangian plants).
+    /// y from the loop state: D r (direct plants, noise-free) or the channel outputs q_a / v
+    /// (Lagrangian plants).
     fn output(&mut self, x: &[f64]) {
         match &self.measurement {
             Measurement::Direct { dim } => {
@@ -260,9 +262,9 @@ impl ClosedLoop {
                     *yi = (0..*dim).map(|j| self.d_rows[i * dim + j] * x[j]).sum();
                 }
             }
-            Measurement::Lagrangian { positions, .. } => {
-                for (yi, &p) in self.y.iter_mut().zip(positions) {
-                    *yi = x[p];
+            Measurement::Lagrangian { channels } => {
+                for (yi, ch) in self.y.iter_mut().zip(channels) {
+                    *yi = x[ch.output_index()];
                 }
             }
         }
@@ -430,9 +432,9 @@ impl DdeProblem for ClosedLoop {
     fn monitor_norm(&self, _t: f64, x: &[f64]) -> f64 {
         match &self.measurement {
             Measurement::Direct { dim } => inf_norm(&x[..*dim]),
-            Measurement::Lagrangian { positions, .. } => {
-                positions.iter().fold(0.0, |m, &p| m.max(x[p].abs()))
-            }
+            Measurement::Lagrangian { channels } => channels
+                .iter()
+                .fold(0.0, |m, ch| m.max(x[ch.output_index()].abs())),
         }
     }
 }
