@@ -18,7 +18,9 @@
 //! Polynomials are stored highest power first, as in python-control, whose vocabulary
 //! (`ss`, `tf`, `freqresp`, `pade`, `sigma`) the API follows.
 
+pub mod dde;
 pub mod error;
+pub mod examples;
 pub mod expm;
 pub mod freq;
 pub mod l1;
@@ -29,6 +31,7 @@ pub mod poly;
 pub mod ss;
 pub mod tf;
 
+pub use dde::{DdeLinear, Root, rightmost_roots};
 pub use error::{LtiError, Result};
 pub use expm::{balance, expm};
 pub use faer::c64;
