@@ -1,0 +1,2 @@
+//! Network benchmarks (filled in with the network loop).
+fn main() {}

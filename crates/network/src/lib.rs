@@ -1,0 +1,8 @@
+//! `lacs-network`: robot networks with communication delays (Chapters 6–7).
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod graph;
+
+pub use error::NetworkError;
+pub use graph::{Digraph, Edge, GraphInfo};
