@@ -6,6 +6,14 @@
 //!   (4.102) and (4.104)–(4.106).
 
 pub mod chapter4;
+pub mod error;
+pub mod fixed_arm;
+pub mod inspect;
+mod mount;
+pub mod rover;
+pub mod ship_arm;
+pub mod ship_arms;
+pub mod urdf_arm;
 
 /// How the controller's tracking vector r is formed from a plant state.
 #[derive(Debug, Clone, PartialEq)]

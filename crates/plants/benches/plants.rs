@@ -1,0 +1,2 @@
+//! Placeholder so the manifest parses; replaced by the plants benchmark.
+fn main() {}
