@@ -1,7 +1,7 @@
 //! A validated scenario: everything needed to build and run one closed loop.
 
 use crate::error::ScenarioError;
-use crate::schema::{RawMatrix, RawScenario, RawSignal};
+use crate::schema::{RawMatrix, RawScenario, RawSignal, RawVector};
 use lacs_control::adaptive::{
     AdaptiveController, AdaptiveParams, Variant, default_a_sp, reference_gain,
 };
@@ -91,8 +91,8 @@ pub struct ControllerSpec {
     pub eps: f64,
     /// Filter of each channel.
     pub filter: FilterSpec,
-    /// λ of the sliding variable (2.49).
-    pub lambda: f64,
+    /// Λ of the sliding variable (2.49), one entry per channel.
+    pub lambda: Vec<f64>,
     /// Whether the K_d y_d term (4.69) is used.
     pub reference_gain: bool,
     /// θ̂(0).
@@ -179,7 +179,7 @@ impl Scenario {
         let config = LoopConfig {
             input_delay_s: self.input_delay_s,
             predictor_delay_s: self.predictor_delay_s,
-            lambda: c.lambda,
+            lambda: c.lambda.clone(),
             output_matrix: self.plant.output_matrix(),
             reference: self.reference.clone(),
             noise: self.noise.clone(),
@@ -429,7 +429,33 @@ pub(crate) fn validate(
             bandwidth: cx.opt(&c.bandwidth, "controller.bandwidth", 10.0, Ctx::positive)?,
         },
     };
-    let lambda = cx.opt(&c.lambda, "controller.lambda", 2.0, Ctx::positive)?;
+    let lambda = match &c.lambda {
+        None => vec![2.0; n],
+        Some(v) => {
+            let vals = match v.get_ref() {
+                RawVector::Scalar(x) => vec![*x; n],
+                RawVector::Full(x) => x.clone(),
+            };
+            if vals.len() != n {
+                return Err(cx.err(
+                    v.span(),
+                    "controller.lambda",
+                    format!(
+                        "must have {n} entries (one per channel) or be one number, got {}",
+                        vals.len()
+                    ),
+                ));
+            }
+            if let Some(bad) = vals.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
+                return Err(cx.err(
+                    v.span(),
+                    "controller.lambda",
+                    format!("entries must be finite and > 0, got {bad}"),
+                ));
+            }
+            vals
+        }
+    };
     let reference_gain = c.reference_gain.as_ref().is_none_or(|b| *b.get_ref());
     let theta0 = match &c.theta0 {
         Some(v) => cx.vector(v, "controller.theta0", m)?,
@@ -510,6 +536,11 @@ pub(crate) fn validate(
                 "give exactly one of `values` (a constant) or `channels` (one signal per output)",
             ));
         }
+    };
+
+    let reference = match &rr.alpha {
+        Some(a) => reference.scaled(cx.finite(a, "reference.alpha")?),
+        None => reference,
     };
 
     // noise
@@ -610,11 +641,12 @@ fn signal(cx: &Ctx, s: &Spanned<RawSignal>, i: usize) -> Result<Signal, Scenario
         "sine" | "cosine" => &["amplitude", "freq", "phase", "offset"],
         "growing-sine" => &["amplitude", "rate", "freq"],
         "ramp" => &["slope", "offset"],
+        "sum" => &["terms"],
         other => {
             return Err(cx.err(
                 r.kind.span(),
                 &key("kind"),
-                format!("unknown signal kind `{other}`; known: constant, sine, cosine, growing-sine, ramp"),
+                format!("unknown signal kind `{other}`; known: constant, sine, cosine, growing-sine, ramp, sum"),
             ));
         }
     };
@@ -626,6 +658,7 @@ fn signal(cx: &Ctx, s: &Spanned<RawSignal>, i: usize) -> Result<Signal, Scenario
         ("offset", r.offset.is_some()),
         ("rate", r.rate.is_some()),
         ("slope", r.slope.is_some()),
+        ("terms", r.terms.is_some()),
     ] {
         if present && !allowed.contains(&name) {
             return Err(cx.err(
@@ -654,6 +687,21 @@ fn signal(cx: &Ctx, s: &Spanned<RawSignal>, i: usize) -> Result<Signal, Scenario
                 offset: or0(&r.offset, "offset")?,
             }
         }
+        "sum" => match &r.terms {
+            Some(terms) if !terms.is_empty() => Signal::Sum(
+                terms
+                    .iter()
+                    .map(|t| signal(cx, t, i))
+                    .collect::<Result<Vec<_>, _>>()?,
+            ),
+            _ => {
+                return Err(cx.err(
+                    s.span(),
+                    &key("terms"),
+                    "`sum` signals need a non-empty `terms` array",
+                ));
+            }
+        },
         "growing-sine" => Signal::GrowingSine {
             amplitude: need(&r.amplitude, "amplitude")?,
             rate: need(&r.rate, "rate")?,

@@ -18,6 +18,16 @@ pub enum RawMatrix {
     Scalar(f64),
 }
 
+/// A vector given in full (`[a, b, c]`) or as one value for every entry (`a`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum RawVector {
+    /// One value per entry.
+    Full(Vec<f64>),
+    /// The same value everywhere.
+    Scalar(f64),
+}
+
 /// The whole file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -80,8 +90,8 @@ pub struct RawController {
     pub bandwidth: Option<Spanned<f64>>,
     /// A general filter C(s) = num/den, overriding `bandwidth`.
     pub filter: Option<Spanned<RawFilter>>,
-    /// λ of the sliding variable (Lagrangian plants).
-    pub lambda: Option<Spanned<f64>>,
+    /// λ (or Λ per channel) of the sliding variable (Lagrangian plants).
+    pub lambda: Option<Spanned<RawVector>>,
     /// Whether to use the K_d y_d term (4.69).
     pub reference_gain: Option<Spanned<bool>>,
     /// θ̂(0).
@@ -118,14 +128,18 @@ pub struct RawReference {
     pub values: Option<Spanned<Vec<f64>>>,
     /// One signal per channel.
     pub channels: Option<Spanned<Vec<Spanned<RawSignal>>>>,
+    /// Scale factor applied to every channel (the step size α of Fig 2.4).
+    pub alpha: Option<Spanned<f64>>,
 }
 
 /// One channel of `[reference]`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawSignal {
-    /// `constant`, `sine`, `cosine`, `growing-sine`, `ramp`.
+    /// `constant`, `sine`, `cosine`, `growing-sine`, `ramp`, `sum`.
     pub kind: Spanned<String>,
+    /// The summed signals of a `sum`.
+    pub terms: Option<Vec<Spanned<RawSignal>>>,
     /// Constant value.
     pub value: Option<Spanned<f64>>,
     /// Amplitude.

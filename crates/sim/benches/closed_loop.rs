@@ -31,7 +31,7 @@ fn three_d_loop(eps: f64) -> ClosedLoop {
     let config = LoopConfig {
         input_delay_s: eps,
         predictor_delay_s: 0.0,
-        lambda: 1.0,
+        lambda: vec![],
         output_matrix: Some(ex.d()),
         reference: Reference::constant(&[1.0, 1.0, 1.0]),
         noise: None,

@@ -20,8 +20,10 @@ pub struct LoopConfig {
     pub input_delay_s: f64,
     /// Delay of the control term inside the state predictor (s), Sec 3.1; 0 = none.
     pub predictor_delay_s: f64,
-    /// λ of the sliding variable r = q̇_a − q̇_ad + λ (q_a − q_ad) (2.49); unused for direct plants.
-    pub lambda: f64,
+    /// Λ of the sliding variable r = q̇_a − q̇_ad + Λ (q_a − q_ad) (2.49), one entry per channel
+    /// (the dissertation's scalar λ is the case of equal entries; Sec 3.1 uses Λ = diag(3, 3, 1));
+    /// unused for direct plants.
+    pub lambda: Vec<f64>,
     /// Output matrix D (y = D r) for direct plants; `None` means y = r.
     pub output_matrix: Option<DMatrix<f64>>,
     /// The desired trajectory y_d(t) (direct plants) or q_ad(t) (Lagrangian plants).
@@ -100,6 +102,12 @@ impl ClosedLoop {
             }
             _ => n,
         };
+        if matches!(measurement, Measurement::Lagrangian { .. }) && config.lambda.len() != n {
+            return Err(WiringError(format!(
+                "Λ has {} entries, the plant has {n} channels",
+                config.lambda.len()
+            )));
+        }
         if config.reference.dim() != p {
             return Err(WiringError(format!(
                 "reference has {} channels, the output has {p}",
@@ -213,7 +221,7 @@ impl ClosedLoop {
                     let noise = config.noise.as_ref().map_or(0.0, |n| n.sample(t, i));
                     r[i] = match *ch {
                         Channel::Position { q, qd } => {
-                            x[qd] + noise - yd_dot[i] + config.lambda * (x[q] - yd[i])
+                            x[qd] + noise - yd_dot[i] + config.lambda[i] * (x[q] - yd[i])
                         }
                         Channel::Rate { v } => x[v] + noise - yd[i],
                     };

@@ -25,6 +25,8 @@ pub enum Signal {
         /// Angular frequency (rad/s).
         freq: f64,
     },
+    /// The sum of several signals (the rover's heading sin 0.5t + cos 0.3t, Sec 2.6).
+    Sum(Vec<Signal>),
     /// y_d(t) = slope · t + offset (the rover's speed s_d = 0.5 t, Sec 2.6).
     Ramp {
         /// Slope (unit/s).
@@ -35,6 +37,38 @@ pub enum Signal {
 }
 
 impl Signal {
+    /// The signal multiplied by `alpha`.
+    pub fn times(self, alpha: f64) -> Signal {
+        match self {
+            Signal::Constant(c) => Signal::Constant(alpha * c),
+            Signal::Sine {
+                amplitude,
+                freq,
+                phase,
+                offset,
+            } => Signal::Sine {
+                amplitude: alpha * amplitude,
+                freq,
+                phase,
+                offset: alpha * offset,
+            },
+            Signal::GrowingSine {
+                amplitude,
+                rate,
+                freq,
+            } => Signal::GrowingSine {
+                amplitude: alpha * amplitude,
+                rate,
+                freq,
+            },
+            Signal::Sum(terms) => Signal::Sum(terms.into_iter().map(|s| s.times(alpha)).collect()),
+            Signal::Ramp { slope, offset } => Signal::Ramp {
+                slope: alpha * slope,
+                offset: alpha * offset,
+            },
+        }
+    }
+
     /// y_d(t).
     pub fn value(&self, t: f64) -> f64 {
         match *self {
@@ -51,6 +85,7 @@ impl Signal {
                 freq,
             } => amplitude * (1.0 - (-rate * t).exp()) * (freq * t).sin(),
             Signal::Ramp { slope, offset } => slope * t + offset,
+            Signal::Sum(ref terms) => terms.iter().map(|s| s.value(t)).sum(),
         }
     }
 
@@ -73,6 +108,7 @@ impl Signal {
                 amplitude * (rate * e * (freq * t).sin() + (1.0 - e) * freq * (freq * t).cos())
             }
             Signal::Ramp { slope, .. } => slope,
+            Signal::Sum(ref terms) => terms.iter().map(|s| s.derivative(t)).sum(),
         }
     }
 }
@@ -85,6 +121,13 @@ pub struct Reference {
 }
 
 impl Reference {
+    /// Every channel multiplied by `alpha` (the step size α of Fig 2.4).
+    pub fn scaled(self, alpha: f64) -> Self {
+        Self {
+            channels: self.channels.into_iter().map(|s| s.times(alpha)).collect(),
+        }
+    }
+
     /// A constant reference.
     pub fn constant(values: &[f64]) -> Self {
         Self {
@@ -135,6 +178,20 @@ mod tests {
                 slope: 0.5,
                 offset: 1.0,
             },
+            Signal::Sum(vec![
+                Signal::Sine {
+                    amplitude: 1.0,
+                    freq: 0.5,
+                    phase: 0.0,
+                    offset: 0.0,
+                },
+                Signal::Sine {
+                    amplitude: 1.0,
+                    freq: 0.3,
+                    phase: std::f64::consts::FRAC_PI_2,
+                    offset: 0.0,
+                },
+            ]),
         ];
         for s in &sigs {
             for &t in &[0.0, 0.7, 3.1] {
