@@ -6,3 +6,5 @@ pub mod graph;
 
 pub use error::NetworkError;
 pub use graph::{Digraph, Edge, GraphInfo};
+pub mod linear;
+pub mod links;
