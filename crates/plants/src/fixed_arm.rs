@@ -88,7 +88,13 @@ impl Default for FixedArmParams {
 pub fn fixed_arm_model(p: &FixedArmParams) -> Result<Model, PlantError> {
     p.validate()?;
     let mut b = ModelBuilder::new().gravity(Vector3::new(0.0, 0.0, -p.g));
-    let a = b.add_revolute("q3", WORLD, Se3::identity(), Vector3::z(), BodyInertia::zero())?;
+    let a = b.add_revolute(
+        "q3",
+        WORLD,
+        Se3::identity(),
+        Vector3::z(),
+        BodyInertia::zero(),
+    )?;
     let link1 = b.add_revolute(
         "q1",
         a,

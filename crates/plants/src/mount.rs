@@ -12,8 +12,8 @@
 use std::sync::{Mutex, MutexGuard};
 
 use lacs_multibody::{
-    BodyInertia, ConstraintData, Data, ForceModel, ForceTerm, JointKind, Model, ModelBuilder,
-    Se3, TimeFunction, VelocityMap, WORLD, bias_forces, constrained_forward_dynamics, crba,
+    BodyInertia, ConstraintData, Data, ForceModel, ForceTerm, JointKind, Model, ModelBuilder, Se3,
+    TimeFunction, VelocityMap, WORLD, bias_forces, constrained_forward_dynamics, crba,
     forward_dynamics_forced, kinetic_energy, potential_energy,
 };
 use nalgebra::{DMatrix, Matrix3, Vector3};
@@ -295,11 +295,7 @@ pub(crate) struct ArmMount<'a> {
 }
 
 /// Fixed base: the arm's root at the world origin, gravity (0, 0, −g).
-pub(crate) fn fixed_base(
-    name: String,
-    arm: &ArmMount<'_>,
-    g: f64,
-) -> Result<TreeCore, PlantError> {
+pub(crate) fn fixed_base(name: String, arm: &ArmMount<'_>, g: f64) -> Result<TreeCore, PlantError> {
     let mut b = ModelBuilder::new().gravity(Vector3::new(0.0, 0.0, -g));
     b.attach(WORLD, Se3::identity(), arm.model, &arm.prefix)?;
     let model = b.build();

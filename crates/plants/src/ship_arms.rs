@@ -175,7 +175,13 @@ impl ArmParams {
 pub fn arm_model(arm: &ArmParams) -> Result<Model, PlantError> {
     arm.validate("")?;
     let mut b = ModelBuilder::new();
-    let a = b.add_revolute("q3", WORLD, Se3::identity(), Vector3::z(), BodyInertia::zero())?;
+    let a = b.add_revolute(
+        "q3",
+        WORLD,
+        Se3::identity(),
+        Vector3::z(),
+        BodyInertia::zero(),
+    )?;
     let link1 = b.add_revolute(
         "q1",
         a,

@@ -47,8 +47,10 @@ fn ship_motion(held: bool) -> ([f64; 3], [f64; 3], f64) {
 fn fig_2_3_ship_motion_peak_to_peak_76_deg_and_2_m() {
     for held in [false, true] {
         let (p20, steady, z_min) = ship_motion(held);
-        println!("held = {held}: 0–20 s p2p roll {:.2}°, x {:.3} m, z {:.3} m; steady roll {:.2}°, x {:.3} m, z {:.3} m; min z {z_min:.3} m",
-            p20[0], p20[1], p20[2], steady[0], steady[1], steady[2]);
+        println!(
+            "held = {held}: 0–20 s p2p roll {:.2}°, x {:.3} m, z {:.3} m; steady roll {:.2}°, x {:.3} m, z {:.3} m; min z {z_min:.3} m",
+            p20[0], p20[1], p20[2], steady[0], steady[1], steady[2]
+        );
         // The paper: ≈ 76° roll and ≈ 2 m in x and z over the 20 s run (Sec 2.5.1, Fig 2.3).
         assert!((p20[0] - 76.0).abs() < 1.5, "roll p2p {:.2}°", p20[0]);
         assert!((p20[1] - 2.0).abs() < 0.15, "x p2p {:.3} m", p20[1]);
@@ -62,7 +64,11 @@ fn fig_2_3_ship_motion_peak_to_peak_76_deg_and_2_m() {
         let roll = linear_p2p(s.roll_inertia, s.c_phi, s.k_phi, 3e7, 0.5).to_degrees();
         let x = linear_p2p(m_tot, s.c_x, s.k_x, 3e5, 0.5);
         let z = linear_p2p(m_tot, s.c_z, s.k_z, 3e5, 0.5);
-        assert!((steady[0] / roll - 1.0).abs() < 5e-3, "{} vs {roll}", steady[0]);
+        assert!(
+            (steady[0] / roll - 1.0).abs() < 5e-3,
+            "{} vs {roll}",
+            steady[0]
+        );
         assert!((steady[1] / x - 1.0).abs() < 5e-3, "{} vs {x}", steady[1]);
         assert!((steady[2] / z - 1.0).abs() < 5e-3, "{} vs {z}", steady[2]);
     }
@@ -84,5 +90,8 @@ fn sec_6_9_ship_rolls_63_deg_peak_to_peak_over_20_s() {
     );
     println!("Sec 6.9 ship, 0–20 s: roll {roll:.2}°, x {x:.3} m, z {z:.3} m");
     assert!((roll - 63.0).abs() < 1.5, "roll p2p {roll:.2}°");
-    assert!((x - 2.0).abs() < 0.2 && (z - 2.0).abs() < 0.2, "x {x}, z {z}");
+    assert!(
+        (x - 2.0).abs() < 0.2 && (z - 2.0).abs() < 0.2,
+        "x {x}, z {z}"
+    );
 }
