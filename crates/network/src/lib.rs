@@ -1,6 +1,7 @@
 //! `lacs-network`: robot networks with communication delays (Chapters 6–7).
 #![warn(missing_docs)]
 
+pub mod conditions;
 pub mod error;
 pub mod graph;
 
