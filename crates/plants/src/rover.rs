@@ -41,7 +41,9 @@
 //! −s_p (L1 m̂1 s1 + L2 m̂2 s12) part is missing (the printed (2.94) does use c_{1p}, s_{1p}
 //! there), and 3 m_e = 15 stands where m1 + m2 + m_e = 16; (ii) in the φ̇_p² coefficient of (2.94),
 //! L_BA² m̂6 and 2 L_BA (L1 m̂7 s1 + L2 m2 s12) leave out the payload: the derivation gives
-//! L_BA² (m1 + m2 + m_e) and 2 L_BA (L1 m̂1 s1 + L2 m̂2 s12); (iii) the φ̇_h² coefficient is too
+//! L_BA² (m1 + m2 + m_e) and 2 L_BA (L1 m̂1 s1 + L2 m̂2 s12), and likewise the φ̇_p q̇1 and
+//! φ̇_p q̇2 couplings print L_BA (L1 m̂7 s1 + 0.5 L2 m2 s12) and 0.5 L2 L_BA m2 s12 where the
+//! derivation gives L_BA (L1 m̂1 s1 + L2 m̂2 s12) and L_BA L2 m̂2 s12; (iii) the φ̇_h² coefficient is too
 //! garbled (indices such as c_{122p2}) to compare entry by entry and is checked only through the
 //! Lagrangian identities of the multibody crate.
 
