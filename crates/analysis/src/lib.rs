@@ -2,6 +2,10 @@
 
 pub mod critical_delay;
 pub mod metrics;
+pub mod sweep;
 
 pub use critical_delay::{CriticalDelay, CriticalDelayOptions, critical_delay};
 pub use metrics::{RunMetrics, run_metrics};
+pub use sweep::{
+    Metric, MetricSpec, Param, RunOptions, Shard, Sweep, SweepError, SweepReport, SweepSpec, merge,
+};
