@@ -7,5 +7,6 @@ pub mod sweep;
 pub use critical_delay::{CriticalDelay, CriticalDelayOptions, critical_delay};
 pub use metrics::{RunMetrics, run_metrics};
 pub use sweep::{
-    Metric, MetricSpec, Param, RunOptions, Shard, Sweep, SweepError, SweepReport, SweepSpec, merge,
+    Metric, MetricSpec, Param, Progress, RunOptions, Shard, Sweep, SweepError, SweepReport,
+    SweepSpec, merge,
 };

@@ -283,6 +283,15 @@ impl Param {
     }
 }
 
+impl std::str::FromStr for Param {
+    type Err = SweepError;
+
+    /// As [`Param::parse`].
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::parse(s)
+    }
+}
+
 /// A metric computed at every grid point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -707,6 +716,23 @@ pub struct RunOptions<'a> {
     pub cancel: Option<&'a AtomicBool>,
 }
 
+/// Progress events of [`Sweep::run`], for a progress bar.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Progress {
+    /// Every point was validated and computing starts.
+    Start {
+        /// Points read back from `points.jsonl`.
+        reused: usize,
+        /// Points left to compute (before `max_points`).
+        to_compute: usize,
+    },
+    /// A point finished and was logged.
+    Point {
+        /// Its index.
+        index: usize,
+    },
+}
+
 /// What a [`Sweep::run`] call did.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SweepReport {
@@ -892,15 +918,15 @@ impl Sweep {
 
     /// Runs (or resumes) the sweep into `dir`, in parallel on the current rayon pool.
     ///
-    /// Each finished point is appended to `dir/points.jsonl` and flushed; `on_point` is called
-    /// after each. When every point of the shard is finished, `results.csv` and `results.json`
+    /// Each finished point is appended to `dir/points.jsonl` and flushed; `progress` hears of the
+    /// start and of each finished point. When every point of the shard is finished, `results.csv` and `results.json`
     /// are written atomically. With `max_points` or `cancel` the call may return early with
     /// `complete == false`; a later call with `resume` computes only the missing points.
     pub fn run(
         &self,
         dir: &Path,
         options: &RunOptions<'_>,
-        on_point: &(dyn Fn() + Sync),
+        progress: &(dyn Fn(Progress) + Sync),
     ) -> Result<SweepReport, SweepError> {
         let shard = options.shard;
         if shard.count == 0 || shard.index >= shard.count {
@@ -962,6 +988,10 @@ impl Sweep {
             .filter(|i| !done.contains_key(i))
             .map(|&i| self.point_scenario(i).map(|sc| (i, sc)))
             .collect::<Result<_, _>>()?;
+        progress(Progress::Start {
+            reused,
+            to_compute: todo.len(),
+        });
         let log = OpenOptions::new()
             .create(true)
             .append(true)
@@ -1007,7 +1037,7 @@ impl Sweep {
                 .lock()
                 .unwrap_or_else(|e| e.into_inner())
                 .push((index, cells));
-            on_point();
+            progress(Progress::Point { index });
             Ok(())
         })?;
         log.into_inner()

@@ -4,7 +4,7 @@
 
 use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
 use lacs_analysis::sweep::{
-    Cell, HEADER_FILE, Metric, MetricSpec, POINTS_FILE, Param, RESULTS_CSV, RESULTS_JSON,
+    Cell, HEADER_FILE, Metric, MetricSpec, POINTS_FILE, Param, Progress, RESULTS_CSV, RESULTS_JSON,
     RunOptions, Shard, Sweep, SweepError, merge,
 };
 use std::path::{Path, PathBuf};
@@ -42,7 +42,7 @@ fn six_points() -> Sweep {
 }
 
 fn run(sw: &Sweep, dir: &Path, options: &RunOptions<'_>) -> lacs_analysis::SweepReport {
-    sw.run(dir, options, &|| {}).unwrap()
+    sw.run(dir, options, &|_| {}).unwrap()
 }
 
 fn results(dir: &Path) -> (Vec<u8>, Vec<u8>) {
@@ -186,7 +186,7 @@ fn interrupted_then_resumed_equals_an_uninterrupted_run() {
         "no results before the end"
     );
     // resuming without --resume is refused rather than overwriting
-    let again = sw.run(&parts, &RunOptions::default(), &|| {});
+    let again = sw.run(&parts, &RunOptions::default(), &|_| {});
     assert!(matches!(again, Err(SweepError::Exists(_))), "{again:?}");
 
     // a cancellation after the next finished point (one worker): one more point, still partial
@@ -199,7 +199,11 @@ fn interrupted_then_resumed_equals_an_uninterrupted_run() {
                 cancel: Some(&cancel),
                 ..RunOptions::default()
             },
-            &|| cancel.store(true, Ordering::Relaxed),
+            &|e| {
+                if matches!(e, Progress::Point { .. }) {
+                    cancel.store(true, Ordering::Relaxed);
+                }
+            },
         )
         .unwrap()
     });
@@ -216,8 +220,11 @@ fn interrupted_then_resumed_equals_an_uninterrupted_run() {
                 resume: true,
                 ..RunOptions::default()
             },
-            &|| {
-                calls.fetch_add(1, Ordering::Relaxed);
+            &|e| match e {
+                Progress::Start { reused, to_compute } => assert_eq!((reused, to_compute), (3, 3)),
+                Progress::Point { .. } => {
+                    calls.fetch_add(1, Ordering::Relaxed);
+                }
             },
         )
         .unwrap()
@@ -283,7 +290,7 @@ fn a_torn_last_line_is_dropped_and_its_point_recomputed() {
                 resume: true,
                 ..RunOptions::default()
             },
-            &|| {},
+            &|_| {},
         )
         .unwrap_err();
     assert!(e.to_string().contains("line 2: not a point record"), "{e}");
@@ -377,12 +384,12 @@ fn a_different_spec_is_refused_on_resume_and_merge() {
     };
     // other values
     let other = sweep(&["gamma=1e3,1e5"], &[Metric::FinalError]);
-    let e = other.run(&a, &resume, &|| {}).unwrap_err();
+    let e = other.run(&a, &resume, &|_| {}).unwrap_err();
     assert!(matches!(e, SweepError::SpecMismatch { .. }), "{e}");
     assert!(e.to_string().contains("parameters"), "{e}");
     // another metric
     let e = sweep(&["gamma=1e3,1e4"], &[Metric::MaxU])
-        .run(&a, &resume, &|| {})
+        .run(&a, &resume, &|_| {})
         .unwrap_err();
     assert!(e.to_string().contains("metrics"), "{e}");
     // other base overrides
@@ -393,7 +400,7 @@ fn a_different_spec_is_refused_on_resume_and_merge() {
         MetricSpec::new(&[Metric::FinalError], cd_options(), Some(2.0)).unwrap(),
     )
     .unwrap();
-    let e = based.run(&a, &resume, &|| {}).unwrap_err();
+    let e = based.run(&a, &resume, &|_| {}).unwrap_err();
     assert!(e.to_string().contains("base overrides"), "{e}");
     // another shard of the same spec
     let e = sw
@@ -404,7 +411,7 @@ fn a_different_spec_is_refused_on_resume_and_merge() {
                 shard: Shard { index: 0, count: 2 },
                 ..RunOptions::default()
             },
-            &|| {},
+            &|_| {},
         )
         .unwrap_err();
     assert!(
@@ -428,7 +435,7 @@ fn a_different_spec_is_refused_on_resume_and_merge() {
     )
     .unwrap();
     assert_eq!(same.spec(), sw.spec());
-    assert_eq!(same.run(&a, &resume, &|| {}).unwrap().computed, 0);
+    assert_eq!(same.run(&a, &resume, &|_| {}).unwrap().computed, 0);
     // merge of two different sweeps
     let b = tmp.path().join("b");
     run(&other, &b, &RunOptions::default());
@@ -510,7 +517,7 @@ fn an_invalid_point_is_reported_with_its_key_before_anything_runs() {
     let sw = sweep(&["bandwidth=10,-5"], &[Metric::FinalError]);
     let tmp = tempfile::tempdir().unwrap();
     let e = sw
-        .run(tmp.path(), &RunOptions::default(), &|| {})
+        .run(tmp.path(), &RunOptions::default(), &|_| {})
         .unwrap_err();
     match &e {
         SweepError::Point {
@@ -529,7 +536,7 @@ fn an_invalid_point_is_reported_with_its_key_before_anything_runs() {
     assert_eq!(log, "");
     // an unknown key is named too
     let e = sweep(&["controller.gama=1,2"], &[Metric::FinalError])
-        .run(&tmp.path().join("u"), &RunOptions::default(), &|| {})
+        .run(&tmp.path().join("u"), &RunOptions::default(), &|_| {})
         .unwrap_err();
     assert!(e.to_string().contains("gama"), "{e}");
     // definitions that cannot work

@@ -2,6 +2,7 @@
 //! analyse its delay robustness, and reproduce the dissertation's figures.
 
 mod commands;
+mod sweep_cmd;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -101,6 +102,8 @@ enum Command {
         #[command(subcommand)]
         action: DelayAction,
     },
+    /// Parameter sweeps: a metric over a grid of scenario overrides, resumable and shardable.
+    Sweep(sweep_cmd::SweepArgs),
     /// Regenerate the dissertation's figures and claims, side by side with the paper.
     Reproduce {
         /// Output directory.
@@ -181,6 +184,7 @@ fn main() -> ExitCode {
         } => commands::critical(
             &scenario, bound, horizon, tol, max_delay, scan, json, &overrides,
         ),
+        Command::Sweep(args) => sweep_cmd::sweep(args),
         Command::Reproduce { out, quick, only } => {
             commands::reproduce(&out, quick, only.as_deref())
         }
