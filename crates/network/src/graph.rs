@@ -69,7 +69,11 @@ impl Digraph {
                 ));
             }
             if e.from == e.to {
-                return bad(format!("edge #{} is a self loop on node {}", k + 1, e.from + 1));
+                return bad(format!(
+                    "edge #{} is a self loop on node {}",
+                    k + 1,
+                    e.from + 1
+                ));
             }
             if in_neighbours[e.to].contains(&e.from) {
                 return bad(format!(
@@ -131,7 +135,11 @@ impl Digraph {
             });
         }
         let leader = match leader_1based {
-            Some(0) => return Err(NetworkError::Graph("leader 0: nodes are numbered from 1".into())),
+            Some(0) => {
+                return Err(NetworkError::Graph(
+                    "leader 0: nodes are numbered from 1".into(),
+                ));
+            }
             Some(l) => Some(l - 1),
             None => None,
         };
@@ -242,7 +250,11 @@ impl Digraph {
         seen[start] = true;
         while let Some(v) = stack.pop() {
             for e in &self.edges {
-                let (a, b) = if forward { (e.from, e.to) } else { (e.to, e.from) };
+                let (a, b) = if forward {
+                    (e.from, e.to)
+                } else {
+                    (e.to, e.from)
+                };
                 if a == v && !seen[b] {
                     seen[b] = true;
                     stack.push(b);
@@ -517,7 +529,10 @@ mod tests {
         let ev = g.laplacian_eigenvalues().unwrap();
         let want = [[0.0, 0.0], [1.0, -1.0], [1.0, 1.0], [2.0, 0.0]];
         for (e, w) in ev.iter().zip(want) {
-            assert!((e[0] - w[0]).abs() < 1e-12 && (e[1] - w[1]).abs() < 1e-12, "{ev:?}");
+            assert!(
+                (e[0] - w[0]).abs() < 1e-12 && (e[1] - w[1]).abs() < 1e-12,
+                "{ev:?}"
+            );
         }
         let l = g.left_null_vector().unwrap();
         assert!(l.iter().all(|v| (v - 0.5).abs() < 1e-12));
@@ -565,6 +580,9 @@ mod tests {
         assert_eq!(info.leader, Some(4));
         assert_eq!(info.leader_is_root, Some(true));
         assert!(info.strongly_connected);
-        assert_eq!(info.in_neighbours, vec![vec![2, 4], vec![1, 4], vec![2], vec![3]]);
+        assert_eq!(
+            info.in_neighbours,
+            vec![vec![2, 4], vec![1, 4], vec![2], vec![3]]
+        );
     }
 }

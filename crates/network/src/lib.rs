@@ -9,3 +9,8 @@ pub use error::NetworkError;
 pub use graph::{Digraph, Edge, GraphInfo};
 pub mod linear;
 pub mod links;
+pub mod metrics;
+pub mod network_loop;
+pub mod reference;
+pub mod run;
+pub mod testbed;

@@ -149,9 +149,7 @@ impl Links {
             l.delay.validate()?;
             incoming[l.to].push(l);
         }
-        incoming
-            .iter_mut()
-            .for_each(|v| v.sort_by_key(|l| l.from));
+        incoming.iter_mut().for_each(|v| v.sort_by_key(|l| l.from));
         Ok(Self { incoming })
     }
 
