@@ -83,8 +83,8 @@ impl Default for FixedArmParams {
     }
 }
 
-/// The fixed-base model of the arm (tree order [q3, q1, q2]; bodies `a`, `link1`, `link2`,
-/// `link3`, `tip`).
+/// The fixed-base model of the arm (tree order [q3, q1, q2]; bodies `q3`, `q1` = link 1 and
+/// `q2` = link 2 carrying link 3 and the payload).
 pub fn fixed_arm_model(p: &FixedArmParams) -> Result<Model, PlantError> {
     p.validate()?;
     let mut b = ModelBuilder::new().gravity(Vector3::new(0.0, 0.0, -p.g));
@@ -102,24 +102,22 @@ pub fn fixed_arm_model(p: &FixedArmParams) -> Result<Model, PlantError> {
         Vector3::x(),
         BodyInertia::solid_cylinder_z(p.m1, p.l1 / 5.0, p.l1),
     )?;
-    let link2 = b.add_revolute(
+    // Link 3 and the payload are rigidly fixed to link 2: merged into its body (one tree body).
+    let link3 = BodyInertia::solid_cylinder_z(p.m3, p.l3 / 5.0, p.l3);
+    let link3 = BodyInertia::new(
+        link3.mass,
+        link3.com + Vector3::new(0.0, 0.0, p.l2),
+        link3.inertia,
+    );
+    let tip = BodyInertia::point_mass(p.m_e, Vector3::new(0.0, 0.0, p.l2 + p.l3));
+    b.add_revolute(
         "q2",
         link1,
         Se3::translation(Vector3::new(0.0, 0.0, p.l1)),
         Vector3::x(),
-        BodyInertia::solid_cylinder_z(p.m2, p.l2 / 5.0, p.l2),
-    )?;
-    let link3 = b.add_fixed(
-        "link3",
-        link2,
-        Se3::translation(Vector3::new(0.0, 0.0, p.l2)),
-        BodyInertia::solid_cylinder_z(p.m3, p.l3 / 5.0, p.l3),
-    )?;
-    b.add_fixed(
-        "tip",
-        link3,
-        Se3::translation(Vector3::new(0.0, 0.0, p.l3)),
-        BodyInertia::point_mass(p.m_e, Vector3::zeros()),
+        BodyInertia::solid_cylinder_z(p.m2, p.l2 / 5.0, p.l2)
+            .combined(&link3)
+            .combined(&tip),
     )?;
     Ok(b.build())
 }

@@ -8,15 +8,21 @@
 //! each core keeps its multibody [`Data`] and buffers in a `std::sync::Mutex`. An uncontended
 //! lock costs a few tens of nanoseconds (see the crate's benchmark), and clones get their own
 //! scratch, so parallel sweeps should clone the plant per worker rather than share one.
+//!
+//! The rover's reduction Sᵀ M S ẇ = Sᵀ(τ − h − M Ṡ w) is written out here rather than taken
+//! from `lacs_multibody::constrained_forward_dynamics`: that general path forms M S and Sᵀ(M S)
+//! with dense products, which nalgebra hands to `matrixmultiply` from 7 coordinates on (an arm
+//! with three joints), and that allocates a packing buffer per call. The no-side-slip S(q) is
+//! the identity except for the one column of s (cos φ_h, sin φ_h in x_v, y_v), so the reduction
+//! is a few loops and a k×k Cholesky factorisation in preallocated buffers.
 
 use std::sync::{Mutex, MutexGuard};
 
 use lacs_multibody::{
-    BodyInertia, ConstraintData, Data, ForceModel, ForceTerm, JointKind, Model, ModelBuilder, Se3,
-    TimeFunction, VelocityMap, WORLD, bias_forces, constrained_forward_dynamics, crba,
-    forward_dynamics_forced, kinetic_energy, potential_energy,
+    BodyInertia, Data, ForceModel, ForceTerm, JointKind, Model, ModelBuilder, Se3, TimeFunction,
+    WORLD, bias_forces, crba, forward_dynamics_forced, kinetic_energy, potential_energy,
 };
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 use crate::error::{PlantError, check_len};
 use crate::inspect::{Energy, Inspection};
@@ -414,38 +420,88 @@ impl NoSideSlip {
     }
 }
 
-impl VelocityMap for NoSideSlip {
-    fn num_velocities(&self) -> usize {
-        self.na() + 3
-    }
-
-    fn s_matrix(&self, q: &[f64], s: &mut DMatrix<f64>) {
-        let na = self.na();
-        s.fill(0.0);
-        for (k, &m) in self.arm_to_model.iter().enumerate() {
-            s[(m, k)] = 1.0;
+/// Cholesky factorisation A = L Lᵀ in place (row-major k×k, lower triangle used); false if A
+/// is not positive definite.
+fn cholesky(a: &mut [f64], k: usize) -> bool {
+    for j in 0..k {
+        let mut d = a[j * k + j];
+        for p in 0..j {
+            d -= a[j * k + p] * a[j * k + p];
         }
-        let (sn, cs) = q[PHI_H].sin_cos();
-        s[(PHI_P, na)] = 1.0;
-        s[(X_V, na + 1)] = cs;
-        s[(Y_V, na + 1)] = sn;
-        s[(PHI_H, na + 2)] = 1.0;
+        if !(d > 0.0 && d.is_finite()) {
+            return false;
+        }
+        let d = d.sqrt();
+        a[j * k + j] = d;
+        for i in j + 1..k {
+            let mut v = a[i * k + j];
+            for p in 0..j {
+                v -= a[i * k + p] * a[j * k + p];
+            }
+            a[i * k + j] = v / d;
+        }
     }
+    true
+}
 
-    fn s_dot_v(&self, q: &[f64], w: &[f64], out: &mut [f64]) {
+/// Solves L Lᵀ x = b in place with the factor from [`cholesky`].
+fn cholesky_solve(l: &[f64], k: usize, b: &mut [f64]) {
+    for i in 0..k {
+        let mut v = b[i];
+        for p in 0..i {
+            v -= l[i * k + p] * b[p];
+        }
+        b[i] = v / l[i * k + i];
+    }
+    for i in (0..k).rev() {
+        let mut v = b[i];
+        for p in i + 1..k {
+            v -= l[p * k + i] * b[p];
+        }
+        b[i] = v / l[i * k + i];
+    }
+}
+
+impl NoSideSlip {
+    /// Column `a` of S(q) as up to two (multibody index, coefficient) entries.
+    fn column(&self, a: usize, sn: f64, cs: f64) -> ([(usize, f64); 2], usize) {
         let na = self.na();
-        out.fill(0.0);
-        let (sn, cs) = q[PHI_H].sin_cos();
-        let (s, phid) = (w[na + 1], w[na + 2]);
-        out[X_V] = -sn * phid * s;
-        out[Y_V] = cs * phid * s;
+        if a < na {
+            ([(self.arm_to_model[a], 1.0), (0, 0.0)], 1)
+        } else if a == na {
+            ([(PHI_P, 1.0), (0, 0.0)], 1)
+        } else if a == na + 1 {
+            ([(X_V, cs), (Y_V, sn)], 2)
+        } else {
+            ([(PHI_H, 1.0), (0, 0.0)], 1)
+        }
     }
 }
 
 #[derive(Clone, Debug)]
 struct RoverScratch {
     tree: Scratch,
-    cdata: ConstraintData,
+    /// h(q, q̇) (multibody order).
+    h: Vec<f64>,
+    /// τ − h − M Ṡ w (multibody order).
+    f: Vec<f64>,
+    /// Sᵀ M S, then its Cholesky factor (k×k row-major).
+    mr: Vec<f64>,
+    /// Sᵀ f, then ẇ.
+    wd: Vec<f64>,
+}
+
+impl RoverScratch {
+    fn new(model: &Model, k: usize) -> Self {
+        let n = model.nv();
+        Self {
+            tree: Scratch::new(model),
+            h: vec![0.0; n],
+            f: vec![0.0; n],
+            mr: vec![0.0; k * k],
+            wd: vec![0.0; k],
+        }
+    }
 }
 
 /// The rover plant core: state [q | w], q = [arm …, phi_p, phi_h, x_v, y_v],
@@ -473,10 +529,7 @@ impl Clone for RoverCore {
             to_model: self.to_model.clone(),
             names: self.names.clone(),
             units: self.units.clone(),
-            scratch: Mutex::new(RoverScratch {
-                tree: Scratch::new(&self.model),
-                cdata: ConstraintData::new(&self.model, &self.map),
-            }),
+            scratch: Mutex::new(RoverScratch::new(&self.model, self.map.na() + 3)),
         }
     }
 }
@@ -545,10 +598,7 @@ pub(crate) fn rover_base(
     let units = to_model.iter().map(|&m| all[m]).collect();
     Ok(RoverCore {
         name,
-        scratch: Mutex::new(RoverScratch {
-            tree: Scratch::new(&model),
-            cdata: ConstraintData::new(&model, &map),
-        }),
+        scratch: Mutex::new(RoverScratch::new(&model, map.na() + 3)),
         model,
         forces,
         map,
@@ -615,8 +665,8 @@ impl RoverCore {
         Measurement::Lagrangian { channels }
     }
 
-    /// ẋ = [q̇ = S(q) w | ẇ] from (2.98)–(2.100) (with the Ṡ w term, see
-    /// [`lacs_multibody::constraint`]); NaN on wrong lengths or a singular Sᵀ M S.
+    /// ẋ = [q̇ = S(q) w | ẇ] from (2.98)–(2.100): Sᵀ M S ẇ = Sᵀ(τ − h − M Ṡ w) (with the Ṡ w
+    /// term that the printed (2.100) drops); NaN on wrong lengths or a singular Sᵀ M S.
     pub(crate) fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
         let (na, nq, nx) = (self.na(), self.nq(), self.state_dim());
         if x.len() != nx || u.len() != self.input_dim() || dx.len() != nx {
@@ -624,7 +674,7 @@ impl RoverCore {
             return;
         }
         let mut guard = lock(&self.scratch);
-        let RoverScratch { tree, cdata } = &mut *guard;
+        let RoverScratch { tree, h, f, mr, wd } = &mut *guard;
         let Scratch { data, q, qd, tau } = tree;
         for (i, &m) in self.to_model.iter().enumerate() {
             q[m] = x[i];
@@ -643,15 +693,47 @@ impl RoverCore {
             dx.fill(f64::NAN);
             return;
         }
-        match constrained_forward_dynamics(&self.model, data, cdata, &self.map, q, w, tau) {
-            Ok(rates) => {
-                for (i, &m) in self.to_model.iter().enumerate() {
-                    dx[i] = rates.qd[m];
-                }
-                dx[nq..].copy_from_slice(rates.vd);
+        match bias_forces(&self.model, data, q, qd) {
+            Ok(b) => h.copy_from_slice(b),
+            Err(_) => {
+                dx.fill(f64::NAN);
+                return;
             }
-            Err(_) => dx.fill(f64::NAN),
         }
+        let Ok(m) = crba(&self.model, data, q) else {
+            dx.fill(f64::NAN);
+            return;
+        };
+        // Ṡ w is non-zero only in x_v, y_v: (−sin φ_h, cos φ_h) φ̇_h s.
+        let (s, phid) = (w[na + 1], w[na + 2]);
+        let (sdx, sdy) = (-sn * phid * s, cs * phid * s);
+        for i in 0..nq {
+            f[i] = tau[i] - h[i] - m[(i, X_V)] * sdx - m[(i, Y_V)] * sdy;
+        }
+        let k = na + 3;
+        for a in 0..k {
+            let (ca, la) = self.map.column(a, sn, cs);
+            wd[a] = ca[..la].iter().map(|&(i, c)| c * f[i]).sum();
+            for b in 0..=a {
+                let (cb, lb) = self.map.column(b, sn, cs);
+                let mut v = 0.0;
+                for &(i, ci) in &ca[..la] {
+                    for &(j, cj) in &cb[..lb] {
+                        v += ci * cj * m[(i, j)];
+                    }
+                }
+                mr[a * k + b] = v;
+            }
+        }
+        if !cholesky(mr, k) {
+            dx.fill(f64::NAN);
+            return;
+        }
+        cholesky_solve(mr, k, wd);
+        for (i, &mi) in self.to_model.iter().enumerate() {
+            dx[i] = qd[mi];
+        }
+        dx[nq..].copy_from_slice(wd);
     }
 
     /// The unconstrained Lagrangian (2.97) in plant coordinate order: `qd` holds all six (or

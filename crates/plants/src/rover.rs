@@ -193,7 +193,7 @@ impl Default for RoverParams {
 }
 
 /// The fixed-base model of the rover's arm: q1 about y (a2), q2 about link 1's y at L1 along its
-/// z; bodies `link1`, `link2`, `tip`.
+/// z; bodies `q1` (link 1) and `q2` (link 2 with the payload at L2).
 pub fn rover_arm_model(arm: &RoverArmParams) -> Result<Model, PlantError> {
     positive("arm.l1", arm.l1)?;
     positive("arm.l2", arm.l2)?;
@@ -208,18 +208,14 @@ pub fn rover_arm_model(arm: &RoverArmParams) -> Result<Model, PlantError> {
         Vector3::y(),
         BodyInertia::solid_cylinder_z(arm.m1, arm.l1 / 5.0, arm.l1),
     )?;
-    let link2 = b.add_revolute(
+    b.add_revolute(
         "q2",
         link1,
         Se3::translation(Vector3::new(0.0, 0.0, arm.l1)),
         Vector3::y(),
-        BodyInertia::solid_cylinder_z(arm.m2, arm.l2 / 5.0, arm.l2),
-    )?;
-    b.add_fixed(
-        "tip",
-        link2,
-        Se3::translation(Vector3::new(0.0, 0.0, arm.l2)),
-        BodyInertia::point_mass(arm.m_e, Vector3::zeros()),
+        BodyInertia::solid_cylinder_z(arm.m2, arm.l2 / 5.0, arm.l2).combined(
+            &BodyInertia::point_mass(arm.m_e, Vector3::new(0.0, 0.0, arm.l2)),
+        ),
     )?;
     Ok(b.build())
 }

@@ -170,7 +170,8 @@ impl ArmParams {
 }
 
 /// The fixed-base model of one [`ArmParams`] arm, its root at the origin with triad b = world:
-/// coordinates in tree order [q3, q1, q2] (bodies `a`, `link1`, `link2`, `tip`); gravity is set
+/// coordinates in tree order [q3, q1, q2] (bodies `q3`, `q1` = link 1, `q2` = link 2 with the
+/// payload); gravity is set
 /// by whatever it is mounted on. The plants expose the coordinates as [q1, q2, q3].
 pub fn arm_model(arm: &ArmParams) -> Result<Model, PlantError> {
     arm.validate("")?;
@@ -189,18 +190,15 @@ pub fn arm_model(arm: &ArmParams) -> Result<Model, PlantError> {
         Vector3::x(),
         BodyInertia::solid_cylinder_z(arm.m1, arm.l1 / 5.0, arm.l1),
     )?;
-    let link2 = b.add_revolute(
+    // The payload is merged into link 2's body (one body fewer in every tree pass).
+    b.add_revolute(
         "q2",
         link1,
         Se3::translation(Vector3::new(0.0, 0.0, arm.l1)),
         Vector3::x(),
-        BodyInertia::solid_cylinder_z(arm.m2, arm.l2 / 5.0, arm.l2),
-    )?;
-    b.add_fixed(
-        "tip",
-        link2,
-        Se3::translation(Vector3::new(0.0, 0.0, arm.l2)),
-        BodyInertia::point_mass(arm.m_e, Vector3::zeros()),
+        BodyInertia::solid_cylinder_z(arm.m2, arm.l2 / 5.0, arm.l2).combined(
+            &BodyInertia::point_mass(arm.m_e, Vector3::new(0.0, 0.0, arm.l2)),
+        ),
     )?;
     Ok(b.build())
 }

@@ -2,6 +2,7 @@
 //! and (2.94), (2.95) of the rover, term by term where the print is legible; where the print
 //! disagrees, the derivation from the kinematic description is asserted and the size of the
 //! printed discrepancy is pinned down (see the `ship_arm` and `rover` module docs).
+#![allow(clippy::needless_range_loop)] // index loops mirror the matrix notation
 
 mod common;
 

@@ -1,6 +1,7 @@
 //! Fig 2.3: the ship's motion under the sea forcing (2.93) — peak-to-peak roll, surge and heave —
 //! with the arm uncontrolled (u = 0) and with the arm held by a stiff joint servo; and the Sec 6.9
 //! ship (≈ 63° roll peak-to-peak).
+#![allow(clippy::needless_range_loop)] // index loops mirror the matrix notation
 
 mod common;
 

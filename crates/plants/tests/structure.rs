@@ -1,6 +1,7 @@
 //! Structure of every plant: M(q) symmetric positive definite at random states, G = ∂U/∂q,
 //! the right-hand side consistent with M q̈ + h = τ + Q ((2.92) for the ship, (2.97) with the
 //! constraint force for the rover), layouts, names, channels and inspection errors.
+#![allow(clippy::needless_range_loop)] // index loops mirror the matrix notation
 
 mod common;
 

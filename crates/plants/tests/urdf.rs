@@ -2,6 +2,7 @@
 //! with link 1's inertia written in a rolled frame) mounted on the ship gives the same M, h and
 //! right-hand side as [`ShipArm`], up to the coordinate order; on the rover and the fixed base it
 //! is a plant with the platform's layout.
+#![allow(clippy::needless_range_loop)] // index loops mirror the matrix notation
 
 mod common;
 

@@ -28,12 +28,15 @@ impl Rng {
     }
 }
 
+/// A state-feedback law u = control(t, x), written into u.
+pub type Control<'a> = Box<dyn Fn(f64, &[f64], &mut [f64]) + 'a>;
+
 /// A plant driven by a state-feedback law u = control(t, x) (zero for passive runs), as an ODE
 /// for `lacs_dde::solve` (no delays).
 pub struct PlantOde<'a, P: Plant> {
     pub plant: &'a P,
     pub x0: Vec<f64>,
-    pub control: Box<dyn Fn(f64, &[f64], &mut [f64]) + 'a>,
+    pub control: Control<'a>,
     u: Vec<f64>,
 }
 

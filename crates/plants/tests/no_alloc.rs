@@ -1,0 +1,71 @@
+//! `Plant::rhs` allocates nothing per call, for every plant (a counting global allocator watches
+//! the calls after a warm-up call).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use lacs_plants::Plant;
+use lacs_plants::fixed_arm::FixedArm;
+use lacs_plants::rover::Rover;
+use lacs_plants::ship_arm::ShipArm;
+use lacs_plants::ship_arms::ShipArms;
+use lacs_plants::urdf_arm::{Platform, UrdfArm};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System.alloc` with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made by 100 rhs calls at varying t after one warm-up call.
+fn allocations(plant: &dyn Plant) -> usize {
+    let x: Vec<f64> = (0..plant.state_dim())
+        .map(|i| 0.1 * i as f64 - 0.3)
+        .collect();
+    let u: Vec<f64> = (0..plant.input_dim()).map(|i| 1.0 + i as f64).collect();
+    let mut dx = vec![0.0; plant.state_dim()];
+    plant.rhs(0.0, &x, &u, &mut dx);
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for k in 0..100 {
+        plant.rhs(0.01 * k as f64, &x, &u, &mut dx);
+    }
+    let n = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    assert!(dx.iter().all(|v| v.is_finite()), "{}", plant.name());
+    n
+}
+
+// One test function only: the harness runs tests on threads, and another test's allocations
+// would be counted here.
+#[test]
+fn rhs_allocates_nothing_per_call() {
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm3.urdf");
+    let plants: Vec<Box<dyn Plant>> = vec![
+        Box::new(ShipArm::paper()),
+        Box::new(ShipArms::table_6_1()),
+        Box::new(FixedArm::paper()),
+        Box::new(Rover::paper()),
+        Box::new(UrdfArm::from_file(urdf, &Platform::paper_ship(), 9.81).unwrap()),
+        Box::new(UrdfArm::from_file(urdf, &Platform::paper_rover(), 9.81).unwrap()),
+    ];
+    for p in &plants {
+        assert_eq!(allocations(p.as_ref()), 0, "{} allocated in rhs", p.name());
+    }
+}
