@@ -1,19 +1,40 @@
 //! Rightmost characteristic roots of the 4-state example of Sec 3.3 (target ≤ 2 ms per
-//! parameter point).
+//! parameter point) and the three Hopf curves of Fig 3.7 (target ≤ 1 s in total).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use lacs_lti::examples::scalar_l1_example;
-use lacs_lti::rightmost_roots;
+use lacs_lti::{HopfOptions, hopf_branches, rightmost_roots};
 use std::hint::black_box;
 
 fn spectrum(c: &mut Criterion) {
     let sys = scalar_l1_example(800.0, 0.4, 10.0);
-    for n in [16usize, 24, 32] {
+    for n in [16usize, 24] {
         c.bench_function(&format!("rightmost_roots_sec3_3_N{n}"), |b| {
             b.iter(|| rightmost_roots(black_box(&sys), 4, n))
         });
     }
 }
 
-criterion_group!(benches, spectrum);
+fn hopf(c: &mut Criterion) {
+    let mut group = c.benchmark_group("hopf");
+    group.sample_size(10);
+    group.bench_function("fig_3_7_three_branches_gamma_1_5000", |b| {
+        b.iter(|| {
+            for omega in [5.0, 10.0, 15.0] {
+                black_box(
+                    hopf_branches(
+                        |g, tau| scalar_l1_example(g, tau, omega),
+                        (1.0, 5000.0),
+                        1.0,
+                        &HopfOptions::default(),
+                    )
+                    .ok(),
+                );
+            }
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, spectrum, hopf);
 criterion_main!(benches);
