@@ -4,6 +4,18 @@
 //!
 //! - [`chapter4`]: the abstract systems `ṙ = A(t) r + B(ω u(t − ε) + η(t, r))` of Chapter 4,
 //!   (4.102) and (4.104)–(4.106).
+//! - [`ship_arm`]: the ship-mounted 3-DOF manipulator of Sec 2.5.1, q = [q1, q2, q3, φ_b, x_b, z_b].
+//! - [`rover`]: the mobile manipulator on a suspended platform of Sec 2.6 with the no-side-slip
+//!   constraint reduced to independent velocities (2.98)–(2.100).
+//! - [`fixed_arm`]: the fixed-base 3-DOF arm of Sec 3.1 (geometry chosen and documented there).
+//! - [`ship_arms`]: N arms of different sizes on one ship (Sec 6.9, Table 6.1).
+//! - [`urdf_arm`]: a URDF arm mounted on any of those platforms.
+//! - [`inspect`]: M(q), h(q, q̇) and the energies of a named model, for `lacs model inspect`.
+//!
+//! The multibody plants are built from the dissertation's kinematic descriptions with
+//! `lacs-multibody` (the printed energies are partly garbled and serve as cross-checks; each
+//! module says where they disagree). They keep the multibody tree order inside and expose the
+//! paper's coordinate order, actuated coordinates first.
 
 pub mod chapter4;
 pub mod error;
