@@ -1,16 +1,37 @@
-//! `lacs-network`: robot networks with communication delays (Chapters 6–7).
+//! `lacs-network`: teams of robot arms on one moving platform that talk over delayed links
+//! (Chapters 6–7 of the dissertation): directed communication graphs and their Laplacians,
+//! per-edge constant and bounded time-varying link delays, the networked adaptive controllers
+//! (synchronisation (6.2), (6.13), (6.19)–(6.24); the alternate design (6.123); consensus
+//! (7.1); leader–follower (7.35)), their stability conditions (Razumikhin (6.55),
+//! Lyapunov–Krasovskii (6.67)–(6.70)), metrics, and network scenario files with presets.
+//!
+//! Each robot runs its own `lacs_control::AdaptiveController` (predictor, projection laws,
+//! filter); the whole team and its platform form one DDE integrated by `lacs_dde`, whose dense
+//! history serves every delayed neighbour value. No public tool simulates delayed
+//! Euler–Lagrange networks as true DDEs, so the network loop, the graph checks and the
+//! conditions are written here; eigenvalues go to `faer` through `lacs_lti`, the Lyapunov
+//! equation to `lacs_control`.
+//!
+//! Entry points for the command line: [`graph_info`], [`network_conditions`],
+//! [`load_network_scenario`], [`run_network`].
 #![warn(missing_docs)]
 
+pub mod api;
 pub mod conditions;
 pub mod error;
 pub mod graph;
-
-pub use error::NetworkError;
-pub use graph::{Digraph, Edge, GraphInfo};
 pub mod linear;
 pub mod links;
 pub mod metrics;
 pub mod network_loop;
 pub mod reference;
 pub mod run;
+pub mod scenario;
 pub mod testbed;
+
+pub use api::{NetworkResult, build_network_loop, graph_info, network_conditions, run_network};
+pub use conditions::Conditions;
+pub use error::NetworkError;
+pub use graph::{Digraph, Edge, GraphInfo};
+pub use metrics::NetworkMetrics;
+pub use scenario::{NETWORK_PRESETS, NetworkScenario, load_network_scenario};

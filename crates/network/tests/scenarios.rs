@@ -1,0 +1,97 @@
+//! Network scenario validation (errors with line and key) and the four presets of SPEC 3.
+
+use lacs_network::scenario::parse_network_scenario;
+use lacs_network::{NETWORK_PRESETS, graph_info, load_network_scenario, network_conditions};
+
+const BASE: &str = r#"mode = "sync"
+[graph]
+edges = [[1, 2], [2, 3], [3, 4], [4, 1]]
+[delay]
+t_s = 1.0
+[plant]
+model = "test-arms"
+[reference]
+q_d = [1.0, 1.2, 1.5]
+"#;
+
+#[test]
+fn every_preset_loads_and_reports_conditions() {
+    for p in NETWORK_PRESETS {
+        let sc = load_network_scenario(p.name, &[]).unwrap_or_else(|e| panic!("{e}"));
+        let c = network_conditions(&sc).unwrap();
+        assert!(c.razumikhin_ideal.threshold > 0.0);
+    }
+}
+
+/// A chain is not strongly connected: sync refuses it, naming line 3 and `graph.edges`.
+#[test]
+fn sync_on_a_graph_that_is_not_strongly_connected_is_refused_with_line_and_key() {
+    let text = BASE.replace(
+        "[[1, 2], [2, 3], [3, 4], [4, 1]]",
+        "[[1, 2], [2, 3], [3, 4]]",
+    );
+    let e = parse_network_scenario("bad.toml", &text).unwrap_err();
+    assert_eq!((e.line, e.key.as_str()), (3, "graph.edges"), "{e}");
+    assert!(e.message.contains("strongly connected"), "{e}");
+}
+
+/// Leader 5 in a 4-node graph: refused at `leader.index` on its line.
+#[test]
+fn leader_index_out_of_range_is_refused_with_line_and_key() {
+    let text = BASE.replace("mode = \"sync\"", "mode = \"leader\"") + "[leader]\nindex = 5\n";
+    let e = parse_network_scenario("bad.toml", &text).unwrap_err();
+    assert_eq!((e.line, e.key.as_str()), (11, "leader.index"), "{e}");
+    assert!(e.message.contains("out of range"), "{e}");
+}
+
+/// Negative delays, common or per edge, are refused with line and key.
+#[test]
+fn negative_delays_are_refused_with_line_and_key() {
+    let e =
+        parse_network_scenario("bad.toml", &BASE.replace("t_s = 1.0", "t_s = -0.5")).unwrap_err();
+    assert_eq!((e.line, e.key.as_str()), (5, "delay.t_s"), "{e}");
+    let text = BASE.replace("[4, 1]]", "{ from = 4, to = 1, delay_s = -1.0 }]");
+    let e = parse_network_scenario("bad.toml", &text).unwrap_err();
+    assert_eq!(
+        (e.line, e.key.as_str()),
+        (3, "graph.edges[3].delay_s"),
+        "{e}"
+    );
+    let text = BASE.replace(
+        "t_s = 1.0",
+        "t_s = 1.0\namplitude_s = 1.5\nfreq_rad_s = 1.0",
+    );
+    let e = parse_network_scenario("bad.toml", &text).unwrap_err();
+    assert_eq!((e.line, e.key.as_str()), (6, "delay.amplitude_s"), "{e}");
+}
+
+/// Unknown keys are refused (deny_unknown_fields), naming the key.
+#[test]
+fn unknown_keys_are_refused() {
+    let e = parse_network_scenario("bad.toml", &BASE.replace("t_s = 1.0", "t = 1.0")).unwrap_err();
+    assert_eq!(e.key, "t", "{e}");
+    assert_eq!(e.line, 5, "{e}");
+}
+
+/// `graph info` on the preset and on a user file.
+#[test]
+fn graph_info_on_presets_and_files() {
+    let info = graph_info("fig7-1a").unwrap();
+    assert!(info.strongly_connected && !info.balanced);
+    let dir = std::env::temp_dir().join(format!("lacs-network-graph-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("g.toml");
+    std::fs::write(
+        &path,
+        "edges = [[1, 2], [2, 1], { from = 2, to = 3, delay_s = 0.3 }]\n",
+    )
+    .unwrap();
+    let info = graph_info(path.to_str().unwrap()).unwrap();
+    assert_eq!(info.nodes, 3);
+    assert!(!info.strongly_connected && info.has_spanning_tree);
+    assert_eq!(info.roots, vec![1, 2]);
+    std::fs::write(&path, "edges = [[1, 2], [2, 1]]\nnodes = 1\n").unwrap();
+    let e = graph_info(path.to_str().unwrap()).unwrap_err();
+    assert!(e.to_string().contains(":2:"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
