@@ -642,6 +642,32 @@ mod tests {
     }
 
     #[test]
+    fn sign_changing_response_is_integrated_through_its_zero() {
+        // (s − 1)/(s + 1)² has g(t) = (1 − 2t) e^{−t}, zero at t = 1/2:
+        // ∫|g| = (2e^{−1/2} − 1) + 2e^{−1/2} = 4e^{−1/2} − 1
+        let exact = 4.0 * (-0.5f64).exp() - 1.0;
+        let b = l1_norm(
+            &tf_ss(&[1.0, -1.0], &[1.0, 2.0, 1.0]),
+            &L1Options::default(),
+        )
+        .unwrap();
+        check_brackets(&b, exact, 2e-6);
+    }
+
+    #[test]
+    fn repeated_pole_nonnormal_realisation_is_bracketed() {
+        // 1/(s + 1)⁴: g(t) = t³e^{−t}/6 ≥ 0, so ‖G‖_L1 = G(0) = 1 (a Jordan-like companion
+        // realisation, where the Lyapunov decay rate is far below the pole's)
+        let b = l1_norm(
+            &tf_ss(&[1.0], &[1.0, 4.0, 6.0, 4.0, 1.0]),
+            &L1Options::default(),
+        )
+        .unwrap();
+        assert!(b.decay_rate < 1.0);
+        check_brackets(&b, 1.0, 2e-6);
+    }
+
+    #[test]
     fn unstable_system_has_no_l1_norm() {
         assert!(matches!(
             l1_norm(&tf_ss(&[1.0], &[1.0, -1.0]), &L1Options::default()),

@@ -4,8 +4,8 @@
 //! - state-space systems [`Ss`] and transfer functions [`Tf`] / [`TfMatrix`], their series,
 //!   parallel and feedback connections, evaluation on `s = jω`;
 //! - singular-value responses ([`sigma`]) and gain-crossover detection ([`gain_crossover`]);
-//! - the (n, n) Padé approximant of a delay ([`pade`]);
-//! - the matrix exponential ([`expm`]), a Lyapunov solver ([`lyapunov`]), impulse responses
+//! - the (n, n) Padé approximant of a delay ([`pade()`]);
+//! - the matrix exponential ([`expm()`]), a Lyapunov solver ([`lyapunov`]), impulse responses
 //!   and L1 norms with lower and upper bounds ([`l1_norm`]);
 //! - characteristic roots of linear delay equations by spectral collocation with Newton
 //!   refinement ([`rightmost_roots`]) and Hopf-curve continuation ([`hopf_branches`]).
