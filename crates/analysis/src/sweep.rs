@@ -935,7 +935,6 @@ impl Sweep {
                 shard.index, shard.count
             )));
         }
-        std::fs::create_dir_all(dir).map_err(io_err(dir))?;
         let header_path = dir.join(HEADER_FILE);
         let points_path = dir.join(POINTS_FILE);
         let mut dropped_torn_line = false;
@@ -946,7 +945,8 @@ impl Sweep {
             spec: self.spec.clone(),
             shard,
         };
-        if header_path.exists() || points_path.exists() {
+        let fresh = !(header_path.exists() || points_path.exists());
+        if !fresh {
             if !options.resume {
                 return Err(SweepError::Exists(dir.to_path_buf()));
             }
@@ -976,8 +976,6 @@ impl Sweep {
                 f.set_len(len).map_err(io_err(&points_path))?;
             }
             done = log.points;
-        } else {
-            write_atomic(dir, HEADER_FILE, &to_pretty_json(&header)?)?;
         }
         let total = self.spec.point_count();
         let shard_indices: Vec<usize> = (0..total).filter(|&i| shard.contains(i)).collect();
@@ -988,6 +986,10 @@ impl Sweep {
             .filter(|i| !done.contains_key(i))
             .map(|&i| self.point_scenario(i).map(|sc| (i, sc)))
             .collect::<Result<_, _>>()?;
+        if fresh {
+            std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+            write_atomic(dir, HEADER_FILE, &to_pretty_json(&header)?)?;
+        }
         progress(Progress::Start {
             reused,
             to_compute: todo.len(),

@@ -531,9 +531,9 @@ fn an_invalid_point_is_reported_with_its_key_before_anything_runs() {
         }
         other => panic!("{other}"),
     }
-    // validation comes first: nothing was computed
-    let log = std::fs::read_to_string(tmp.path().join(POINTS_FILE)).unwrap_or_default();
-    assert_eq!(log, "");
+    // validation comes first: nothing was computed or written
+    assert!(!tmp.path().join(POINTS_FILE).exists());
+    assert!(!tmp.path().join(HEADER_FILE).exists());
     // an unknown key is named too
     let e = sweep(&["controller.gama=1,2"], &[Metric::FinalError])
         .run(&tmp.path().join("u"), &RunOptions::default(), &|_| {})

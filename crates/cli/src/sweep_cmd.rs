@@ -192,7 +192,7 @@ fn run(a: SweepRunArgs) -> Result<u8> {
     bytes.push(b'\n');
     write_atomic(&dir, "timing.json", &bytes)?;
     eprintln!(
-        "{} points computed, {} reused, {} simulations in {wall:.2} s on {} threads{}",
+        "{} points computed, {} reused, {} simulations in {wall:.2} s on {} thread(s){}",
         report.computed,
         report.reused,
         report.simulations,
