@@ -1,4 +1,5 @@
-//! Analyses of simulated closed loops: performance metrics and delay margins by simulation.
+//! Analyses of simulated closed loops: performance metrics, delay margins by simulation, and
+//! parallel, resumable, shardable parameter sweeps of both.
 
 pub mod critical_delay;
 pub mod metrics;
