@@ -40,8 +40,8 @@ impl Default for HopfOptions {
         Self {
             log_param: true,
             n_seeds: 6,
-            n_tau_scan: 40,
-            n_collocation: 16,
+            n_tau_scan: 32,
+            n_collocation: 12,
             n_roots: 8,
             max_step: 0.02,
             max_points: 20_000,

@@ -379,12 +379,42 @@ impl Matrix {
                 "matrix has non-finite entries".into(),
             ));
         }
-        if self.rows == 0 {
+        let n = self.rows;
+        if n == 0 {
             return Ok(Vec::new());
         }
-        self.to_faer()
-            .eigenvalues()
-            .map_err(|e| LtiError::NoConvergence(format!("eigenvalues: {e:?}")))
+        // faer switches to blocked multishift QR above 75 rows, which is several times slower
+        // than the unblocked sweep for the sizes used here (collocation matrices of a few
+        // hundred rows at most), so the switch is raised.
+        let mut params: faer::linalg::evd::EvdParams =
+            <faer::linalg::evd::EvdParams as faer::Auto<f64>>::auto();
+        params.schur.blocking_threshold = 512;
+        let params = faer::Spec::new(params);
+        let a = self.to_faer();
+        let mut s_re = faer::diag::Diag::<f64>::zeros(n);
+        let mut s_im = faer::diag::Diag::<f64>::zeros(n);
+        let par = faer::Par::Seq;
+        let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::evd::evd_scratch::<f64>(
+            n,
+            faer::linalg::evd::ComputeEigenvectors::No,
+            faer::linalg::evd::ComputeEigenvectors::No,
+            par,
+            params,
+        ));
+        faer::linalg::evd::evd_real(
+            a.as_ref(),
+            s_re.as_mut(),
+            s_im.as_mut(),
+            None,
+            None,
+            par,
+            faer::dyn_stack::MemStack::new(&mut mem),
+            params,
+        )
+        .map_err(|e| LtiError::NoConvergence(format!("eigenvalues: {e:?}")))?;
+        Ok((0..n)
+            .map(|i| c64::new(s_re.column_vector()[i], s_im.column_vector()[i]))
+            .collect())
     }
 
     /// Largest real part of the eigenvalues (−∞ for an empty matrix).
@@ -631,6 +661,37 @@ mod tests {
         let ss: f64 = s.iter().map(|x| x * x).sum();
         assert!((ss - 15.0).abs() < 1e-12, "{s:?}");
         assert!((s[0] - 15f64.sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn eigenvalues_of_a_similar_block_diagonal_matrix_above_the_blocking_size() {
+        // 120 × 120: blocks [[a, b], [−b, a]] (eigenvalues a ± bi) conjugated by a Householder
+        // reflection H = I − 2vvᵀ/vᵀv (H = H⁻¹), so the spectrum is known exactly.
+        let n = 120;
+        let mut d = Matrix::zeros(n, n);
+        let mut expect = Vec::new();
+        for k in 0..n / 2 {
+            let (a, b) = (-(k as f64) * 0.37 + 1.0, 0.5 + k as f64 * 0.11);
+            d[(2 * k, 2 * k)] = a;
+            d[(2 * k + 1, 2 * k + 1)] = a;
+            d[(2 * k, 2 * k + 1)] = b;
+            d[(2 * k + 1, 2 * k)] = -b;
+            expect.push(c64::new(a, b));
+            expect.push(c64::new(a, -b));
+        }
+        let v: Vec<f64> = (0..n).map(|i| ((i * 7 + 3) % 11) as f64 - 5.0).collect();
+        let vv: f64 = v.iter().map(|x| x * x).sum();
+        let h = Matrix::from_fn(n, n, |i, j| {
+            (if i == j { 1.0 } else { 0.0 }) - 2.0 * v[i] * v[j] / vv
+        });
+        let a = h.matmul(&d).unwrap().matmul(&h).unwrap();
+        let mut got = a.eigenvalues().unwrap();
+        let key = |z: &c64, w: &c64| z.re.total_cmp(&w.re).then(z.im.total_cmp(&w.im));
+        got.sort_by(key);
+        expect.sort_by(key);
+        for (g, e) in got.iter().zip(&expect) {
+            assert!((g - e).norm() < 1e-10, "{g} vs {e}");
+        }
     }
 
     #[test]
