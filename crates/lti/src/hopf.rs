@@ -42,7 +42,7 @@ impl Default for HopfOptions {
             n_seeds: 6,
             n_tau_scan: 32,
             n_collocation: 12,
-            n_roots: 8,
+            n_roots: 12,
             max_step: 0.02,
             max_points: 20_000,
         }
@@ -59,6 +59,52 @@ pub struct Branch {
     pub crossing: Vec<f64>,
     /// Indices of the points at which dp/ds changes sign (folds with respect to p).
     pub folds: Vec<usize>,
+}
+
+/// A point where a Hopf curve crosses the vertical line p = const.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cut {
+    /// Critical delay (s).
+    pub tau: f64,
+    /// Crossing frequency Ω (rad/s).
+    pub omega: f64,
+    /// `dRe λ/dτ` there: > 0 means stability is lost as τ increases through `tau`.
+    pub crossing: f64,
+}
+
+impl Branch {
+    /// The points where this branch crosses the line `p = p_line`, by linear interpolation
+    /// between consecutive continuation points, sorted by increasing delay.
+    pub fn cuts(&self, p_line: f64) -> Vec<Cut> {
+        let mut out = Vec::new();
+        for i in 1..self.points.len() {
+            let (a, c) = (self.points[i - 1], self.points[i]);
+            if (a.0 - p_line) * (c.0 - p_line) < 0.0 || (c.0 == p_line) {
+                let s = if c.0 != a.0 {
+                    (p_line - a.0) / (c.0 - a.0)
+                } else {
+                    1.0
+                };
+                out.push(Cut {
+                    tau: a.1 + s * (c.1 - a.1),
+                    omega: a.2 + s * (c.2 - a.2),
+                    crossing: self.crossing[i - 1] + s * (self.crossing[i] - self.crossing[i - 1]),
+                });
+            }
+        }
+        out.sort_by(|x, y| x.tau.total_cmp(&y.tau));
+        out
+    }
+}
+
+/// Every crossing of the line `p = p_line` by any branch, sorted by increasing delay: along
+/// the line, each cut with `crossing > 0` adds a pair of roots to the right half plane and
+/// each with `crossing < 0` removes one, which gives the stable and unstable delay intervals
+/// (e.g. points A–D of Fig 3.8).
+pub fn cuts_at(branches: &[Branch], p_line: f64) -> Vec<Cut> {
+    let mut out: Vec<Cut> = branches.iter().flat_map(|b| b.cuts(p_line)).collect();
+    out.sort_by(|x, y| x.tau.total_cmp(&y.tau));
+    out
 }
 
 struct Problem<'a, F: Fn(f64, f64) -> DdeLinear> {
@@ -215,7 +261,8 @@ fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
 }
 
 /// Crossings of the imaginary axis at parameter value `p`: `(τ, Ω)` guesses from a scan of
-/// the rightmost roots over τ ∈ [0, τ_max].
+/// the rightmost roots (upper half plane) over τ ∈ [0, τ_max], each root matched to its
+/// nearest neighbour at the next delay.
 fn scan_crossings(
     system: &impl Fn(f64, f64) -> DdeLinear,
     p: f64,
@@ -237,21 +284,18 @@ fn scan_crossings(
     for k in 1..=opts.n_tau_scan {
         let tau = tau_max * k as f64 / opts.n_tau_scan as f64;
         let cur = upper(tau)?;
-        let count = |v: &[c64]| v.iter().filter(|z| z.re > 0.0).count();
-        if count(&prev) != count(&cur) {
-            // the root nearest the axis on each side of the interval
-            let near = |v: &[c64]| {
-                v.iter()
-                    .copied()
-                    .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
+        // follow each root of the previous grid point to its nearest successor; a change of
+        // sign of its real part is a crossing (several per interval are all kept)
+        for a in &prev {
+            let Some(b) = cur
+                .iter()
+                .copied()
+                .min_by(|x, y| (x - a).norm().total_cmp(&(y - a).norm()))
+            else {
+                continue;
             };
-            if let (Some(a), Some(b)) = (near(&prev), near(&cur)) {
-                let s = if a.re != b.re {
-                    a.re / (a.re - b.re)
-                } else {
-                    0.5
-                };
-                let s = s.clamp(0.0, 1.0);
+            if (a.re > 0.0) != (b.re > 0.0) {
+                let s = (a.re / (a.re - b.re)).clamp(0.0, 1.0);
                 out.push((prev_tau + s * (tau - prev_tau), a.im + s * (b.im - a.im)));
             }
         }
@@ -263,7 +307,9 @@ fn scan_crossings(
 
 /// Every curve of Hopf points of `system_fn(p, τ)` in the window `p ∈ [p_range.0,
 /// p_range.1]`, `τ ∈ [0, tau_max]`, found from crossings at `opts.n_seeds` parameter values
-/// and continued through folds in both directions to the window's edge. Each branch lists
+/// and continued through folds in both directions to the window's edge. A curve that meets
+/// none of the seed lines (an isola between two of them) or whose crossing frequency lies
+/// beyond the `opts.n_roots` rightmost roots is not found: raise `n_seeds` / `n_roots`. Each branch lists
 /// its points in continuation order with the crossing direction `dRe λ/dτ` and the fold
 /// indices.
 pub fn hopf_branches(
@@ -462,20 +508,6 @@ mod tests {
             .unwrap()
     }
 
-    /// Delays where a branch crosses the vertical line p = p_line, with the crossing sign.
-    fn cuts(b: &Branch, p_line: f64) -> Vec<(f64, f64)> {
-        let mut out = Vec::new();
-        for i in 1..b.points.len() {
-            let (a, c) = (b.points[i - 1], b.points[i]);
-            if (a.0 - p_line) * (c.0 - p_line) < 0.0 {
-                let s = (p_line - a.0) / (c.0 - a.0);
-                out.push((a.1 + s * (c.1 - a.1), b.crossing[i]));
-            }
-        }
-        out.sort_by(|x, y| x.0.total_cmp(&y.0));
-        out
-    }
-
     #[test]
     fn every_continued_point_is_a_root_on_the_imaginary_axis() {
         for b in fig_3_7(10.0) {
@@ -493,7 +525,11 @@ mod tests {
         // times: stable (A), unstable (B), stable again (C), unstable (D) as τ grows.
         let lowest = lowest(&fig_3_7(10.0));
         assert_eq!(lowest.folds.len(), 2, "{:?}", lowest.folds);
-        let c = cuts(&lowest, 800.0);
+        let c: Vec<(f64, f64)> = lowest
+            .cuts(800.0)
+            .iter()
+            .map(|c| (c.tau, c.crossing))
+            .collect();
         assert_eq!(c.len(), 3, "{c:?}");
         assert!(c[0].1 > 0.0 && c[1].1 < 0.0 && c[2].1 > 0.0, "{c:?}");
         assert!((c[2].0 - 0.08).abs() < 0.005, "Hopf τ ≈ 0.08: {c:?}");
@@ -511,13 +547,30 @@ mod tests {
         assert_eq!(lowest(&fig_3_7(15.0)).folds.len(), 2);
         let five = lowest(&fig_3_7(5.0));
         assert!(five.folds.is_empty(), "{:?}", five.folds);
-        // plateau at large Γ: the critical delay changes by < 5 % between Γ = 2500 and 5000
-        let c_hi = cuts(&five, 4500.0);
-        let c_mid = cuts(&five, 2500.0);
+        // plateau at large Γ: the critical delay changes by < 5 % between Γ = 2500 and 4500
+        let c_hi = five.cuts(4500.0);
+        let c_mid = five.cuts(2500.0);
         assert!(
-            (c_hi[0].0 - c_mid[0].0).abs() < 0.05 * c_hi[0].0,
+            (c_hi[0].tau - c_mid[0].tau).abs() < 0.05 * c_hi[0].tau,
             "{c_hi:?} {c_mid:?}"
         );
+    }
+
+    #[test]
+    fn cuts_at_gamma_800_count_right_half_plane_pairs_for_omega_10() {
+        // Running count of pairs in the right half plane along Γ = 800 (ω = 10), checked
+        // against the spectrum just above each cut.
+        let branches = fig_3_7(10.0);
+        let cuts = cuts_at(&branches, 800.0);
+        assert!(cuts.len() >= 4, "{cuts:?}");
+        let mut pairs = 0i32;
+        for c in cuts.iter().filter(|c| c.tau < 0.9) {
+            pairs += if c.crossing > 0.0 { 1 } else { -1 };
+            let roots =
+                rightmost_roots(&scalar_l1_example(800.0, c.tau + 2e-3, 10.0), 12, 24).unwrap();
+            let unstable = roots.iter().filter(|r| r.re > 0.0 && r.im > 0.0).count() as i32;
+            assert_eq!(unstable, pairs, "just above τ = {}: {roots:?}", c.tau);
+        }
     }
 
     #[test]

@@ -37,7 +37,7 @@ pub use error::{LtiError, Result};
 pub use expm::{balance, expm};
 pub use faer::c64;
 pub use freq::{crossing_of, gain_crossover, logspace, sigma, sigma_max};
-pub use hopf::{Branch, HopfOptions, hopf_branches};
+pub use hopf::{Branch, Cut, HopfOptions, cuts_at, hopf_branches};
 pub use l1::{L1Bounds, L1Options, RowBounds, impulse, l1_norm};
 pub use lyap::lyapunov;
 pub use matrix::{CMatrix, Dense, Matrix, Scalar};
