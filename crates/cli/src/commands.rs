@@ -226,3 +226,66 @@ pub fn reproduce(out: &Path, quick: bool, only: Option<&str>) -> Result<u8> {
     }
     Ok(0)
 }
+
+/// `lacs model inspect`.
+pub fn inspect_model(
+    model: &str,
+    q: &[f64],
+    qd: &[f64],
+    platform: &str,
+    as_json: bool,
+) -> Result<u8> {
+    use lacs_plants::inspect::{inspect, inspect_urdf, model_names};
+    let qd: Vec<f64> = if qd.is_empty() {
+        vec![0.0; q.len()]
+    } else {
+        qd.to_vec()
+    };
+    let ins = if model_names().contains(&model) {
+        inspect(model, q, &qd)?
+    } else if Path::new(model).is_file() {
+        let p = lacs_plants::urdf_arm::Platform::from_name(platform)
+            .with_context(|| format!("unknown platform `{platform}` (fixed, ship, rover)"))?;
+        inspect_urdf(model, &p, q, &qd)?
+    } else {
+        anyhow::bail!(
+            "no model or URDF file `{model}` (models: {})",
+            model_names().join(", ")
+        );
+    };
+    if as_json {
+        println!(
+            "{}",
+            serde_json::to_string(&json!({
+                "coordinates": ins.coordinates,
+                "M": ins.m,
+                "h": ins.h,
+                "kinetic_energy": ins.kinetic_energy,
+                "potential_energy": ins.potential_energy,
+            }))?
+        );
+    } else {
+        println!("coordinates: {}", ins.coordinates.join(", "));
+        println!("M(q):");
+        for row in &ins.m {
+            println!(
+                "  {}",
+                row.iter()
+                    .map(|v| format!("{v:12.5e}"))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            );
+        }
+        println!(
+            "h(q, qd): {}",
+            ins.h
+                .iter()
+                .map(|v| format!("{v:.5e}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        println!("kinetic energy   {:.6e} J", ins.kinetic_energy);
+        println!("potential energy {:.6e} J", ins.potential_energy);
+    }
+    Ok(0)
+}

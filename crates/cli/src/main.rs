@@ -92,6 +92,11 @@ enum Command {
     },
     /// List the built-in scenarios.
     Scenarios,
+    /// Inspect a plant model: coordinates, M(q), h(q, q̇), energies.
+    Model {
+        #[command(subcommand)]
+        action: ModelAction,
+    },
     /// Inspect built-in scenarios.
     Scenario {
         #[command(subcommand)]
@@ -115,6 +120,28 @@ enum Command {
         /// Run only studies whose id starts with this (e.g. `fig4`).
         #[arg(long)]
         only: Option<String>,
+    },
+}
+
+#[derive(Subcommand)]
+enum ModelAction {
+    /// Print the coordinate names, M(q), h(q, q̇) = C(q, q̇)q̇ + G(q) (gravity only) and the
+    /// kinetic and gravitational potential energies at a state.
+    Inspect {
+        /// `ship-arm`, `rover`, `fixed-arm`, `ship-4arms`, or a URDF file.
+        model: String,
+        /// Coordinates, comma-separated, in the model's order.
+        #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
+        q: Vec<f64>,
+        /// Coordinate rates, comma-separated (default zeros).
+        #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
+        qd: Vec<f64>,
+        /// For a URDF file: the platform it is mounted on (`fixed`, `ship`, `rover`).
+        #[arg(long, default_value = "fixed")]
+        platform: String,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
     },
 }
 
@@ -166,6 +193,16 @@ fn main() -> ExitCode {
             overrides,
         } => commands::run(&scenario, out, json, &overrides),
         Command::Scenarios => commands::list_scenarios(),
+        Command::Model {
+            action:
+                ModelAction::Inspect {
+                    model,
+                    q,
+                    qd,
+                    platform,
+                    json,
+                },
+        } => commands::inspect_model(&model, &q, &qd, &platform, json),
         Command::Scenario {
             action: ScenarioAction::Show { preset },
         } => commands::show_scenario(&preset),

@@ -278,3 +278,69 @@ fn reproduce_quick_writes_summary_and_index() {
         assert!(html.contains(c["id"].as_str().unwrap()));
     }
 }
+
+#[test]
+fn model_inspect_prints_coordinates_mass_matrix_and_energies() {
+    let o = lacs(&[
+        "model",
+        "inspect",
+        "ship-arm",
+        "--q",
+        "0.1,0.2,0.3,0.4,0.5,0.6",
+        "--qd",
+        "0,0,0,0,0,0",
+        "--json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v = json(&o);
+    let coords: Vec<&str> = v["coordinates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap())
+        .collect();
+    assert_eq!(coords, ["q1", "q2", "q3", "phi_b", "x_b", "z_b"]);
+    let m = v["M"].as_array().unwrap();
+    assert_eq!(m.len(), 6);
+    for (i, row) in m.iter().enumerate() {
+        let row = row.as_array().unwrap();
+        assert_eq!(row.len(), 6);
+        assert!(row[i].as_f64().unwrap() > 0.0);
+        for (j, x) in row.iter().enumerate() {
+            assert!(
+                (x.as_f64().unwrap() - m[j][i].as_f64().unwrap()).abs() < 1e-9,
+                "M not symmetric"
+            );
+        }
+    }
+    assert_eq!(v["h"].as_array().unwrap().len(), 6);
+    assert_eq!(v["kinetic_energy"].as_f64(), Some(0.0));
+    assert!(v["potential_energy"].is_number());
+    for model in ["rover", "fixed-arm", "ship-4arms"] {
+        let n = match model {
+            "rover" => 6,
+            "fixed-arm" => 3,
+            _ => 15,
+        };
+        let q = vec!["0.1"; n].join(",");
+        let o = lacs(&["model", "inspect", model, "--q", &q, "--json"]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{model}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert_eq!(
+            json(&o)["coordinates"].as_array().unwrap().len(),
+            n,
+            "{model}"
+        );
+    }
+    let o = lacs(&["model", "inspect", "ship-arm", "--q", "0.1,0.2"]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -24,6 +24,26 @@ pub const PRESETS: &[Preset] = &[
         name: "ch4-finite",
         toml: include_str!("../presets/ch4-finite.toml"),
     },
+    Preset {
+        name: "ship-step",
+        toml: include_str!("../presets/ship-step.toml"),
+    },
+    Preset {
+        name: "ship-sine",
+        toml: include_str!("../presets/ship-sine.toml"),
+    },
+    Preset {
+        name: "ship-sine-delay-noise",
+        toml: include_str!("../presets/ship-sine-delay-noise.toml"),
+    },
+    Preset {
+        name: "rover",
+        toml: include_str!("../presets/rover.toml"),
+    },
+    Preset {
+        name: "fixed-arm",
+        toml: include_str!("../presets/fixed-arm.toml"),
+    },
 ];
 
 /// The preset of that name.

@@ -7,11 +7,18 @@ use lacs_control::adaptive::{
 };
 use lacs_control::filter::LowPassFilter;
 use lacs_control::lyapunov::is_hurwitz;
-use lacs_plants::Plant;
 use lacs_plants::chapter4::{Chapter4Plant, Example, LinearPart};
+use lacs_plants::error::PlantError;
+use lacs_plants::fixed_arm::FixedArm;
+use lacs_plants::rover::Rover;
+use lacs_plants::ship_arm::ShipArm;
+use lacs_plants::ship_arms::ShipArms;
+use lacs_plants::urdf_arm::{Platform, UrdfArm};
+use lacs_plants::{Measurement, Plant};
 use lacs_sim::{ClosedLoop, HeldNoise, LoopConfig, Reference, Signal, SimOptions};
 use nalgebra::DMatrix;
 use std::ops::Range;
+use std::path::PathBuf;
 use toml::Spanned;
 
 /// The plant of a scenario.
@@ -26,31 +33,60 @@ pub enum PlantSpec {
         /// Input gain ω.
         omega: DMatrix<f64>,
     },
+    /// The ship-mounted 3-DOF arm of Sec 2.5.1.
+    ShipArm,
+    /// The mobile manipulator of Sec 2.6.
+    Rover,
+    /// The fixed-base 3-DOF arm of Sec 3.1.
+    FixedArm,
+    /// The four arms of Table 6.1 on one ship, controlled as one 12-input system.
+    ShipArms,
+    /// A URDF arm mounted on a platform (`fixed`, `ship`, `rover`).
+    Urdf {
+        /// The URDF file.
+        path: PathBuf,
+        /// Platform name.
+        platform: String,
+    },
 }
 
 impl PlantSpec {
     /// Instantiates the plant.
-    pub fn build(&self) -> Box<dyn Plant> {
-        match self {
+    pub fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
+        Ok(match self {
             PlantSpec::Chapter4 {
                 example,
                 linear,
                 omega,
             } => Box::new(Chapter4Plant::with_omega(*example, *linear, omega)),
-        }
+            PlantSpec::ShipArm => Box::new(ShipArm::paper()),
+            PlantSpec::Rover => Box::new(Rover::paper()),
+            PlantSpec::FixedArm => Box::new(FixedArm::paper()),
+            PlantSpec::ShipArms => Box::new(ShipArms::table_6_1()),
+            PlantSpec::Urdf { path, platform } => {
+                let platform =
+                    Platform::from_name(platform).ok_or_else(|| PlantError::UnknownModel {
+                        name: platform.clone(),
+                        known: "fixed, ship, rover".to_string(),
+                    })?;
+                Box::new(UrdfArm::from_file(path, &platform, 9.81)?)
+            }
+        })
     }
 
     /// The output matrix D for direct plants (None: y = r or y = q_a).
     pub fn output_matrix(&self) -> Option<DMatrix<f64>> {
         match self {
             PlantSpec::Chapter4 { example, .. } => Some(example.d()),
+            _ => None,
         }
     }
 
-    /// The input matrix B the controller uses.
-    pub fn input_matrix(&self) -> DMatrix<f64> {
+    /// The input matrix B the controller uses (the identity for the robots, (2.50)).
+    pub fn input_matrix(&self, m: usize) -> DMatrix<f64> {
         match self {
             PlantSpec::Chapter4 { example, .. } => example.b(),
+            _ => DMatrix::identity(m, m),
         }
     }
 }
@@ -144,7 +180,8 @@ impl Scenario {
     /// Builds the closed loop (a fresh one per run).
     pub fn build_loop(&self) -> Result<ClosedLoop, BuildError> {
         let c = &self.controller;
-        let b = self.plant.input_matrix();
+        let plant = self.plant.build().map_err(|e| BuildError(e.to_string()))?;
+        let b = self.plant.input_matrix(plant.input_dim());
         let m = b.ncols();
         let filters = (0..m)
             .map(|_| match &c.filter {
@@ -184,13 +221,8 @@ impl Scenario {
             reference: self.reference.clone(),
             noise: self.noise.clone(),
         };
-        ClosedLoop::new(
-            self.plant.build(),
-            self.initial_state.clone(),
-            controller,
-            config,
-        )
-        .map_err(|e| BuildError(e.to_string()))
+        ClosedLoop::new(plant, self.initial_state.clone(), controller, config)
+            .map_err(|e| BuildError(e.to_string()))
     }
 }
 
@@ -305,7 +337,16 @@ impl Ctx<'_> {
     }
 }
 
-const MODELS: &[&str] = &["ch4-3d", "ch4-unbounded", "ch4-finite"];
+const MODELS: &[&str] = &[
+    "ch4-3d",
+    "ch4-unbounded",
+    "ch4-finite",
+    "ship-arm",
+    "rover",
+    "fixed-arm",
+    "ship-4arms",
+    "urdf",
+];
 
 /// Validates a parsed file.
 pub(crate) fn validate(
@@ -317,41 +358,144 @@ pub(crate) fn validate(
     // plant
     let p = raw.plant.get_ref();
     let model = p.model.get_ref().as_str();
-    let example = Example::from_id(model).ok_or_else(|| {
-        cx.err(
-            p.model.span(),
-            "plant.model",
-            format!("unknown model `{model}`; known: {}", MODELS.join(", ")),
-        )
-    })?;
-    let linear = match &p.linear_part {
-        None => LinearPart::Design,
-        Some(s) => match s.get_ref().as_str() {
-            "printed" => LinearPart::Printed,
-            "design" => LinearPart::Design,
-            other => {
+    let only_ch4 = |v: &Option<Spanned<_>>, key: &str| -> Result<(), ScenarioError> {
+        match v {
+            Some(s) if Example::from_id(model).is_none() => Err(cx.err(
+                s.span(),
+                key,
+                format!("applies to the Chapter 4 models only, not `{model}`"),
+            )),
+            _ => Ok(()),
+        }
+    };
+    only_ch4(
+        &p.linear_part.clone().map(|s| Spanned::new(s.span(), ())),
+        "plant.linear_part",
+    )?;
+    only_ch4(
+        &p.omega.clone().map(|s| Spanned::new(s.span(), ())),
+        "plant.omega",
+    )?;
+    let needs_urdf = model == "urdf";
+    for (v, key) in [(&p.urdf, "plant.urdf"), (&p.platform, "plant.platform")] {
+        if let (Some(s), false) = (v, needs_urdf) {
+            return Err(cx.err(
+                s.span(),
+                key,
+                format!("applies to `model = \"urdf\"` only, not `{model}`"),
+            ));
+        }
+    }
+    let plant = if let Some(example) = Example::from_id(model) {
+        let linear = match &p.linear_part {
+            None => LinearPart::Design,
+            Some(s) => match s.get_ref().as_str() {
+                "printed" => LinearPart::Printed,
+                "design" => LinearPart::Design,
+                other => {
+                    return Err(cx.err(
+                        s.span(),
+                        "plant.linear_part",
+                        format!("must be `printed` or `design`, got `{other}`"),
+                    ));
+                }
+            },
+        };
+        let omega = match &p.omega {
+            Some(o) => cx.matrix(o, "plant.omega", example.m())?,
+            None => example.omega(),
+        };
+        PlantSpec::Chapter4 {
+            example,
+            linear,
+            omega,
+        }
+    } else {
+        match model {
+            "ship-arm" => PlantSpec::ShipArm,
+            "rover" => PlantSpec::Rover,
+            "fixed-arm" => PlantSpec::FixedArm,
+            "ship-4arms" => PlantSpec::ShipArms,
+            "urdf" => {
+                let path = p.urdf.as_ref().ok_or_else(|| {
+                    cx.err(
+                        p.model.span(),
+                        "plant.urdf",
+                        "`model = \"urdf\"` needs `urdf = \"path/to/arm.urdf\"`",
+                    )
+                })?;
+                // relative to the scenario file
+                let base = std::path::Path::new(source)
+                    .parent()
+                    .unwrap_or(std::path::Path::new(""));
+                let resolved = base.join(path.get_ref());
+                let platform = p
+                    .platform
+                    .as_ref()
+                    .map_or("fixed".to_string(), |s| s.get_ref().clone());
+                if Platform::from_name(&platform).is_none() {
+                    let span = p.platform.as_ref().map_or(p.model.span(), |s| s.span());
+                    return Err(cx.err(
+                        span,
+                        "plant.platform",
+                        format!("must be `fixed`, `ship` or `rover`, got `{platform}`"),
+                    ));
+                }
+                let spec = PlantSpec::Urdf {
+                    path: resolved,
+                    platform,
+                };
+                if let Err(e) = spec.build() {
+                    return Err(cx.err(path.span(), "plant.urdf", e.to_string()));
+                }
+                spec
+            }
+            _ => {
                 return Err(cx.err(
-                    s.span(),
-                    "plant.linear_part",
-                    format!("must be `printed` or `design`, got `{other}`"),
+                    p.model.span(),
+                    "plant.model",
+                    format!("unknown model `{model}`; known: {}", MODELS.join(", ")),
                 ));
             }
-        },
+        }
     };
-    let (n, m) = (example.n(), example.m());
-    let omega = match &p.omega {
-        Some(o) => cx.matrix(o, "plant.omega", m)?,
-        None => example.omega(),
+    let built = plant
+        .build()
+        .map_err(|e| cx.err(p.model.span(), "plant.model", e.to_string()))?;
+    let measurement = built.measurement();
+    let n = measurement.r_dim();
+    let m = built.input_dim();
+    let initial_state = match (&p.initial_state, &p.initial_q, &plant) {
+        (Some(v), None, _) => cx.vector(v, "plant.initial_state", built.state_dim())?,
+        (None, None, PlantSpec::Chapter4 { example, .. }) => example.r0().as_slice().to_vec(),
+        (None, q, _) => {
+            let mut x = vec![0.0; built.state_dim()];
+            if let Some(q) = q {
+                if matches!(measurement, Measurement::Direct { .. }) {
+                    return Err(cx.err(
+                        q.span(),
+                        "plant.initial_q",
+                        "Chapter 4 models take `initial_state`",
+                    ));
+                }
+                let q = cx.vector(q, "plant.initial_q", n)?;
+                if let Measurement::Lagrangian { channels } = &measurement {
+                    for (ch, v) in channels.iter().zip(q) {
+                        x[ch.output_index()] = v;
+                    }
+                }
+            }
+            x
+        }
+        (Some(v), Some(_), _) => {
+            return Err(cx.err(
+                v.span(),
+                "plant.initial_state",
+                "give `initial_state` or `initial_q`, not both",
+            ));
+        }
     };
-    let initial_state = match &p.initial_state {
-        Some(v) => cx.vector(v, "plant.initial_state", n)?,
-        None => example.r0().as_slice().to_vec(),
-    };
-    let plant = PlantSpec::Chapter4 {
-        example,
-        linear,
-        omega,
-    };
+    let lagrangian = matches!(measurement, Measurement::Lagrangian { .. });
     let p_out = plant.output_matrix().map_or(n, |d| d.nrows());
 
     // controller
@@ -375,9 +519,16 @@ pub(crate) fn validate(
         },
     };
     let gamma = cx.opt(&c.gamma, "controller.gamma", 1e5, Ctx::positive)?;
-    let a_m = match &c.a_m {
-        Some(a) => cx.matrix(a, "controller.a_m", n)?,
-        None => example.a_m(),
+    let a_m = match (&c.a_m, &plant) {
+        (Some(a), _) => cx.matrix(a, "controller.a_m", n)?,
+        (None, PlantSpec::Chapter4 { example, .. }) => example.a_m(),
+        (None, _) => {
+            return Err(cx.err(
+                c_span.clone(),
+                "controller.a_m",
+                format!("model `{model}` has no default A_m: give `a_m`"),
+            ));
+        }
     };
     if !is_hurwitz(&a_m) {
         let span = c.a_m.as_ref().map_or(c_span.clone(), |a| a.span());
@@ -456,7 +607,24 @@ pub(crate) fn validate(
             vals
         }
     };
-    let reference_gain = c.reference_gain.as_ref().is_none_or(|b| *b.get_ref());
+    let reference_gain = match &c.reference_gain {
+        Some(b) if *b.get_ref() && lagrangian => {
+            return Err(cx.err(
+                b.span(),
+                "controller.reference_gain",
+                "the K_d y_d term applies to Chapter 4 plants only",
+            ));
+        }
+        Some(b) => *b.get_ref(),
+        None => !lagrangian,
+    };
+    if let (Some(l), false) = (&c.lambda, lagrangian) {
+        return Err(cx.err(
+            l.span(),
+            "controller.lambda",
+            "λ applies to Lagrangian plants only",
+        ));
+    }
     let theta0 = match &c.theta0 {
         Some(v) => cx.vector(v, "controller.theta0", m)?,
         None => vec![0.0; m],

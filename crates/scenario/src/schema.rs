@@ -62,8 +62,14 @@ pub struct RawPlant {
     pub model: Spanned<String>,
     /// Chapter 4 models: `printed` (A(t)) or `design` (A_m).
     pub linear_part: Option<Spanned<String>>,
-    /// Initial plant state.
+    /// Initial plant state (the whole state vector).
     pub initial_state: Option<Spanned<Vec<f64>>>,
+    /// Initial actuated coordinates, one per channel (robots; the rest starts at rest).
+    pub initial_q: Option<Spanned<Vec<f64>>>,
+    /// `model = "urdf"`: the URDF file, relative to the scenario file.
+    pub urdf: Option<Spanned<String>>,
+    /// `model = "urdf"`: `fixed`, `ship` or `rover`.
+    pub platform: Option<Spanned<String>>,
     /// Chapter 4 models: input gain ω.
     pub omega: Option<Spanned<RawMatrix>>,
 }
