@@ -149,7 +149,7 @@ pub fn split_a_m(a_m: &DMatrix<f64>) -> Result<(f64, DMatrix<f64>, DMatrix<f64>)
     let abscissa = lacs_lti::Matrix::from_fn(n, n, |i, j| a_m[(i, j)])
         .spectral_abscissa()
         .map_err(|e| NetworkError::Numerics(e.to_string()))?;
-    if !(abscissa < 0.0) {
+    if abscissa.is_nan() || abscissa >= 0.0 {
         return Err(NetworkError::Numerics(format!(
             "A_m is not Hurwitz (spectral abscissa {abscissa})"
         )));

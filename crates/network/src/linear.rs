@@ -270,8 +270,8 @@ mod tests {
         let mut worst: f64 = 0.0;
         for (k, &t) in sol.t.iter().enumerate() {
             let idx = (t / h).round() as usize;
-            for c in 0..dim {
-                worst = worst.max((sol.state(k)[c] - xs[idx][c]).abs());
+            for (a, b) in sol.state(k).iter().zip(&xs[idx]) {
+                worst = worst.max((a - b).abs());
             }
         }
         // The integrand has kinks where t − T(t) crosses 0 (not integrator breakpoints), which

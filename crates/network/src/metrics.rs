@@ -78,7 +78,7 @@ pub fn best_fit_lag(t: &[f64], follower: &[f64], leader: &[f64], max_lag_s: f64)
 }
 
 fn rmsd_pct(y: &[f64], yd: &[f64], p2p: f64) -> Option<f64> {
-    if !(p2p > 0.0) || y.is_empty() {
+    if p2p.is_nan() || p2p <= 0.0 || y.is_empty() {
         return None;
     }
     let ms = y.iter().zip(yd).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / y.len() as f64;

@@ -17,6 +17,9 @@ pub struct SimOptions {
     pub atol: f64,
     /// Stop as diverged when some |q_a| exceeds this (rad).
     pub divergence_bound: f64,
+    /// Stop after this many attempted steps (bounds time and the history memory of a run
+    /// whose step size collapses).
+    pub max_steps: usize,
 }
 
 impl Default for SimOptions {
@@ -26,7 +29,8 @@ impl Default for SimOptions {
             dt_s: 0.01,
             rtol: 1e-6,
             atol: 1e-8,
-            divergence_bound: 1e3,
+            divergence_bound: 10.0,
+            max_steps: 400_000,
         }
     }
 }
@@ -79,6 +83,7 @@ pub fn simulate(lp: &mut NetworkLoop, opts: &SimOptions) -> NetworkRun {
         rtol: opts.rtol,
         atol: opts.atol,
         divergence_bound: opts.divergence_bound,
+        max_steps: opts.max_steps,
         ..Options::default()
     };
     let sol = solve(lp, 0.0, opts.horizon_s, &grid, &options);

@@ -786,6 +786,7 @@ pub fn parse_network_scenario(
         rtol: cx.positive(&s.rtol, "simulation.rtol", defaults.rtol)?,
         atol: cx.positive(&s.atol, "simulation.atol", defaults.atol)?,
         divergence_bound: defaults.divergence_bound,
+        max_steps: defaults.max_steps,
     };
     let cond = raw
         .conditions

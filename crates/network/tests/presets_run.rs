@@ -1,0 +1,19 @@
+//! Runs the four SPEC 3 presets on the multibody ship arms (slow in debug builds: run with
+//! `cargo test -p lacs-network --release --test presets_run -- --ignored --nocapture`).
+
+use lacs_network::{load_network_scenario, run_network};
+
+#[test]
+#[ignore = "about a second per preset in release, much longer in debug"]
+fn presets_run_and_report() {
+    for name in [
+        "net-sync",
+        "net-consensus",
+        "net-leader-const",
+        "net-leader-sine",
+    ] {
+        let sc = load_network_scenario(name, &[]).unwrap();
+        let res = run_network(&sc).unwrap();
+        println!("{}", serde_json::to_string(&res).unwrap());
+    }
+}
