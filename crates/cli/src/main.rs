@@ -1,6 +1,7 @@
 //! `lacs`: model-free adaptive control of underactuated robots with delays — simulate a scenario,
 //! analyse its delay robustness, and reproduce the dissertation's figures.
 
+mod analyze_cmd;
 mod commands;
 mod sweep_cmd;
 
@@ -106,6 +107,11 @@ enum Command {
     Delay {
         #[command(subcommand)]
         action: DelayAction,
+    },
+    /// Analyses of linear delay systems: characteristic roots and Hopf curves.
+    Analyze {
+        #[command(subcommand)]
+        action: analyze_cmd::AnalyzeAction,
     },
     /// Parameter sweeps: a metric over a grid of scenario overrides, resumable and shardable.
     Sweep(sweep_cmd::SweepArgs),
@@ -221,6 +227,7 @@ fn main() -> ExitCode {
         } => commands::critical(
             &scenario, bound, horizon, tol, max_delay, scan, json, &overrides,
         ),
+        Command::Analyze { action } => analyze_cmd::run(action),
         Command::Sweep(args) => sweep_cmd::sweep(args),
         Command::Reproduce { out, quick, only } => {
             commands::reproduce(&out, quick, only.as_deref())
