@@ -3,6 +3,7 @@
 
 pub mod critical_delay;
 pub mod metrics;
+pub mod pade_bound;
 pub mod sweep;
 
 pub use critical_delay::{CriticalDelay, CriticalDelayOptions, critical_delay};
