@@ -38,6 +38,13 @@ pub enum PlantError {
         /// The file (or label) the arm came from.
         source_name: String,
     },
+    /// The plant offers no model for computed torque ([`crate::Plant::model_torque`]).
+    #[error("the plant offers no model for computed torque")]
+    NoModel,
+    /// The model-based torque is undefined at this state (a singular mass matrix of the
+    /// unactuated coordinates, or non-finite values).
+    #[error("computed torque undefined at this state: {0}")]
+    Singular(&'static str),
     /// The multibody layer refused the model or the evaluation (e.g. a URDF parse error or a
     /// mass matrix that is not positive definite).
     #[error(transparent)]

@@ -96,4 +96,20 @@ pub trait Plant: Send + Sync {
     fn measurement(&self) -> Measurement;
     /// Right-hand side ẋ = f(t, x, u). Must not allocate.
     fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]);
+    /// The model-based ("computed") torque: the inputs `u` that give the measured channels the
+    /// accelerations `accel` at time t and state x (q̈ of a position channel, v̇ of a rate
+    /// channel, in channel order), with the unactuated coordinates moving as the full model says
+    /// — collocated partial feedback linearisation with the plant's own M(q), h(q, q̇) and
+    /// platform forces (the "perfect cancellation" ideal the adaptive controller is compared
+    /// against). Must not allocate. The default: the plant offers no model.
+    fn model_torque(
+        &self,
+        t: f64,
+        x: &[f64],
+        accel: &[f64],
+        u: &mut [f64],
+    ) -> Result<(), error::PlantError> {
+        let _ = (t, x, accel, u);
+        Err(error::PlantError::NoModel)
+    }
 }

@@ -43,6 +43,12 @@ struct Scratch {
     q: Vec<f64>,
     qd: Vec<f64>,
     tau: Vec<f64>,
+    /// Computed torque: accelerations of every coordinate (multibody order).
+    acc: Vec<f64>,
+    /// Computed torque: the unactuated block of M (row-major), then its Cholesky factor.
+    muu: Vec<f64>,
+    /// Computed torque: right-hand side, then the unactuated accelerations.
+    bu: Vec<f64>,
 }
 
 impl Scratch {
@@ -53,6 +59,9 @@ impl Scratch {
             q: vec![0.0; n],
             qd: vec![0.0; n],
             tau: vec![0.0; n],
+            acc: vec![0.0; n],
+            muu: vec![0.0; n * n],
+            bu: vec![0.0; n],
         }
     }
 }
@@ -244,7 +253,9 @@ impl TreeCore {
             return;
         }
         let mut guard = lock(&self.scratch);
-        let Scratch { data, q, qd, tau } = &mut *guard;
+        let Scratch {
+            data, q, qd, tau, ..
+        } = &mut *guard;
         for (i, &m) in self.to_model.iter().enumerate() {
             q[m] = x[i];
             qd[m] = x[n + i];
@@ -261,6 +272,76 @@ impl TreeCore {
                 }
             }
             Err(_) => dx.fill(f64::NAN),
+        }
+    }
+
+    /// Computed torque (collocated partial feedback linearisation): with q̈_a = `accel`, the
+    /// unactuated rows M_ua q̈_a + M_uu q̈_u = Q_u − h_u give q̈_u, and the actuated rows give
+    /// u = M_aa q̈_a + M_au q̈_u + h_a − Q_a, where Q holds the platform forces at (t, q, q̇).
+    pub(crate) fn model_torque(
+        &self,
+        t: f64,
+        x: &[f64],
+        accel: &[f64],
+        u: &mut [f64],
+    ) -> Result<(), PlantError> {
+        let n = self.nq();
+        check_len("x", x.len(), 2 * n)?;
+        check_len("accel", accel.len(), self.n_act)?;
+        check_len("u", u.len(), self.n_act)?;
+        let mut guard = lock(&self.scratch);
+        let Scratch {
+            data,
+            q,
+            qd,
+            tau,
+            acc,
+            muu,
+            bu,
+        } = &mut *guard;
+        for (i, &m) in self.to_model.iter().enumerate() {
+            q[m] = x[i];
+            qd[m] = x[n + i];
+        }
+        // tau := Q − h (platform forces minus bias forces), multibody order.
+        tau.fill(0.0);
+        self.forces.add_to(t, q, qd, tau)?;
+        let h = bias_forces(&self.model, data, q, qd)?;
+        for (f, hi) in tau.iter_mut().zip(h) {
+            *f -= hi;
+        }
+        let m = crba(&self.model, data, q)?;
+        let (act, un) = self.to_model.split_at(self.n_act);
+        let nu = un.len();
+        for (k, &a) in act.iter().enumerate() {
+            acc[a] = accel[k];
+        }
+        for (r, &ur) in un.iter().enumerate() {
+            let coupling: f64 = act.iter().map(|&a| m[(ur, a)] * acc[a]).sum();
+            bu[r] = tau[ur] - coupling;
+            for (c, &uc) in un.iter().enumerate() {
+                muu[r * nu + c] = m[(ur, uc)];
+            }
+        }
+        if nu > 0 {
+            if !cholesky(&mut muu[..nu * nu], nu) {
+                return Err(PlantError::Singular(
+                    "the unactuated block of M is not positive definite",
+                ));
+            }
+            cholesky_solve(&muu[..nu * nu], nu, &mut bu[..nu]);
+        }
+        for (r, &ur) in un.iter().enumerate() {
+            acc[ur] = bu[r];
+        }
+        for (k, &a) in act.iter().enumerate() {
+            let row: f64 = (0..n).map(|j| m[(a, j)] * acc[j]).sum();
+            u[k] = row - tau[a];
+        }
+        if u.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(PlantError::Singular("non-finite torque"))
         }
     }
 
@@ -489,6 +570,8 @@ struct RoverScratch {
     mr: Vec<f64>,
     /// Sᵀ f, then ẇ.
     wd: Vec<f64>,
+    /// Computed torque: ẇ.
+    acc: Vec<f64>,
 }
 
 impl RoverScratch {
@@ -500,6 +583,7 @@ impl RoverScratch {
             f: vec![0.0; n],
             mr: vec![0.0; k * k],
             wd: vec![0.0; k],
+            acc: vec![0.0; k],
         }
     }
 }
@@ -665,44 +749,41 @@ impl RoverCore {
         Measurement::Lagrangian { channels }
     }
 
-    /// ẋ = [q̇ = S(q) w | ẇ] from (2.98)–(2.100): Sᵀ M S ẇ = Sᵀ(τ − h − M Ṡ w) (with the Ṡ w
-    /// term that the printed (2.100) drops); NaN on wrong lengths or a singular Sᵀ M S.
-    pub(crate) fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        let (na, nq, nx) = (self.na(), self.nq(), self.state_dim());
-        if x.len() != nx || u.len() != self.input_dim() || dx.len() != nx {
-            dx.fill(f64::NAN);
-            return;
-        }
-        let mut guard = lock(&self.scratch);
-        let RoverScratch { tree, h, f, mr, wd } = &mut *guard;
-        let Scratch { data, q, qd, tau } = tree;
+    /// Fills the scratch with the reduced equations at (t, x) with inputs `u` (zero when
+    /// `None`): `mr` = Sᵀ M S (lower triangle, row-major k×k), `wd` = Sᵀ(τ − h − M Ṡ w) (with the
+    /// Ṡ w term that the printed (2.100) drops), `qd` = S w; false if the multibody layer refuses.
+    fn reduce(&self, t: f64, x: &[f64], u: Option<&[f64]>, sc: &mut RoverScratch) -> bool {
+        let (na, nq) = (self.na(), self.nq());
+        let RoverScratch {
+            tree, h, f, mr, wd, ..
+        } = sc;
+        let Scratch {
+            data, q, qd, tau, ..
+        } = tree;
         for (i, &m) in self.to_model.iter().enumerate() {
             q[m] = x[i];
         }
         let w = &x[nq..];
         self.map.rates(q, w, qd);
         tau.fill(0.0);
-        for k in 0..na {
-            tau[self.to_model[k]] = u[k];
-        }
         let (sn, cs) = q[PHI_H].sin_cos();
-        tau[PHI_H] += u[na];
-        tau[X_V] += cs * u[na + 1];
-        tau[Y_V] += sn * u[na + 1];
+        if let Some(u) = u {
+            for k in 0..na {
+                tau[self.to_model[k]] = u[k];
+            }
+            tau[PHI_H] += u[na];
+            tau[X_V] += cs * u[na + 1];
+            tau[Y_V] += sn * u[na + 1];
+        }
         if self.forces.add_to(t, q, qd, tau).is_err() {
-            dx.fill(f64::NAN);
-            return;
+            return false;
         }
         match bias_forces(&self.model, data, q, qd) {
             Ok(b) => h.copy_from_slice(b),
-            Err(_) => {
-                dx.fill(f64::NAN);
-                return;
-            }
+            Err(_) => return false,
         }
         let Ok(m) = crba(&self.model, data, q) else {
-            dx.fill(f64::NAN);
-            return;
+            return false;
         };
         // Ṡ w is non-zero only in x_v, y_v: (−sin φ_h, cos φ_h) φ̇_h s.
         let (s, phid) = (w[na + 1], w[na + 2]);
@@ -725,15 +806,92 @@ impl RoverCore {
                 mr[a * k + b] = v;
             }
         }
+        true
+    }
+
+    /// ẋ = [q̇ = S(q) w | ẇ] from (2.98)–(2.100): Sᵀ M S ẇ = Sᵀ(τ − h − M Ṡ w) (with the Ṡ w
+    /// term that the printed (2.100) drops); NaN on wrong lengths or a singular Sᵀ M S.
+    pub(crate) fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        let (na, nq, nx) = (self.na(), self.nq(), self.state_dim());
+        if x.len() != nx || u.len() != self.input_dim() || dx.len() != nx {
+            dx.fill(f64::NAN);
+            return;
+        }
+        let mut guard = lock(&self.scratch);
+        if !self.reduce(t, x, Some(u), &mut guard) {
+            dx.fill(f64::NAN);
+            return;
+        }
+        let RoverScratch { tree, mr, wd, .. } = &mut *guard;
+        let k = na + 3;
         if !cholesky(mr, k) {
             dx.fill(f64::NAN);
             return;
         }
         cholesky_solve(mr, k, wd);
         for (i, &mi) in self.to_model.iter().enumerate() {
-            dx[i] = qd[mi];
+            dx[i] = tree.qd[mi];
         }
         dx[nq..].copy_from_slice(wd);
+    }
+
+    /// Index in w = [arm rates …, φ̇_p, s, φ̇_h] of the rate driven by input (and channel) j:
+    /// the arm joints, then the heading (u_h, conjugate to φ̇_h) and the speed (u_s, to s).
+    fn w_index(&self, j: usize) -> usize {
+        let na = self.na();
+        if j < na {
+            j
+        } else if j == na {
+            na + 2
+        } else {
+            na + 1
+        }
+    }
+
+    /// Computed torque on the reduced equations (2.100): with the actuated rates of w
+    /// accelerating at `accel` (channel order: q̈ of each arm joint, φ̈_h, ṡ), the pitch row
+    /// gives φ̈_p and the actuated rows give u = (Sᵀ M S ẇ − Sᵀ(Q − h − M Ṡ w)) on the actuated
+    /// rates (Sᵀ B is the identity on them).
+    pub(crate) fn model_torque(
+        &self,
+        t: f64,
+        x: &[f64],
+        accel: &[f64],
+        u: &mut [f64],
+    ) -> Result<(), PlantError> {
+        let (na, ni) = (self.na(), self.input_dim());
+        check_len("x", x.len(), self.state_dim())?;
+        check_len("accel", accel.len(), ni)?;
+        check_len("u", u.len(), ni)?;
+        let mut guard = lock(&self.scratch);
+        if !self.reduce(t, x, None, &mut guard) {
+            return Err(PlantError::Singular(
+                "the multibody model refused the state",
+            ));
+        }
+        let RoverScratch { mr, wd, acc, .. } = &mut *guard;
+        let k = na + 3;
+        let at = |a: usize, b: usize| if a >= b { mr[a * k + b] } else { mr[b * k + a] };
+        let pitch = na;
+        let mut rhs = wd[pitch];
+        for (j, &aj) in accel.iter().enumerate() {
+            acc[self.w_index(j)] = aj;
+            rhs -= at(pitch, self.w_index(j)) * aj;
+        }
+        let m_pp = at(pitch, pitch);
+        if m_pp.is_nan() || m_pp <= 0.0 {
+            return Err(PlantError::Singular("the pitch inertia is not positive"));
+        }
+        acc[pitch] = rhs / m_pp;
+        for (j, uj) in u.iter_mut().enumerate() {
+            let a = self.w_index(j);
+            *uj = (0..k).map(|b| at(a, b) * acc[b]).sum::<f64>() - wd[a];
+        }
+        if u.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(PlantError::Singular("non-finite torque"))
+        }
     }
 
     /// The unconstrained Lagrangian (2.97) in plant coordinate order: `qd` holds all six (or

@@ -365,4 +365,13 @@ impl Plant for ShipArms {
     fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
         self.core.rhs(t, x, u, dx)
     }
+    fn model_torque(
+        &self,
+        t: f64,
+        x: &[f64],
+        accel: &[f64],
+        u: &mut [f64],
+    ) -> Result<(), PlantError> {
+        self.core.model_torque(t, x, accel, u)
+    }
 }

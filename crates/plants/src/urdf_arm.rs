@@ -210,4 +210,16 @@ impl Plant for UrdfArm {
             Core::Rover(c) => c.rhs(t, x, u, dx),
         }
     }
+    fn model_torque(
+        &self,
+        t: f64,
+        x: &[f64],
+        accel: &[f64],
+        u: &mut [f64],
+    ) -> Result<(), crate::error::PlantError> {
+        match &self.core {
+            Core::Tree(c) => c.model_torque(t, x, accel, u),
+            Core::Rover(c) => c.model_torque(t, x, accel, u),
+        }
+    }
 }
