@@ -2,8 +2,12 @@
 //! parallel, resumable, shardable parameter sweeps of both.
 
 pub mod critical_delay;
+pub mod dde_spectrum;
+pub mod linearize;
+pub mod lti_margin;
 pub mod metrics;
 pub mod pade_bound;
+pub mod scalar_l1;
 pub mod sweep;
 
 pub use critical_delay::{CriticalDelay, CriticalDelayOptions, critical_delay};
