@@ -23,6 +23,19 @@
 //! * [`Method::Rk4`]: classic RK4 with a fixed step and a cubic Hermite continuous extension
 //!   (one extra right-hand-side evaluation per step at the step end, reused as the next first
 //!   stage), for comparisons.
+//! * [`Method::Rodas4`]: RODAS 4(3) of Hairer & Wanner (HNW II, Sec. IV.7), an L-stable,
+//!   stiffly accurate Rosenbrock method with 6 stages and 5 right-hand-side evaluations per step.
+//!   ∂f/∂x and ∂f/∂t are formed by forward differences at the start of each step (dim + 1
+//!   evaluations, kept across the step's rejected attempts) and E = I/(hγ) − J is factorised by a
+//!   small hand-written dense LU (the systems have a few dozen unknowns, below the size where a
+//!   linear-algebra crate pays off, and the factors live in preallocated storage). Step control
+//!   is the code's: h / clamp(err^¼ / 0.9, 1/6, 5) with Gustafsson's predictive controller. Its
+//!   3rd-order continuous extension is written into the same dense history, so delayed lookups,
+//!   the iteration of steps longer than a delay, breakpoints, discrete updates and every
+//!   [`Outcome`] work as for DOPRI5. Delayed terms are not in the Jacobian: they are explicit, read
+//!   from the history. It pays when the steps of the explicit method are limited by stability
+//!   (Van der Pol at μ = 1000, Robertson, x' = −10⁵ x + …); when fast but undamped dynamics
+//!   limit the steps by accuracy, its Jacobian costs more than the steps it saves.
 //!
 //! ## Delays shorter than the step
 //!
@@ -66,6 +79,7 @@
 
 mod breakpoints;
 mod history;
+mod lu;
 mod options;
 mod problem;
 mod solution;

@@ -13,9 +13,17 @@ pub enum Method {
         /// The fixed step (seconds, > 0).
         h: f64,
     },
+    /// Adaptive RODAS 4(3) of Hairer & Wanner: an L-stable, stiffly accurate Rosenbrock method
+    /// (6 stages, 5 right-hand-side evaluations, one LU factorisation per step) with a
+    /// forward-difference Jacobian formed once per step and kept across rejected attempts, the
+    /// code's step control (Gustafsson's predictive controller) and its 3rd-order continuous
+    /// extension as dense history. For loops whose fast modes are strongly damped (a stiff
+    /// right-hand side), where an explicit method's steps are limited by stability.
+    Rodas4,
 }
 
-/// Solver settings. `rtol`, `atol`, `h_max` and `h_init` only steer [`Method::DormandPrince45`].
+/// Solver settings. `rtol`, `atol`, `h_max` and `h_init` steer the adaptive methods
+/// ([`Method::DormandPrince45`], [`Method::Rodas4`]); [`Method::Rk4`] ignores them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
     /// The integration scheme.

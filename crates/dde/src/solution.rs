@@ -58,8 +58,14 @@ pub struct Stats {
     pub accepted: usize,
     /// Rejected steps.
     pub rejected: usize,
-    /// Right-hand-side evaluations (including the starting-step estimate).
+    /// Right-hand-side evaluations (including the starting-step estimate and, for
+    /// [`crate::Method::Rodas4`], the finite-difference Jacobians).
     pub rhs_evals: usize,
+    /// Jacobians formed ([`crate::Method::Rodas4`]: one per accepted step, kept across its
+    /// rejected attempts; 0 for the explicit methods).
+    pub jacobians: usize,
+    /// LU factorisations of I/(hγ) − J ([`crate::Method::Rodas4`]: one per attempted step).
+    pub decompositions: usize,
     /// Largest number of steps held in the dense history at once (bounded by the largest delay,
     /// not by the horizon).
     pub peak_history_steps: usize,

@@ -8,6 +8,8 @@ use crate::problem::DdeProblem;
 use crate::solution::{DivergenceCause, Outcome, Solution, Stats};
 use crate::tableau::*;
 
+mod rodas;
+
 fn all_finite(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
@@ -123,15 +125,15 @@ impl Run<'_> {
 
     /// Bookkeeping after a step to `t_new` was accepted and recorded, with `self.x` holding the
     /// new state: discrete update, output sampling, history pruning, the next first stage
-    /// (`fsal` reused unless the state jumped, a breakpoint was reached, or the end-of-step
-    /// stages read the left limit of a jump) and the stop checks.
+    /// (stage `fsal` of `first_stage` reused unless the state jumped, a breakpoint was reached,
+    /// or the end-of-step stages read the left limit of a jump; `None` for a method that
+    /// evaluates its own first stage) and the stop checks.
     fn accept<P: DdeProblem + ?Sized>(
         &mut self,
         problem: &mut P,
         t_new: f64,
         landing: bool,
-        work: &mut Work,
-        fsal: usize,
+        first_stage: Option<(&mut Work, usize)>,
     ) -> Result<(), Outcome> {
         let stale_fsal = self.history.hit_jump();
         self.t = t_new;
@@ -149,6 +151,9 @@ impl Run<'_> {
         if changed && !all_finite(&self.x) {
             return Err(non_finite(t_new));
         }
+        let Some((work, fsal)) = first_stage else {
+            return self.check_norm(problem, t_new);
+        };
         if changed || landing || stale_fsal {
             if t_new < self.t_end {
                 let mut k1 = std::mem::take(&mut work.k[0]);
@@ -164,6 +169,11 @@ impl Run<'_> {
         } else {
             work.k.swap(0, fsal);
         }
+        self.check_norm(problem, t_new)
+    }
+
+    /// The divergence checks on the accepted state at `t_new`.
+    fn check_norm<P: DdeProblem + ?Sized>(&self, problem: &P, t_new: f64) -> Result<(), Outcome> {
         let norm = problem.monitor_norm(t_new, &self.x);
         if norm.is_nan() {
             return Err(non_finite(t_new));
@@ -300,7 +310,7 @@ impl Run<'_> {
                 let slot = self.history.push_step(t, t_new);
                 dp5_dense(slot, &self.x, &w, hh);
                 std::mem::swap(&mut self.x, &mut w.ynew);
-                if let Err(outcome) = self.accept(problem, t_new, landing, &mut w, 6) {
+                if let Err(outcome) = self.accept(problem, t_new, landing, Some((&mut w, 6))) {
                     return outcome;
                 }
             } else {
@@ -468,7 +478,7 @@ impl Run<'_> {
             let slot = self.history.push_step(t, t_new);
             hermite(slot, &self.x, &w.ynew, &w.k[0], &w.k[4], hh);
             std::mem::swap(&mut self.x, &mut w.ynew);
-            if let Err(outcome) = self.accept(problem, t_new, landing, &mut w, 4) {
+            if let Err(outcome) = self.accept(problem, t_new, landing, Some((&mut w, 4))) {
                 return outcome;
             }
         }
@@ -580,6 +590,7 @@ pub fn solve<P: DdeProblem + ?Sized>(
         match options.method {
             Method::DormandPrince45 => run.dormand_prince(problem),
             Method::Rk4 { h } => run.rk4(problem, h),
+            Method::Rodas4 => run.rodas(problem),
         }
     };
     run.stats.peak_history_steps = run.history.peak();

@@ -54,3 +54,62 @@ pub(crate) const EXPO1: f64 = 0.2 - BETA * 0.75;
 pub(crate) const FACC1: f64 = 5.0;
 /// h_new ≤ h / FACC2 = 10 h.
 pub(crate) const FACC2: f64 = 0.1;
+
+/// Coefficients of RODAS, the L-stable, stiffly accurate Rosenbrock method of order 4(3) of
+/// Hairer & Wanner (HNW II, Sec. IV.7, Table 7.2 and the code `RODAS`, method 1), in the
+/// transformed variables of that code: with E = I/(hγ) − J, stage i solves
+/// E k_i = f(t + c_i h, x + Σ_j a_ij k_j) + d_i h ∂f/∂t + Σ_j (c_ij / h) k_j, the new state is
+/// x + k_1·a_51 + … + k_4·a_54 + k_5 + k_6 and k_6 is the error estimate.
+pub(crate) mod rodas {
+    pub(crate) const GAMMA: f64 = 0.25;
+    pub(crate) const C2: f64 = 0.386;
+    pub(crate) const C3: f64 = 0.21;
+    pub(crate) const C4: f64 = 0.63;
+    pub(crate) const D1: f64 = 0.25;
+    pub(crate) const D2: f64 = -0.1043;
+    pub(crate) const D3: f64 = 0.1035;
+    pub(crate) const D4: f64 = -0.036_200_000_000_000_23;
+    pub(crate) const A21: f64 = 1.544;
+    pub(crate) const A31: f64 = 0.946_678_528_081_582_6;
+    pub(crate) const A32: f64 = 0.255_701_169_898_328_4;
+    pub(crate) const A41: f64 = 3.314_825_187_068_521;
+    pub(crate) const A42: f64 = 2.896_124_015_972_201;
+    pub(crate) const A43: f64 = 0.998_641_913_997_781_7;
+    pub(crate) const A51: f64 = 1.221_224_509_226_641;
+    pub(crate) const A52: f64 = 6.019_134_481_288_629;
+    pub(crate) const A53: f64 = 12.537_083_329_320_87;
+    pub(crate) const A54: f64 = -0.687_886_036_105_895;
+    pub(crate) const C21: f64 = -5.6688;
+    pub(crate) const C31: f64 = -2.430_093_356_833_875;
+    pub(crate) const C32: f64 = -0.206_359_915_709_191_5;
+    pub(crate) const C41: f64 = -0.107_352_905_815_137_5;
+    pub(crate) const C42: f64 = -9.594_562_251_023_355;
+    pub(crate) const C43: f64 = -20.470_286_148_096_16;
+    pub(crate) const C51: f64 = 7.496_443_313_967_647;
+    pub(crate) const C52: f64 = -10.246_804_314_643_52;
+    pub(crate) const C53: f64 = -33.999_903_528_199_05;
+    pub(crate) const C54: f64 = 11.708_908_932_061_6;
+    pub(crate) const C61: f64 = 8.083_246_795_921_522;
+    pub(crate) const C62: f64 = -7.981_132_988_064_893;
+    pub(crate) const C63: f64 = -31.521_594_328_743_71;
+    pub(crate) const C64: f64 = 16.319_305_431_231_36;
+    pub(crate) const C65: f64 = -6.058_818_238_834_054;
+    /// Dense output: p(θ) = x (1 − θ) + θ (x_new + (1 − θ) (q2 + θ q3)) with
+    /// q2 = Σ D2j k_j and q3 = Σ D3j k_j (order 3).
+    pub(crate) const D21: f64 = 10.126_235_083_445_86;
+    pub(crate) const D22: f64 = -7.487_995_877_610_167;
+    pub(crate) const D23: f64 = -34.800_918_615_557_47;
+    pub(crate) const D24: f64 = -7.992_771_707_568_823;
+    pub(crate) const D25: f64 = 1.025_137_723_295_662;
+    pub(crate) const D31: f64 = -0.676_280_339_280_125_3;
+    pub(crate) const D32: f64 = 6.087_714_651_680_015;
+    pub(crate) const D33: f64 = 16.430_843_208_924_78;
+    pub(crate) const D34: f64 = 24.767_225_114_183_86;
+    pub(crate) const D35: f64 = -6.594_389_125_716_872;
+    /// Step-control safety factor of RODAS.
+    pub(crate) const SAFE: f64 = 0.9;
+    /// h_new ≥ h / FAC1 = h / 5.
+    pub(crate) const FAC1: f64 = 5.0;
+    /// h_new ≤ h / FAC2 = 6 h.
+    pub(crate) const FAC2: f64 = 1.0 / 6.0;
+}

@@ -65,7 +65,11 @@ impl DdeProblem for Growth {
 fn steps_land_on_user_and_delay_breakpoints() {
     let d = 0.7;
     let expected = [1.234, d, d + d, d + d + d, d + d + d + d];
-    for method in [Method::DormandPrince45, Method::Rk4 { h: 0.3 }] {
+    for method in [
+        Method::DormandPrince45,
+        Method::Rk4 { h: 0.3 },
+        Method::Rodas4,
+    ] {
         let opts = Options {
             method,
             rtol: 1e-3,
@@ -96,36 +100,39 @@ fn steps_land_on_user_and_delay_breakpoints() {
 }
 
 /// x' = x with divergence bound 10 diverges at t ≈ ln 10 (within one step of h_max = 1e-3), with
-/// the norm just above 10, and no output after the divergence time.
+/// the norm just above 10, and no output after the divergence time, for DOPRI5 and RODAS.
 #[test]
 fn growth_diverges_at_ln_10() {
-    let opts = Options {
-        divergence_bound: 10.0,
-        h_max: 1e-3,
-        ..Options::default()
-    };
-    let grid = uniform_grid(0.0, 5.0, 0.01);
-    let sol = solve(&mut Growth, 0.0, 5.0, &grid, &opts);
-    let Outcome::Diverged {
-        t,
-        cause: DivergenceCause::NormExceeded { norm },
-    } = sol.outcome
-    else {
-        panic!("expected divergence, got {:?}", sol.outcome);
-    };
-    let ln10 = 10f64.ln();
-    assert!(t >= ln10 && t <= ln10 + 1e-3, "t = {t}");
-    assert!(
-        norm > 10.0 && norm < 10.0 * (1e-3f64).exp() + 1e-6,
-        "norm = {norm}"
-    );
-    assert_eq!(sol.final_time(), t);
-    assert!(*sol.t.last().unwrap() <= t);
-    assert_eq!(sol.t.len(), (t / 0.01).floor() as usize + 1);
+    for method in [Method::DormandPrince45, Method::Rodas4] {
+        let opts = Options {
+            divergence_bound: 10.0,
+            h_max: 1e-3,
+            method,
+            ..Options::default()
+        };
+        let grid = uniform_grid(0.0, 5.0, 0.01);
+        let sol = solve(&mut Growth, 0.0, 5.0, &grid, &opts);
+        let Outcome::Diverged {
+            t,
+            cause: DivergenceCause::NormExceeded { norm },
+        } = sol.outcome
+        else {
+            panic!("expected divergence, got {:?}", sol.outcome);
+        };
+        let ln10 = 10f64.ln();
+        assert!(t >= ln10 && t <= ln10 + 1e-3, "t = {t}");
+        assert!(
+            norm > 10.0 && norm < 10.0 * (1e-3f64).exp() + 1e-6,
+            "norm = {norm}"
+        );
+        assert_eq!(sol.final_time(), t);
+        assert!(*sol.t.last().unwrap() <= t);
+        assert_eq!(sol.t.len(), (t / 0.01).floor() as usize + 1);
+    }
 }
 
 /// A right-hand side that returns NaN past t = 0.5 stops the run as a non-finite divergence
-/// near 0.5, for both methods; so does a NaN injected by a discrete update, and a NaN initial
+/// near 0.5, for every method; so does a NaN injected by a discrete update, and a NaN initial
 /// state.
 #[test]
 fn non_finite_values_are_detected() {
@@ -145,7 +152,11 @@ fn non_finite_values_are_detected() {
             dx[1] = if t > 0.5 { f64::NAN } else { -x[1] };
         }
     }
-    for method in [Method::DormandPrince45, Method::Rk4 { h: 0.01 }] {
+    for method in [
+        Method::DormandPrince45,
+        Method::Rk4 { h: 0.01 },
+        Method::Rodas4,
+    ] {
         let opts = Options {
             method,
             ..Options::default()
@@ -184,12 +195,18 @@ fn non_finite_values_are_detected() {
             false
         }
     }
-    let sol = solve(&mut NanUpdate, 0.0, 3.0, &[], &Options::default());
-    assert!(
-        matches!(sol.outcome, Outcome::Diverged { t, cause: DivergenceCause::NonFinite } if t > 1.0),
-        "{:?}",
-        sol.outcome
-    );
+    for method in [Method::DormandPrince45, Method::Rodas4] {
+        let opts = Options {
+            method,
+            ..Options::default()
+        };
+        let sol = solve(&mut NanUpdate, 0.0, 3.0, &[], &opts);
+        assert!(
+            matches!(sol.outcome, Outcome::Diverged { t, cause: DivergenceCause::NonFinite } if t > 1.0),
+            "{method:?}: {:?}",
+            sol.outcome
+        );
+    }
 
     struct NanStart;
     impl DdeProblem for NanStart {
