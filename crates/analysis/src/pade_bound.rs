@@ -800,12 +800,13 @@ impl PadeBound {
         ])
     }
 
-    /// The smallest bandwidth k for which the condition (4.103) holds at ε = 0 (4.53), by
-    /// bisection on [k_lo, k_hi] to relative resolution `rel_tol`, in the three readings
-    /// (safe = from upper bounds, the largest). `None` when it fails at `k_hi` or holds at `k_lo`.
+    /// The smallest bandwidth k for which the condition (4.103) holds at ε = 0 (4.53), with ρ_ref
+    /// chosen at each k by `choice`, by bisection on [k_lo, k_hi] to relative resolution
+    /// `rel_tol`, in the three readings (safe = from upper bounds, the largest). `None` when it
+    /// fails at `k_hi` or holds already at `k_lo`.
     pub fn critical_k(
         &self,
-        rho: f64,
+        choice: RhoChoice,
         k_lo: f64,
         k_hi: f64,
         rel_tol: f64,
@@ -816,8 +817,12 @@ impl PadeBound {
                 "need 0 < k_lo < k_hi and rel_tol in (0, 1)".into(),
             ));
         }
-        let lo0 = self.holds_at_zero(k_lo, rho)?;
-        let hi0 = self.holds_at_zero(k_hi, rho)?;
+        let holds = |k: f64| -> Result<[bool; 3]> {
+            let rho = self.rho_for(k, choice)?;
+            self.holds_at_zero(k, rho)
+        };
+        let lo0 = holds(k_lo)?;
+        let hi0 = holds(k_hi)?;
         let mut out = [None; 3];
         for i in 0..3 {
             if lo0[i] || !hi0[i] {
@@ -826,7 +831,7 @@ impl PadeBound {
             let (mut lo, mut hi) = (k_lo, k_hi);
             while hi - lo > rel_tol * hi {
                 let mid = (lo * hi).sqrt();
-                if self.holds_at_zero(mid, rho)?[i] {
+                if holds(mid)?[i] {
                     hi = mid;
                 } else {
                     lo = mid;

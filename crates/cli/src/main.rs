@@ -3,6 +3,7 @@
 
 mod analyze_cmd;
 mod commands;
+mod pade_cmd;
 mod sweep_cmd;
 
 use clap::{Parser, Subcommand};
