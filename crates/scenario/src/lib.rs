@@ -12,7 +12,7 @@ pub mod scenario;
 pub mod schema;
 
 pub use error::ScenarioError;
-pub use scenario::{BuildError, ControllerSpec, FilterSpec, PlantSpec, Scenario};
+pub use scenario::{BuildError, ControllerKind, ControllerSpec, FilterSpec, PlantSpec, Scenario};
 
 use schema::RawScenario;
 

@@ -7,6 +7,7 @@ use lacs_control::adaptive::{
 };
 use lacs_control::filter::LowPassFilter;
 use lacs_control::lyapunov::is_hurwitz;
+use lacs_plants::Channel;
 use lacs_plants::chapter4::{Chapter4Plant, Example, LinearPart};
 use lacs_plants::error::PlantError;
 use lacs_plants::fixed_arm::FixedArm;
@@ -15,7 +16,9 @@ use lacs_plants::ship_arm::ShipArm;
 use lacs_plants::ship_arms::ShipArms;
 use lacs_plants::urdf_arm::{Platform, UrdfArm};
 use lacs_plants::{Measurement, Plant};
-use lacs_sim::{ClosedLoop, HeldNoise, LoopConfig, Reference, Signal, SimOptions};
+use lacs_sim::{
+    Baseline, BaselineKind, ClosedLoop, HeldNoise, LoopConfig, Reference, Signal, SimOptions,
+};
 use nalgebra::DMatrix;
 use std::ops::Range;
 use std::path::PathBuf;
@@ -108,9 +111,20 @@ pub enum FilterSpec {
     },
 }
 
+/// Which controller closes the loop (`[controller] kind`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ControllerKind {
+    /// The adaptive controller (2.72)–(2.75), tuned by the other fields of [`ControllerSpec`].
+    Adaptive,
+    /// A PD or computed-torque baseline with these gains (robot plants only).
+    Baseline(Baseline),
+}
+
 /// Controller tuning.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControllerSpec {
+    /// The adaptive controller or a baseline.
+    pub kind: ControllerKind,
     /// Filtered or model-reference.
     pub variant: Variant,
     /// Adaptive gain Γ.
@@ -181,6 +195,23 @@ impl Scenario {
     pub fn build_loop(&self) -> Result<ClosedLoop, BuildError> {
         let c = &self.controller;
         let plant = self.plant.build().map_err(|e| BuildError(e.to_string()))?;
+        if let ControllerKind::Baseline(baseline) = &c.kind {
+            let config = LoopConfig {
+                input_delay_s: self.input_delay_s,
+                predictor_delay_s: self.predictor_delay_s,
+                lambda: c.lambda.clone(),
+                output_matrix: self.plant.output_matrix(),
+                reference: self.reference.clone(),
+                noise: self.noise.clone(),
+            };
+            return ClosedLoop::with_baseline(
+                plant,
+                self.initial_state.clone(),
+                baseline.clone(),
+                config,
+            )
+            .map_err(|e| BuildError(e.to_string()));
+        }
         let b = self.plant.input_matrix(plant.input_dim());
         let m = b.ncols();
         let filters = (0..m)
@@ -647,7 +678,9 @@ pub(crate) fn validate(
             ));
         }
     }
+    let kind = controller_kind(&cx, c, &c_span, &measurement, &a_m, &lambda)?;
     let controller = ControllerSpec {
+        kind,
         variant,
         gamma,
         a_m,
@@ -786,6 +819,121 @@ pub(crate) fn validate(
         noise,
         simulation,
     })
+}
+
+/// `[controller] kind`, `kp`, `kd`: the adaptive controller, or a baseline whose gains default
+/// (computed torque only) to the error poles of the adaptive design's reference system: with
+/// r = ė + λ e (2.49) and ṙ = a r (a the diagonal of A_m), e obeys (s + λ)(s − a) e = 0, so
+/// K_d = λ − a, K_p = −λ a; a rate channel (r = e_v) gets K_d = −a.
+fn controller_kind(
+    cx: &Ctx,
+    c: &crate::schema::RawController,
+    c_span: &Range<usize>,
+    measurement: &Measurement,
+    a_m: &DMatrix<f64>,
+    lambda: &[f64],
+) -> Result<ControllerKind, ScenarioError> {
+    let kind = match &c.kind {
+        None => None,
+        Some(s) => match s.get_ref().as_str() {
+            "adaptive" => None,
+            "pd" => Some(BaselineKind::Pd),
+            "computed-torque" => Some(BaselineKind::ComputedTorque),
+            other => {
+                return Err(cx.err(
+                    s.span(),
+                    "controller.kind",
+                    format!("must be `adaptive`, `pd` or `computed-torque`, got `{other}`"),
+                ));
+            }
+        },
+    };
+    let Some(kind) = kind else {
+        for (v, key) in [(&c.kp, "controller.kp"), (&c.kd, "controller.kd")] {
+            if let Some(v) = v {
+                return Err(cx.err(
+                    v.span(),
+                    key,
+                    "applies to `kind = \"pd\"` or `kind = \"computed-torque\"` only",
+                ));
+            }
+        }
+        return Ok(ControllerKind::Adaptive);
+    };
+    let Measurement::Lagrangian { channels } = measurement else {
+        let span = c.kind.as_ref().map_or(c_span.clone(), |s| s.span());
+        return Err(cx.err(
+            span,
+            "controller.kind",
+            format!(
+                "the `{}` baseline applies to robot plants only",
+                kind.name()
+            ),
+        ));
+    };
+    let n = channels.len();
+    let gains =
+        |v: &Option<Spanned<RawVector>>, key: &str| -> Result<Option<Vec<f64>>, ScenarioError> {
+            let Some(v) = v else { return Ok(None) };
+            let vals = match v.get_ref() {
+                RawVector::Scalar(x) => vec![*x; n],
+                RawVector::Full(x) => x.clone(),
+            };
+            if vals.len() != n {
+                return Err(cx.err(
+                    v.span(),
+                    key,
+                    format!(
+                        "must have {n} entries (one per channel) or be one number, got {}",
+                        vals.len()
+                    ),
+                ));
+            }
+            if let Some(bad) = vals.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
+                return Err(cx.err(
+                    v.span(),
+                    key,
+                    format!("entries must be finite and ≥ 0, got {bad}"),
+                ));
+            }
+            Ok(Some(vals))
+        };
+    let (kp, kd) = (
+        gains(&c.kp, "controller.kp")?,
+        gains(&c.kd, "controller.kd")?,
+    );
+    let (kp, kd) = match (kp, kd, kind) {
+        (Some(kp), Some(kd), _) => (kp, kd),
+        (kp, kd, BaselineKind::ComputedTorque) => {
+            let a: Vec<f64> = (0..n).map(|i| a_m[(i, i)]).collect();
+            let rate = |i: usize| matches!(channels[i], Channel::Rate { .. });
+            let kp = kp.unwrap_or_else(|| {
+                (0..n)
+                    .map(|i| if rate(i) { 0.0 } else { -lambda[i] * a[i] })
+                    .collect()
+            });
+            let kd = kd.unwrap_or_else(|| {
+                (0..n)
+                    .map(|i| if rate(i) { -a[i] } else { lambda[i] - a[i] })
+                    .collect()
+            });
+            (kp, kd)
+        }
+        (kp, _, BaselineKind::Pd) => {
+            let key = if kp.is_none() {
+                "controller.kp"
+            } else {
+                "controller.kd"
+            };
+            let span = c.kind.as_ref().map_or(c_span.clone(), |s| s.span());
+            return Err(cx.err(
+                span,
+                key,
+                "the PD baseline needs `kp` and `kd` (N m/rad and N m s/rad per channel)",
+            ));
+        }
+    };
+    Ok(ControllerKind::Baseline(Baseline { kind, kp, kd }))
 }
 
 fn signal(cx: &Ctx, s: &Spanned<RawSignal>, i: usize) -> Result<Signal, ScenarioError> {

@@ -1,11 +1,14 @@
-//! The closed loop as one DDE: plant, adaptive controller, reference, input and predictor delays,
-//! measurement noise and the running maximum ‖r_t‖∞, wired into a [`DdeProblem`].
+//! The closed loop as one DDE: plant, controller (the adaptive controller, or a
+//! [`Baseline`](crate::baseline::Baseline) on a robot plant), reference, input and predictor
+//! delays, measurement noise and the running maximum ‖r_t‖∞, wired into a [`DdeProblem`].
 //!
-//! State layout: `[plant state | controller state | running maximum m]`. The running maximum
+//! State layout: `[plant state | controller state | running maximum m]` (a baseline has no
+//! controller state). The running maximum
 //! `m(t) = max_{τ ≤ t} ‖r(τ)‖∞` is a state component with zero derivative that is raised only
 //! after accepted steps ([`DdeProblem::after_step`]); inside a step every stage uses
 //! `max(m, ‖r(stage)‖∞)`, so rejected trial stages never raise it (SPEC 1).
 
+use crate::baseline::{Baseline, BaselineKind};
 use crate::noise::HeldNoise;
 use crate::signal::Reference;
 use lacs_control::adaptive::AdaptiveController;
@@ -32,10 +35,83 @@ pub struct LoopConfig {
     pub noise: Option<HeldNoise>,
 }
 
+/// The controller of a loop.
+// One per loop, never moved in a hot path: boxing the adaptive controller would only add an
+// indirection to every right-hand-side evaluation.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone)]
+pub enum LoopController {
+    /// The adaptive controller of the dissertation (2.72)–(2.75).
+    Adaptive(AdaptiveController),
+    /// A PD or computed-torque baseline (robot plants only).
+    Baseline(Baseline),
+}
+
+/// Preallocated scratch of the baseline controllers.
+#[derive(Debug, Clone, Default)]
+struct BaselineScratch {
+    yd: Vec<f64>,
+    yd_dot: Vec<f64>,
+    ydd: Vec<f64>,
+    /// The measured plant state (velocity noise added), given to the model.
+    x_meas: Vec<f64>,
+    /// Demanded accelerations of computed torque.
+    accel: Vec<f64>,
+}
+
+/// The baseline control at time t from the plant state `x` (see [`crate::baseline`]); NaN when
+/// the plant's model refuses the state.
+#[allow(clippy::too_many_arguments)]
+fn baseline_control(
+    b: &Baseline,
+    plant: &dyn Plant,
+    measurement: &Measurement,
+    config: &LoopConfig,
+    s: &mut BaselineScratch,
+    t: f64,
+    x: &[f64],
+    u: &mut [f64],
+) {
+    let Measurement::Lagrangian { channels } = measurement else {
+        u.fill(f64::NAN);
+        return;
+    };
+    config.reference.value(t, &mut s.yd);
+    config.reference.derivative(t, &mut s.yd_dot);
+    config.reference.second_derivative(t, &mut s.ydd);
+    s.x_meas.copy_from_slice(x);
+    for (i, ch) in channels.iter().enumerate() {
+        let noise = config.noise.as_ref().map_or(0.0, |n| n.sample(t, i));
+        let (kp, kd) = (b.kp[i], b.kd[i]);
+        let (fb, ff) = match *ch {
+            Channel::Position { q, qd } => {
+                s.x_meas[qd] += noise;
+                let e = x[q] - s.yd[i];
+                let e_dot = x[qd] + noise - s.yd_dot[i];
+                (-kp * e - kd * e_dot, s.ydd[i])
+            }
+            Channel::Rate { v } => {
+                s.x_meas[v] += noise;
+                (-kd * (x[v] + noise - s.yd[i]), s.yd_dot[i])
+            }
+        };
+        match b.kind {
+            BaselineKind::Pd => u[i] = fb,
+            BaselineKind::ComputedTorque => s.accel[i] = ff + fb,
+        }
+    }
+    if b.kind == BaselineKind::ComputedTorque
+        && plant.model_torque(t, &s.x_meas, &s.accel, u).is_err()
+    {
+        u.fill(f64::NAN);
+    }
+}
+
 /// The closed-loop DDE.
 pub struct ClosedLoop {
     plant: Box<dyn Plant>,
-    controller: AdaptiveController,
+    controller: LoopController,
+    baseline_scratch: BaselineScratch,
     config: LoopConfig,
     measurement: Measurement,
     x0_plant: Vec<f64>,
@@ -59,23 +135,14 @@ pub struct ClosedLoop {
 pub struct WiringError(pub String);
 
 impl ClosedLoop {
-    /// Wires a plant (with its initial state) to a controller.
+    /// Wires a plant (with its initial state) to the adaptive controller.
     pub fn new(
         plant: Box<dyn Plant>,
         x0_plant: Vec<f64>,
         controller: AdaptiveController,
         config: LoopConfig,
     ) -> Result<Self, WiringError> {
-        let measurement = plant.measurement();
-        let n = measurement.r_dim();
-        let np = plant.state_dim();
-        if x0_plant.len() != np {
-            return Err(WiringError(format!(
-                "initial state has {} entries, the plant {} has {np}",
-                x0_plant.len(),
-                plant.name()
-            )));
-        }
+        let n = plant.measurement().r_dim();
         if controller.n() != n {
             return Err(WiringError(format!(
                 "controller works on r of length {}, the plant measures {n}",
@@ -88,6 +155,79 @@ impl ClosedLoop {
                 controller.m(),
                 plant.name(),
                 plant.input_dim()
+            )));
+        }
+        Self::wire(
+            plant,
+            x0_plant,
+            LoopController::Adaptive(controller),
+            config,
+        )
+    }
+
+    /// Wires a robot plant (with its initial state) to a PD or computed-torque baseline: one
+    /// input per measured channel, finite non-negative gains per channel, and for computed
+    /// torque a plant that offers its model ([`Plant::model_torque`]).
+    pub fn with_baseline(
+        plant: Box<dyn Plant>,
+        x0_plant: Vec<f64>,
+        baseline: Baseline,
+        config: LoopConfig,
+    ) -> Result<Self, WiringError> {
+        let Measurement::Lagrangian { channels } = plant.measurement() else {
+            return Err(WiringError(format!(
+                "the {} baseline needs a robot (Lagrangian) plant, not {}",
+                baseline.kind.name(),
+                plant.name()
+            )));
+        };
+        let n = channels.len();
+        if plant.input_dim() != n {
+            return Err(WiringError(format!(
+                "the plant {} has {} inputs for {n} channels",
+                plant.name(),
+                plant.input_dim()
+            )));
+        }
+        for (name, g) in [("kp", &baseline.kp), ("kd", &baseline.kd)] {
+            if g.len() != n {
+                return Err(WiringError(format!(
+                    "{name} has {} entries, the plant has {n} channels",
+                    g.len()
+                )));
+            }
+            if let Some(bad) = g.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+                return Err(WiringError(format!(
+                    "{name} entries must be finite and ≥ 0, got {bad}"
+                )));
+            }
+        }
+        if baseline.kind == BaselineKind::ComputedTorque && x0_plant.len() == plant.state_dim() {
+            let mut u = vec![0.0; n];
+            if let Err(e) = plant.model_torque(0.0, &x0_plant, &vec![0.0; n], &mut u) {
+                return Err(WiringError(format!(
+                    "computed torque on {}: {e}",
+                    plant.name()
+                )));
+            }
+        }
+        Self::wire(plant, x0_plant, LoopController::Baseline(baseline), config)
+    }
+
+    fn wire(
+        plant: Box<dyn Plant>,
+        x0_plant: Vec<f64>,
+        controller: LoopController,
+        config: LoopConfig,
+    ) -> Result<Self, WiringError> {
+        let measurement = plant.measurement();
+        let n = measurement.r_dim();
+        let np = plant.state_dim();
+        if x0_plant.len() != np {
+            return Err(WiringError(format!(
+                "initial state has {} entries, the plant {} has {np}",
+                x0_plant.len(),
+                plant.name()
             )));
         }
         let p = match (&measurement, &config.output_matrix) {
@@ -118,9 +258,22 @@ impl ClosedLoop {
             Some(d) => d.transpose().as_slice().to_vec(),
             None => DMatrix::<f64>::identity(n, n).as_slice().to_vec(),
         };
-        let nc = controller.state_dim();
-        let m = controller.m();
+        let (nc, m) = match &controller {
+            LoopController::Adaptive(c) => (c.state_dim(), c.m()),
+            LoopController::Baseline(_) => (0, n),
+        };
+        let baseline_scratch = match &controller {
+            LoopController::Adaptive(_) => BaselineScratch::default(),
+            LoopController::Baseline(_) => BaselineScratch {
+                yd: vec![0.0; p],
+                yd_dot: vec![0.0; p],
+                ydd: vec![0.0; p],
+                x_meas: vec![0.0; np],
+                accel: vec![0.0; n],
+            },
+        };
         Ok(Self {
+            baseline_scratch,
             past: vec![0.0; np + nc + 1],
             r: vec![0.0; n],
             y: vec![0.0; p],
@@ -146,8 +299,24 @@ impl ClosedLoop {
     }
 
     /// The controller.
-    pub fn controller(&self) -> &AdaptiveController {
+    pub fn controller(&self) -> &LoopController {
         &self.controller
+    }
+
+    /// Length of the prediction error r̃ in the signals (0 for a baseline).
+    pub fn prediction_dim(&self) -> usize {
+        match self.controller {
+            LoopController::Adaptive(_) => self.r.len(),
+            LoopController::Baseline(_) => 0,
+        }
+    }
+
+    /// Number of adaptive estimates θ̂ (and σ̂) in the signals (0 for a baseline).
+    pub fn estimate_dim(&self) -> usize {
+        match self.controller {
+            LoopController::Adaptive(_) => self.u_now.len(),
+            LoopController::Baseline(_) => 0,
+        }
     }
 
     /// The configuration.
@@ -245,18 +414,35 @@ impl ClosedLoop {
         self.output(x);
         let xc = &x[self.controller_range()];
         let r_max = x[self.running_max_index()].max(inf_norm(&self.r));
-        self.controller
-            .control(xc, r_max, &self.yd, &mut self.u_now);
-        let mut r_tilde = vec![0.0; self.r.len()];
-        self.controller.prediction_error(xc, &self.r, &mut r_tilde);
+        let (r_tilde, theta_hat, sigma_hat) = match &self.controller {
+            LoopController::Adaptive(c) => {
+                c.control(xc, r_max, &self.yd, &mut self.u_now);
+                let mut r_tilde = vec![0.0; self.r.len()];
+                c.prediction_error(xc, &self.r, &mut r_tilde);
+                (r_tilde, c.theta_hat(xc).to_vec(), c.sigma_hat(xc).to_vec())
+            }
+            LoopController::Baseline(b) => {
+                baseline_control(
+                    b,
+                    self.plant.as_ref(),
+                    &self.measurement,
+                    &self.config,
+                    &mut self.baseline_scratch,
+                    t,
+                    &x[..self.np],
+                    &mut self.u_now,
+                );
+                (Vec::new(), Vec::new(), Vec::new())
+            }
+        };
         Signals {
             r: self.r.clone(),
             y: self.y.clone(),
             y_d: self.yd.clone(),
             u: self.u_now.clone(),
             r_tilde,
-            theta_hat: self.controller.theta_hat(xc).to_vec(),
-            sigma_hat: self.controller.sigma_hat(xc).to_vec(),
+            theta_hat,
+            sigma_hat,
             r_max,
         }
     }
@@ -303,8 +489,21 @@ impl ClosedLoop {
             &mut yd_dot,
         );
         let r_max = self.past[self.np + self.nc].max(inf_norm(&r));
-        self.controller
-            .control(&self.past[self.np..self.np + self.nc], r_max, &yd, out);
+        match &self.controller {
+            LoopController::Adaptive(c) => {
+                c.control(&self.past[self.np..self.np + self.nc], r_max, &yd, out)
+            }
+            LoopController::Baseline(b) => baseline_control(
+                b,
+                self.plant.as_ref(),
+                &self.measurement,
+                &self.config,
+                &mut self.baseline_scratch,
+                tp,
+                &self.past[..self.np],
+                out,
+            ),
+        }
         self.r = r;
         self.yd = yd;
         self.yd_dot = yd_dot;
@@ -362,8 +561,9 @@ impl DdeProblem for ClosedLoop {
             &mut yd,
             &mut yd_dot,
         );
-        self.controller
-            .initial_state(&r, &mut out[self.np..self.np + self.nc]);
+        if let LoopController::Adaptive(c) = &self.controller {
+            c.initial_state(&r, &mut out[self.np..self.np + self.nc]);
+        }
         out[self.np + self.nc] = inf_norm(&r);
     }
 
@@ -380,9 +580,28 @@ impl DdeProblem for ClosedLoop {
         );
         let r_max = x[np + nc].max(inf_norm(&self.r));
         let xc = &x[np..np + nc];
-        self.controller
-            .control(xc, r_max, &self.yd, &mut self.u_now);
+        let adaptive = match &self.controller {
+            LoopController::Adaptive(c) => {
+                c.control(xc, r_max, &self.yd, &mut self.u_now);
+                true
+            }
+            LoopController::Baseline(b) => {
+                baseline_control(
+                    b,
+                    self.plant.as_ref(),
+                    &self.measurement,
+                    &self.config,
+                    &mut self.baseline_scratch,
+                    t,
+                    &x[..np],
+                    &mut self.u_now,
+                );
+                false
+            }
+        };
         let (eps, d_p) = (self.config.input_delay_s, self.config.predictor_delay_s);
+        // A baseline has no predictor: the predictor delay does not apply to it.
+        let d_p = if adaptive { d_p } else { 0.0 };
         if eps > 0.0 {
             self.past_control(t - eps, history, true);
         } else {
@@ -406,14 +625,16 @@ impl DdeProblem for ClosedLoop {
             );
         }
         self.plant.rhs(t, &x[..np], &self.u_plant, &mut dx[..np]);
-        self.controller.derivative(
-            xc,
-            &self.r,
-            r_max,
-            &self.u_pred,
-            &self.yd,
-            &mut dx[np..np + nc],
-        );
+        if let LoopController::Adaptive(c) = &self.controller {
+            c.derivative(
+                xc,
+                &self.r,
+                r_max,
+                &self.u_pred,
+                &self.yd,
+                &mut dx[np..np + nc],
+            );
+        }
         dx[np + nc] = 0.0;
     }
 

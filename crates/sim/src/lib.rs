@@ -1,13 +1,15 @@
 //! The closed-loop simulator: a plant from `lacs-plants`, the adaptive controller from
-//! `lacs-control` and a desired trajectory, wired into one delay-differential equation and
-//! integrated by `lacs-dde`.
+//! `lacs-control` (or a PD / computed-torque [`baseline`]) and a desired trajectory, wired into
+//! one delay-differential equation and integrated by `lacs-dde`.
 
+pub mod baseline;
 pub mod closed_loop;
 pub mod noise;
 pub mod run;
 pub mod signal;
 
-pub use closed_loop::{ClosedLoop, LoopConfig, Signals, WiringError};
+pub use baseline::{Baseline, BaselineKind};
+pub use closed_loop::{ClosedLoop, LoopConfig, LoopController, Signals, WiringError};
 pub use lacs_dde::{DivergenceCause, Outcome, Stats};
 pub use noise::HeldNoise;
 pub use run::{SimOptions, SimResult, Trajectory, simulate};

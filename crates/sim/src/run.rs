@@ -110,9 +110,9 @@ pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
     tr.y = cols(cl.output_dim());
     tr.y_d = cols(cl.output_dim());
     tr.u = cols(cl.input_dim());
-    tr.r_tilde = cols(cl.r_dim());
-    tr.theta_hat = cols(cl.input_dim());
-    tr.sigma_hat = cols(cl.input_dim());
+    tr.r_tilde = cols(cl.prediction_dim());
+    tr.theta_hat = cols(cl.estimate_dim());
+    tr.sigma_hat = cols(cl.estimate_dim());
     for (k, &t) in sol.t.iter().enumerate() {
         let x = sol.state(k);
         for (col, &v) in tr.plant.iter_mut().zip(&x[cl.plant_range()]) {

@@ -111,6 +111,31 @@ impl Signal {
             Signal::Sum(ref terms) => terms.iter().map(|s| s.derivative(t)).sum(),
         }
     }
+
+    /// d²y_d/dt² (t), the feedforward acceleration of computed torque.
+    pub fn second_derivative(&self, t: f64) -> f64 {
+        match *self {
+            Signal::Constant(_) | Signal::Ramp { .. } => 0.0,
+            Signal::Sine {
+                amplitude,
+                freq,
+                phase,
+                ..
+            } => -amplitude * freq * freq * (freq * t + phase).sin(),
+            Signal::GrowingSine {
+                amplitude,
+                rate,
+                freq,
+            } => {
+                let e = (-rate * t).exp();
+                let (sn, cs) = (freq * t).sin_cos();
+                amplitude
+                    * (-rate * rate * e * sn + 2.0 * rate * e * freq * cs
+                        - (1.0 - e) * freq * freq * sn)
+            }
+            Signal::Sum(ref terms) => terms.iter().map(|s| s.second_derivative(t)).sum(),
+        }
+    }
 }
 
 /// A desired trajectory: one [`Signal`] per output channel.
@@ -151,6 +176,13 @@ impl Reference {
     pub fn derivative(&self, t: f64, out: &mut [f64]) {
         for (o, s) in out.iter_mut().zip(&self.channels) {
             *o = s.derivative(t);
+        }
+    }
+
+    /// ÿ_d(t) into `out`.
+    pub fn second_derivative(&self, t: f64, out: &mut [f64]) {
+        for (o, s) in out.iter_mut().zip(&self.channels) {
+            *o = s.second_derivative(t);
         }
     }
 }
@@ -198,6 +230,11 @@ mod tests {
                 let h = 1e-6;
                 let fd = (s.value(t + h) - s.value(t - h)) / (2.0 * h);
                 assert!((fd - s.derivative(t)).abs() < 1e-7, "{s:?} at {t}");
+                let fd2 = (s.derivative(t + h) - s.derivative(t - h)) / (2.0 * h);
+                assert!(
+                    (fd2 - s.second_derivative(t)).abs() < 1e-7,
+                    "second derivative of {s:?} at {t}"
+                );
             }
         }
     }
