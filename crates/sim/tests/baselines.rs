@@ -98,13 +98,12 @@ fn pd_settles_at_the_gravity_offset() {
     let q: Vec<f64> = (0..3).map(|i| tr.y[i][last]).collect();
     let g = plant.inspect(&q, &[0.0; 3]).unwrap().h;
     let mut offset_seen = false;
-    for i in 0..3 {
+    for (i, gi) in g.iter().enumerate() {
         let e = tr.y[i][last] - 1.0;
         assert!(
-            (kp * e + g[i]).abs() < 1e-4 * (1.0 + g[i].abs()),
-            "joint {i}: K_p e = {} against G = {}",
-            kp * e,
-            g[i]
+            (kp * e + gi).abs() < 1e-4 * (1.0 + gi.abs()),
+            "joint {i}: K_p e = {} against G = {gi}",
+            kp * e
         );
         offset_seen |= e.abs() > 1e-3;
     }
