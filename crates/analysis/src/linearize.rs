@@ -371,6 +371,11 @@ pub fn linearize(
     })
 }
 
+/// The rows of a matrix (for JSON output).
+pub fn matrix_rows(m: &Matrix) -> Vec<Vec<f64>> {
+    (0..m.nrows()).map(|i| m.row(i).to_vec()).collect()
+}
+
 /// The controller's A_m of a scenario as a dense matrix.
 pub fn scenario_a_m(sc: &Scenario) -> Matrix {
     let a = &sc.controller.a_m;

@@ -13,6 +13,9 @@ pub enum AnalyzeAction {
     /// Curves of critical delay versus a parameter by pseudo-arclength continuation of
     /// det Δ(jΩ) = 0, with folds, crossing directions and the delay intervals along a line.
     Hopf(HopfArgs),
+    /// The LTI estimate of the time-delay margin of Sec 3.2 (ω_gc, β_σ, φ_m, τ_m) with the
+    /// singular-value plots of Fig 3.5.
+    LtiMargin(crate::lti_margin_cmd::LtiMarginArgs),
     /// The Padé lower bound ε_l on the time-delay margin of a Chapter 4 example (Sec 4.5), with
     /// ε_us (4.59) and the critical bandwidth at ε = 0.
     PadeBound(crate::pade_cmd::PadeBoundArgs),
@@ -82,6 +85,7 @@ pub fn run(action: AnalyzeAction) -> Result<u8> {
     match action {
         AnalyzeAction::Spectrum(args) => spectrum(args),
         AnalyzeAction::Hopf(args) => hopf(args),
+        AnalyzeAction::LtiMargin(args) => crate::lti_margin_cmd::run(args),
         AnalyzeAction::PadeBound(args) => crate::pade_cmd::run(args),
     }
 }

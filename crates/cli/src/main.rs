@@ -3,6 +3,7 @@
 
 mod analyze_cmd;
 mod commands;
+mod lti_margin_cmd;
 mod pade_cmd;
 mod sweep_cmd;
 

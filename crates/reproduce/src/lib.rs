@@ -4,6 +4,7 @@
 //! `index.html`).
 
 pub mod artifacts;
+pub mod chapter3_delay;
 pub mod chapter4;
 pub mod claim;
 pub mod study;
@@ -19,7 +20,13 @@ use std::path::{Path, PathBuf};
 
 /// Every registered study, in report order.
 pub fn registry() -> Vec<Box<dyn Study>> {
-    vec![Box::new(chapter4::Fig4_1), Box::new(chapter4::Fig4_2)]
+    vec![
+        Box::new(chapter4::Fig4_1),
+        Box::new(chapter4::Fig4_2),
+        Box::new(chapter3_delay::Sec3_1),
+        Box::new(chapter3_delay::Fig3_5),
+        Box::new(chapter3_delay::Fig2_7),
+    ]
 }
 
 /// `summary.json`.

@@ -1,0 +1,698 @@
+//! Studies of the critical input delay: Sec 3.1 (fixed-base arm, Figs 3.1–3.3), Sec 3.2 (the LTI
+//! estimate τ_m, Fig 3.5) and Sec 2.5.5 (ship arm, Fig 2.7).
+//!
+//! The fixed-arm loop of this workspace applies the controller output u to the joints as
+//! torque, as (2.50) does. Sec 3.1 instead decomposes the torque as u_T = M(q)(A_m r + u) (3.3).
+//! Both readings are measured: the simulations use our loop, and the LTI numbers are given for
+//! both torque maps ([`InputForm`]), so the table shows which reading the paper's values belong
+//! to.
+
+use crate::artifacts::{controls_panel, outputs_panel, prediction_error_panel, run_title};
+use crate::claim::{Claim, Criterion};
+use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
+use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
+use lacs_analysis::linearize::InputForm;
+use lacs_analysis::lti_margin::{
+    DelayMarginOptions, LtiLoop, LtiMargin, MarginOptions, SigmaCurves, lti_delay_margin,
+    lti_margin,
+};
+use lacs_report::{Figure, LineStyle, Panel, Series};
+use lacs_scenario::{FilterSpec, Scenario};
+use lacs_sim::{Outcome, SimResult, simulate};
+
+fn db(x: f64) -> f64 {
+    20.0 * x.max(1e-300).log10()
+}
+
+/// The two upper panels of Fig 3.5: σ_i(L_o(jω)) with ω_gc marked, and σ_i(I + L_o⁻¹(jω))
+/// with β_σ marked, in dB against ω (rad/s, log axis).
+pub fn fig_3_5_sigma_panels(curves: &SigmaCurves, margin: &LtiMargin) -> (Panel, Panel) {
+    let w = &curves.omega_rad_s;
+    let mut top = Panel::new("Singular values of L_o(jω)", "ω [rad/s]", "σ [dB]");
+    let mut mid = Panel::new("Singular values of I + L_o⁻¹(jω)", "ω [rad/s]", "σ [dB]");
+    top.log_x = true;
+    mid.log_x = true;
+    let n = curves.loop_gain.first().map_or(0, Vec::len);
+    let mut lo_range = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 0..n {
+        let y: Vec<f64> = curves.loop_gain.iter().map(|s| db(s[i])).collect();
+        for v in &y {
+            lo_range = (lo_range.0.min(*v), lo_range.1.max(*v));
+        }
+        top.series.push(Series::new(
+            format!("σ{}", i + 1),
+            w.clone(),
+            y,
+            LineStyle::Solid,
+        ));
+        let y: Vec<f64> = curves.return_difference.iter().map(|s| db(s[i])).collect();
+        mid.series.push(Series::new(
+            format!("σ{}", i + 1),
+            w.clone(),
+            y,
+            LineStyle::Solid,
+        ));
+    }
+    if let Some(gc) = margin.omega_gc_rad_s {
+        top.series.push(Series::new(
+            format!("ω_gc = {gc:.2} rad/s"),
+            vec![gc, gc],
+            vec![lo_range.0, lo_range.1],
+            LineStyle::Dashed,
+        ));
+    }
+    if let (Some(&a), Some(&b)) = (w.first(), w.last()) {
+        mid.series.push(Series::new(
+            format!("β_σ = {:.2} dB", margin.beta_sigma_db),
+            vec![a, b],
+            vec![margin.beta_sigma_db; 2],
+            LineStyle::Dashed,
+        ));
+    }
+    (top, mid)
+}
+
+fn failed(study: &str, id: &str, msg: &str) -> StudyOutput {
+    StudyOutput {
+        claims: vec![Claim::qualitative(
+            id,
+            study,
+            "study runs",
+            "error",
+            false,
+            msg.to_string(),
+        )],
+        ..StudyOutput::default()
+    }
+}
+
+fn fixed_arm(sets: &[String]) -> Result<Scenario, String> {
+    lacs_scenario::load("fixed-arm", sets).map_err(|e| e.to_string())
+}
+
+fn run(sc: &Scenario) -> Result<SimResult, String> {
+    let mut cl = sc.build_loop().map_err(|e| e.to_string())?;
+    Ok(simulate(&mut cl, &sc.simulation))
+}
+
+/// Peak-to-peak of the largest channel's tracking error on [t0, t1).
+fn error_ptp(res: &SimResult, t0: f64, t1: f64) -> f64 {
+    let tr = &res.trajectory;
+    (0..tr.y.len())
+        .map(|i| {
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for (t, (y, yd)) in tr.t.iter().zip(tr.y[i].iter().zip(&tr.y_d[i])) {
+                if *t >= t0 && *t < t1 {
+                    lo = lo.min(y - yd);
+                    hi = hi.max(y - yd);
+                }
+            }
+            if hi >= lo { hi - lo } else { 0.0 }
+        })
+        .fold(0.0, f64::max)
+}
+
+fn describe(res: &SimResult) -> String {
+    match res.outcome {
+        Outcome::Diverged { t, .. } => format!("diverged (‖q_a‖∞ > 10) at t = {t:.2} s"),
+        Outcome::Completed => format!(
+            "bounded; error peak-to-peak {:.3} on [5, 10) s, {:.3} on [15, 20] s",
+            error_ptp(res, 5.0, 10.0),
+            error_ptp(res, 15.0, 20.0)
+        ),
+        ref other => format!("stopped: {other:?}"),
+    }
+}
+
+fn decays(res: &SimResult) -> bool {
+    matches!(res.outcome, Outcome::Completed)
+        && error_ptp(res, 15.0, 20.0) < error_ptp(res, 5.0, 10.0)
+}
+
+fn run_figure(sc: &Scenario, res: &SimResult) -> Figure {
+    Figure {
+        title: run_title(sc, res),
+        panels: vec![
+            outputs_panel(res),
+            controls_panel(res),
+            prediction_error_panel(res),
+        ],
+    }
+}
+
+/// Critical input delay by simulation with the predictor delay tied to the input delay
+/// (Sec 3.1, Fig 3.3): scan, then bisection.
+fn critical_with_predictor(base: &Scenario, opts: &CriticalDelayOptions) -> Result<f64, String> {
+    let stable = |d: f64| -> Result<bool, String> {
+        let mut sc = base.clone();
+        sc.input_delay_s = d;
+        sc.predictor_delay_s = d;
+        sc.simulation.t_end = opts.horizon;
+        sc.simulation.divergence_bound = opts.bound;
+        sc.simulation.dt_out = opts.horizon;
+        Ok(matches!(run(&sc)?.outcome, Outcome::Completed))
+    };
+    let n = opts.scan_intervals;
+    let mut lo = 0.0;
+    if !stable(0.0)? {
+        return Ok(0.0);
+    }
+    for k in 1..=n {
+        let d = opts.d_max * k as f64 / n as f64;
+        if !stable(d)? {
+            let mut hi = d;
+            while hi - lo > opts.tol {
+                let mid = 0.5 * (lo + hi);
+                if stable(mid)? {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            return Ok(lo);
+        }
+        lo = d;
+    }
+    Ok(opts.d_max)
+}
+
+/// The exact delay margin of the large-Γ linear loop (3.3 torque decomposition), for notes.
+fn lti_exact(sc: &Scenario, form: InputForm) -> String {
+    let opts = DelayMarginOptions {
+        tau_max_s: 0.5,
+        scan_intervals: 25,
+        tol_s: 1e-4,
+        n_collocation: 16,
+    };
+    match LtiLoop::from_scenario(sc, form).and_then(|lp| lti_delay_margin(&lp, &opts)) {
+        Ok(Some(d)) => format!("{d:.4} s"),
+        Ok(None) => "above 0.5 s".into(),
+        Err(e) => format!("not computed ({e})"),
+    }
+}
+
+const SIM_OPTS: CriticalDelayOptions = CriticalDelayOptions {
+    d_max: 0.5,
+    scan_intervals: 20,
+    tol: 5e-4,
+    bound: 10.0,
+    horizon: 20.0,
+};
+
+/// Sec 3.1, Figs 3.1–3.3: the fixed-base arm under input delay, and its critical delays.
+pub struct Sec3_1;
+
+impl Study for Sec3_1 {
+    fn id(&self) -> &'static str {
+        "sec3.1"
+    }
+
+    fn title(&self) -> &'static str {
+        "Sec 3.1, Figs 3.1–3.3 — fixed-base arm: delay-induced instability"
+    }
+
+    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+        let study = self.id();
+        let mut out = StudyOutput::default();
+        let cases: [(&str, &str, f64, f64, &str); 3] = [
+            (
+                "fig3.1",
+                "fig3_1.svg",
+                0.06,
+                0.0,
+                "decaying transient oscillations at ε = 0.06",
+            ),
+            (
+                "fig3.2",
+                "fig3_2.svg",
+                0.068,
+                0.0,
+                "slowly decaying oscillations at ε = 0.068",
+            ),
+            (
+                "fig3.3",
+                "fig3_3.svg",
+                0.068,
+                0.068,
+                "ε = 0.068 with the same delay in the predictor: oscillations largely removed",
+            ),
+        ];
+        for (id, file, eps, pred, statement) in cases {
+            let sc = match fixed_arm(&[
+                format!("delay.input={eps}"),
+                format!("delay.predictor={pred}"),
+            ]) {
+                Ok(s) => s,
+                Err(e) => return failed(study, "sec3.1-setup", &e),
+            };
+            let res = match run(&sc) {
+                Ok(r) => r,
+                Err(e) => return failed(study, "sec3.1-setup", &e),
+            };
+            out.claims.push(Claim::qualitative(
+                &format!("{id}-eps-{eps}"),
+                study,
+                statement,
+                &describe(&res),
+                decays(&res),
+                "decaying read as bounded over 20 s with a smaller error peak-to-peak on [15, 20] s than on [5, 10) s; our loop feeds u to the joints as torque and diverges even without delay (its large-Γ linearisation has a right-half-plane pair, see fig3.5)",
+            ));
+            out.figures.push(StudyFigure {
+                file_name: file.into(),
+                caption: format!(
+                    "{}: outputs, controls and prediction error, input delay {eps} s, predictor delay {pred} s.",
+                    &id.replace("fig", "Fig ")
+                ),
+                figure: run_figure(&sc, &res),
+            });
+        }
+        let variants: [(&str, f64, Vec<String>, bool); 4] = [
+            ("sec3.1-critical-delay-bw20", 0.07, vec![], false),
+            ("sec3.1-critical-delay-predictor", 0.43, vec![], true),
+            (
+                "sec3.1-critical-delay-bw10",
+                0.119,
+                vec!["controller.bandwidth=10.0".into()],
+                false,
+            ),
+            (
+                "sec3.1-critical-delay-second-order",
+                0.098,
+                vec![
+                    "controller.filter.num=[13.0, 2.0]".into(),
+                    "controller.filter.den=[1.0, 13.0, 2.0]".into(),
+                ],
+                false,
+            ),
+        ];
+        for (id, paper, sets, predictor) in variants {
+            let sc = match fixed_arm(&sets) {
+                Ok(s) => s,
+                Err(e) => return failed(study, id, &e),
+            };
+            let lti_note = if predictor {
+                String::new()
+            } else {
+                format!(
+                    "; exact delay margin of the large-Γ linear loop: {} with the torque decomposition (3.3), {} with u as torque",
+                    lti_exact(&sc, InputForm::ComputedTorque),
+                    lti_exact(&sc, InputForm::Torque)
+                )
+            };
+            if ctx.quick {
+                out.claims.push(Claim::not_run(
+                    id,
+                    study,
+                    serde_json::json!(paper),
+                    "s",
+                    format!("critical delay by simulation skipped in quick mode{lti_note}"),
+                ));
+                continue;
+            }
+            let measured = if predictor {
+                critical_with_predictor(&sc, &SIM_OPTS)
+            } else {
+                critical_delay(&sc, &SIM_OPTS)
+                    .map(|c| c.critical_delay_s)
+                    .map_err(|e| e.to_string())
+            };
+            match measured {
+                Ok(d) => out.claims.push(Claim::numeric(
+                    id,
+                    study,
+                    "s",
+                    Criterion::Within { paper, tol: 0.005 },
+                    d,
+                    format!(
+                        "largest input delay with ‖q_a‖∞ < 10 on [0, 20] s, scan of [0, 0.5] in 20 steps then bisection to 5e-4 s{}{lti_note}",
+                        if predictor { ", predictor delay = input delay" } else { "" }
+                    ),
+                )),
+                Err(e) => out.claims.push(Claim::qualitative(id, study, "measured", "error", false, e)),
+            }
+        }
+        out.text = "The fixed-base arm of Sec 3.1 (geometry of crates/plants/src/fixed_arm.rs) with q_d = (1, 1, 1), Λ = diag(3, 3, 1), Γ = 1e6, A_m = diag(−3, −4, −3), A_sp = −100 I, bandwidth 20 rad/s, u applied as joint torque. The notes give the exact delay margin of the same loop linearised for large Γ, once with the paper's torque decomposition u_T = M(q)(A_m r + u) (3.3) and once with u as torque.".into();
+        out
+    }
+}
+
+const BANDWIDTHS: [f64; 7] = [10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0];
+
+/// Fig 3.5: the LTI estimate τ_m (3.17)–(3.18) and the bandwidth sweep.
+pub struct Fig3_5;
+
+impl Study for Fig3_5 {
+    fn id(&self) -> &'static str {
+        "fig3.5"
+    }
+
+    fn title(&self) -> &'static str {
+        "Fig 3.5 — LTI time-delay margin τ_m of the fixed-base arm"
+    }
+
+    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+        let study = self.id();
+        let mut out = StudyOutput::default();
+        let base = match fixed_arm(&[]) {
+            Ok(s) => s,
+            Err(e) => return failed(study, "fig3.5-setup", &e),
+        };
+        let margin_of = |sc: &Scenario, form| {
+            LtiLoop::from_scenario(sc, form)
+                .and_then(|lp| lti_margin(&lp, &MarginOptions::default()).map(|m| (lp, m)))
+                .map_err(|e| e.to_string())
+        };
+        let ((lp, ct), (_, tq)) = match (
+            margin_of(&base, InputForm::ComputedTorque),
+            margin_of(&base, InputForm::Torque),
+        ) {
+            (Ok(a), Ok(b)) => (a, b),
+            (Err(e), _) | (_, Err(e)) => return failed(study, "fig3.5-setup", &e),
+        };
+        let torque_note = format!(
+            "with the (3.3) torque decomposition u_T = M(q)(A_m r + u); with u applied as torque (our simulated loop): ω_gc = {:.2} rad/s, β_σ = {:.2} dB, φ_m = {:.3} rad, τ_m = {:.4} s, but that linear loop is unstable without delay (rightmost pole {:.3} ± {:.3}i), so τ_m is no margin there",
+            tq.omega_gc_rad_s.unwrap_or(f64::NAN),
+            tq.beta_sigma_db,
+            tq.phi_m_rad,
+            tq.tau_m_s.unwrap_or(f64::NAN),
+            tq.nominal_spectral_abscissa,
+            tq.nominal_rightmost_im
+        );
+        let rows: [(&str, &str, f64, f64, f64); 4] = [
+            (
+                "fig3.5-omega-gc",
+                "rad/s",
+                22.0,
+                1.0,
+                ct.omega_gc_rad_s.unwrap_or(f64::NAN),
+            ),
+            ("fig3.5-beta-sigma", "dB", -1.28, 0.1, ct.beta_sigma_db),
+            ("fig3.5-phi-m", "rad", 0.892, 0.01, ct.phi_m_rad),
+            (
+                "fig3.5-tau-m",
+                "s",
+                0.041,
+                0.001,
+                ct.tau_m_s.unwrap_or(f64::NAN),
+            ),
+        ];
+        for (id, unit, paper, tol, measured) in rows {
+            out.claims.push(Claim::numeric(
+                id,
+                study,
+                unit,
+                Criterion::Within { paper, tol },
+                measured,
+                torque_note.clone(),
+            ));
+        }
+        let omegas = sigma_grid();
+        match lacs_analysis::lti_margin::sigma_curves(&lp, &omegas) {
+            Ok(curves) => {
+                let (top, mid) = fig_3_5_sigma_panels(&curves, &ct);
+                out.figures.push(StudyFigure {
+                    file_name: "fig3_5_sigma.svg".into(),
+                    caption: "Fig 3.5 (upper panels): singular values of L_o(jω) with ω_gc, and of I + L_o⁻¹(jω) with β_σ; bandwidth 20, torque decomposition (3.3).".into(),
+                    figure: Figure {
+                        title: "Fig 3.5 — fixed-base arm, bandwidth 20 rad/s".into(),
+                        panels: vec![top, mid],
+                    },
+                });
+            }
+            Err(e) => return failed(study, "fig3.5-setup", &e.to_string()),
+        }
+        // bandwidth sweep
+        let mut tau_ct = Vec::new();
+        let mut exact_ct = Vec::new();
+        let mut sim = Vec::new();
+        for bw in BANDWIDTHS {
+            let mut sc = base.clone();
+            sc.controller.filter = FilterSpec::FirstOrder { bandwidth: bw };
+            let m = match margin_of(&sc, InputForm::ComputedTorque) {
+                Ok((_, m)) => m,
+                Err(e) => return failed(study, "fig3.5-setup", &e),
+            };
+            tau_ct.push(m.tau_m_s.unwrap_or(f64::NAN));
+            if !ctx.quick {
+                let opts = DelayMarginOptions {
+                    tau_max_s: 0.5,
+                    scan_intervals: 25,
+                    tol_s: 1e-4,
+                    n_collocation: 16,
+                };
+                exact_ct.push(
+                    LtiLoop::from_scenario(&sc, InputForm::ComputedTorque)
+                        .and_then(|lp| lti_delay_margin(&lp, &opts))
+                        .ok()
+                        .flatten()
+                        .unwrap_or(f64::NAN),
+                );
+                sim.push(
+                    critical_delay(&sc, &SIM_OPTS)
+                        .map(|c| c.critical_delay_s)
+                        .unwrap_or(f64::NAN),
+                );
+            }
+        }
+        let fmt = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:.4}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let mut panel = Panel::new(
+            "Critical delay vs filter bandwidth",
+            "bandwidth [rad/s]",
+            "delay [s]",
+        );
+        panel.series.push(Series::new(
+            "τ_m (LTI estimate, (3.3) form)",
+            BANDWIDTHS.to_vec(),
+            tau_ct.clone(),
+            LineStyle::Markers,
+        ));
+        if ctx.quick {
+            out.claims.push(Claim::not_run(
+                "fig3.5-tau-m-below-simulated",
+                study,
+                serde_json::json!("τ_m < simulated critical delay for every bandwidth 10…40"),
+                "",
+                format!(
+                    "simulated critical delays skipped in quick mode; τ_m at bandwidths {BANDWIDTHS:?}: {}",
+                    fmt(&tau_ct)
+                ),
+            ));
+        } else {
+            panel.series.push(Series::new(
+                "exact delay margin of the linear loop",
+                BANDWIDTHS.to_vec(),
+                exact_ct.clone(),
+                LineStyle::Markers,
+            ));
+            panel.series.push(Series::new(
+                "critical delay by simulation (our loop)",
+                BANDWIDTHS.to_vec(),
+                sim.clone(),
+                LineStyle::Markers,
+            ));
+            let holds = tau_ct.iter().zip(&sim).all(|(t, s)| t < s);
+            out.claims.push(Claim::qualitative(
+                "fig3.5-tau-m-below-simulated",
+                study,
+                "τ_m < simulated critical delay for every bandwidth 10…40",
+                &format!("τ_m {}; simulated {}", fmt(&tau_ct), fmt(&sim)),
+                holds,
+                format!(
+                    "bandwidths {BANDWIDTHS:?}; exact delay margins of the (3.3)-form linear loop {}; τ_m below them at every bandwidth: {}",
+                    fmt(&exact_ct),
+                    tau_ct.iter().zip(&exact_ct).all(|(t, e)| t < e)
+                ),
+            ));
+        }
+        out.figures.push(StudyFigure {
+            file_name: "fig3_5_bandwidth.svg".into(),
+            caption: "Fig 3.5 (lower panel): τ_m and critical delays against the filter bandwidth."
+                .into(),
+            figure: Figure {
+                title: "Fig 3.5 — bandwidth sweep".into(),
+                panels: vec![panel],
+            },
+        });
+        out.text = "L_o(s) = (I − C)⁻¹C(I − L̄H̄)B of the fixed arm linearised about q_d = (1, 1, 1) (Jacobians by central differences of the plant), evaluated on 1200 log-spaced frequencies in [1e-2, 1e4] rad/s with refinement; SVDs by faer.".into();
+        out
+    }
+}
+
+/// The frequency grid of the Fig 3.5 plots (rad/s).
+fn sigma_grid() -> Vec<f64> {
+    (0..400)
+        .map(|k| 10f64.powf(-1.0 + 4.0 * k as f64 / 399.0))
+        .collect()
+}
+
+/// Fig 2.7: critical delay of the ship arm against Γ for k = 10…40 and the model-reference form.
+pub struct Fig2_7;
+
+impl Study for Fig2_7 {
+    fn id(&self) -> &'static str {
+        "fig2.7"
+    }
+
+    fn title(&self) -> &'static str {
+        "Fig 2.7 — ship arm: critical delay against the adaptive gain"
+    }
+
+    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+        let study = self.id();
+        let mut out = StudyOutput::default();
+        let claims = [
+            (
+                "fig2.7-model-reference-1e-3",
+                "model-reference d_crit ≈ 1e-3 for all Γ",
+            ),
+            (
+                "fig2.7-filtered-not-decaying",
+                "filtered d_crit well above zero and not decaying as Γ grows",
+            ),
+            ("fig2.7-larger-k-smaller-dcrit", "larger k → smaller d_crit"),
+        ];
+        let not_run = |out: &mut StudyOutput, note: &str| {
+            for (id, statement) in claims {
+                out.claims.push(Claim::not_run(
+                    id,
+                    study,
+                    serde_json::json!(statement),
+                    "s",
+                    note,
+                ));
+            }
+        };
+        if ctx.quick {
+            not_run(
+                &mut out,
+                "the ship-arm sweep is minutes to hours long: skipped in quick mode",
+            );
+            return out;
+        }
+        let base = match lacs_scenario::load("ship-step", &["simulation.horizon=20.0".into()]) {
+            Ok(s) => s,
+            Err(e) => return failed(study, "fig2.7-setup", &e.to_string()),
+        };
+        // probe: one run at zero delay must complete before a sweep is worth starting
+        let start = std::time::Instant::now();
+        let probe = match run(&base) {
+            Ok(r) => r,
+            Err(e) => return failed(study, "fig2.7-setup", &e),
+        };
+        let probe_s = start.elapsed().as_secs_f64();
+        if !matches!(probe.outcome, Outcome::Completed) {
+            not_run(
+                &mut out,
+                &format!(
+                    "a single ship-step run at zero delay did not complete ({:?}, {:.0} s wall, {} accepted steps), so critical delays cannot be measured yet",
+                    probe.outcome, probe_s, probe.stats.accepted
+                ),
+            );
+            return out;
+        }
+        let gammas = [1e2, 1e4, 1e6, 1e8];
+        let ks = [10.0, 20.0, 30.0, 40.0];
+        let opts = CriticalDelayOptions {
+            d_max: 0.1,
+            scan_intervals: 20,
+            tol: 5e-4,
+            bound: 10.0,
+            horizon: 20.0,
+        };
+        let mut panel = Panel::new("d_crit vs Γ", "Γ", "d_crit [s]");
+        panel.log_x = true;
+        let mut table: Vec<Vec<f64>> = Vec::new();
+        for k in ks {
+            let mut row = Vec::new();
+            for g in gammas {
+                let mut sc = base.clone();
+                sc.controller.gamma = g;
+                sc.controller.a_sp = None;
+                sc.controller.filter = FilterSpec::FirstOrder { bandwidth: k };
+                row.push(critical_delay(&sc, &opts).map_or(f64::NAN, |c| c.critical_delay_s));
+            }
+            panel.series.push(Series::new(
+                format!("k = {k}"),
+                gammas.to_vec(),
+                row.clone(),
+                LineStyle::Markers,
+            ));
+            table.push(row);
+        }
+        let mr_opts = CriticalDelayOptions {
+            d_max: 0.01,
+            tol: 5e-5,
+            ..opts
+        };
+        let mr_base = match lacs_scenario::load(
+            "ship-step",
+            &[
+                "simulation.horizon=20.0".into(),
+                "controller.variant=\"model-reference\"".into(),
+            ],
+        ) {
+            Ok(s) => s,
+            Err(e) => return failed(study, "fig2.7-setup", &e.to_string()),
+        };
+        let mr: Vec<f64> = gammas
+            .iter()
+            .map(|&g| {
+                let mut sc = mr_base.clone();
+                sc.controller.gamma = g;
+                sc.controller.a_sp = None;
+                critical_delay(&sc, &mr_opts).map_or(f64::NAN, |c| c.critical_delay_s)
+            })
+            .collect();
+        panel.series.push(Series::new(
+            "model reference",
+            gammas.to_vec(),
+            mr.clone(),
+            LineStyle::Markers,
+        ));
+        let elapsed = start.elapsed().as_secs_f64();
+        let note = format!("Γ ∈ {gammas:?}, k ∈ {ks:?}; total {elapsed:.0} s");
+        let mr_ok = mr.iter().all(|d| *d > 2e-4 && *d < 5e-3);
+        out.claims.push(Claim::qualitative(
+            claims[0].0,
+            study,
+            claims[0].1,
+            &format!("{mr:?}"),
+            mr_ok,
+            note.clone(),
+        ));
+        let filt_ok = table
+            .iter()
+            .all(|row| row.iter().all(|d| *d > 5e-3) && row[row.len() - 1] >= 0.5 * row[0]);
+        out.claims.push(Claim::qualitative(
+            claims[1].0,
+            study,
+            claims[1].1,
+            &format!("{table:?}"),
+            filt_ok,
+            note.clone(),
+        ));
+        let mono = (0..gammas.len()).all(|j| table.windows(2).all(|w| w[1][j] <= w[0][j]));
+        out.claims.push(Claim::qualitative(
+            claims[2].0,
+            study,
+            claims[2].1,
+            &format!("{table:?}"),
+            mono,
+            note,
+        ));
+        out.figures.push(StudyFigure {
+            file_name: "fig2_7.svg".into(),
+            caption: "Fig 2.7: critical delay of the ship arm against Γ (coarse grid).".into(),
+            figure: Figure {
+                title: "Fig 2.7".into(),
+                panels: vec![panel],
+            },
+        });
+        out
+    }
+}
