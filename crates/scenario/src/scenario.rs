@@ -18,6 +18,7 @@ use lacs_plants::urdf_arm::{Platform, UrdfArm};
 use lacs_plants::{Measurement, Plant};
 use lacs_sim::{
     Baseline, BaselineKind, ClosedLoop, HeldNoise, LoopConfig, Reference, Signal, SimOptions,
+    Solver,
 };
 use nalgebra::DMatrix;
 use std::ops::Range;
@@ -791,6 +792,20 @@ pub(crate) fn validate(
         atol: cx.opt(&s.atol, "simulation.atol", d.atol, Ctx::positive)?,
         h_max: cx.opt(&s.h_max, "simulation.h_max", d.h_max, Ctx::positive)?,
         divergence_bound,
+        solver: match &s.solver {
+            None => Solver::DormandPrince45,
+            Some(v) => match v.get_ref().as_str() {
+                "dormand-prince" => Solver::DormandPrince45,
+                "rodas4" => Solver::Rodas4,
+                other => {
+                    return Err(cx.err(
+                        v.span(),
+                        "simulation.solver",
+                        format!("must be `dormand-prince` or `rodas4`, got `{other}`"),
+                    ));
+                }
+            },
+        },
         fixed_step: match &s.fixed_step {
             Some(h) => Some(cx.positive(h, "simulation.fixed_step")?),
             None => None,

@@ -12,5 +12,5 @@ pub use baseline::{Baseline, BaselineKind};
 pub use closed_loop::{ClosedLoop, LoopConfig, LoopController, Signals, WiringError};
 pub use lacs_dde::{DivergenceCause, Outcome, Stats};
 pub use noise::HeldNoise;
-pub use run::{SimOptions, SimResult, Trajectory, simulate};
+pub use run::{SimOptions, SimResult, Solver, Trajectory, simulate};
 pub use signal::{Reference, Signal};

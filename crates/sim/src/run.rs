@@ -19,8 +19,21 @@ pub struct SimOptions {
     /// Bound on the monitored norm (‖r‖∞ for direct plants, ‖q_a‖∞ for Lagrangian ones) above which
     /// the run counts as diverged.
     pub divergence_bound: f64,
-    /// Fixed-step RK4 with this step instead of Dormand–Prince 5(4), for comparisons.
+    /// Fixed-step RK4 with this step instead of the adaptive solver, for comparisons.
     pub fixed_step: Option<f64>,
+    /// The adaptive solver.
+    pub solver: Solver,
+}
+
+/// The adaptive integration method of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Solver {
+    /// Explicit Dormand–Prince 5(4): the default, cheapest per step.
+    #[default]
+    DormandPrince45,
+    /// Linearly implicit, L-stable Rodas 4(3): for loops whose projection band or platform
+    /// damping make explicit steps stability-limited.
+    Rodas4,
 }
 
 impl Default for SimOptions {
@@ -33,6 +46,7 @@ impl Default for SimOptions {
             h_max: 0.01,
             divergence_bound: 1e3,
             fixed_step: None,
+            solver: Solver::DormandPrince45,
         }
     }
 }
@@ -86,9 +100,10 @@ impl SimResult {
 /// Integrates the loop from t = 0 to `options.t_end`.
 pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
     let grid = uniform_grid(0.0, options.t_end, options.dt_out);
-    let method = match options.fixed_step {
-        Some(h) => Method::Rk4 { h },
-        None => Method::DormandPrince45,
+    let method = match (options.fixed_step, options.solver) {
+        (Some(h), _) => Method::Rk4 { h },
+        (None, Solver::DormandPrince45) => Method::DormandPrince45,
+        (None, Solver::Rodas4) => Method::Rodas4,
     };
     let opts = Options {
         method,

@@ -28,6 +28,7 @@ fn opts(t_end: f64) -> SimOptions {
         h_max: 0.01,
         divergence_bound: 10.0,
         fixed_step: None,
+        ..SimOptions::default()
     }
 }
 
