@@ -34,4 +34,6 @@ pub use conditions::Conditions;
 pub use error::NetworkError;
 pub use graph::{Digraph, Edge, GraphInfo};
 pub use metrics::NetworkMetrics;
-pub use scenario::{NETWORK_PRESETS, NetworkScenario, load_network_scenario};
+pub use scenario::{
+    NETWORK_PRESETS, NetworkScenario, is_network_source, load_network_scenario, network_source_text,
+};

@@ -23,7 +23,7 @@
 //! [reference]
 //! q_d = [1.0, 1.2, 1.5]         # or joints = [{ amplitude = 1.0, freq_rad_s = 1.2 }, …]
 //! [simulation]
-//! horizon_s = 20.0
+//! horizon_s = 20.0              # also dt_s, rtol, atol, max_steps (default 400 000)
 //! ```
 
 use std::ops::Range;
@@ -199,6 +199,8 @@ pub struct RawSimulation {
     pub rtol: Option<Spanned<f64>>,
     /// Absolute tolerance.
     pub atol: Option<Spanned<f64>>,
+    /// Cap on attempted integrator steps (default 400 000).
+    pub max_steps: Option<Spanned<i64>>,
 }
 
 /// `[conditions]`: the bounds the stability conditions use.
@@ -786,7 +788,17 @@ pub fn parse_network_scenario(
         rtol: cx.positive(&s.rtol, "simulation.rtol", defaults.rtol)?,
         atol: cx.positive(&s.atol, "simulation.atol", defaults.atol)?,
         divergence_bound: defaults.divergence_bound,
-        max_steps: defaults.max_steps,
+        max_steps: match &s.max_steps {
+            None => defaults.max_steps,
+            Some(m) if *m.get_ref() >= 1 => *m.get_ref() as usize,
+            Some(m) => {
+                return Err(cx.err(
+                    m.span(),
+                    "simulation.max_steps",
+                    format!("must be at least 1, not {}", m.get_ref()),
+                ));
+            }
+        },
     };
     let cond = raw
         .conditions
@@ -858,6 +870,22 @@ pub fn network_source_text(preset_or_path: &str) -> Result<(String, String), Sce
         ScenarioError::at(preset_or_path, "", None, "", format!("cannot read: {e}"))
     })?;
     Ok((preset_or_path.to_string(), text))
+}
+
+/// True when `preset_or_path` names a network preset or a readable TOML file with a
+/// network schema, recognised by its top-level `[graph]` table (single-robot scenarios have
+/// none; a missing `mode` is then reported by [`load_network_scenario`]). Text that is not
+/// TOML is not a network scenario, so the caller's single-robot loader reports its syntax
+/// error.
+pub fn is_network_source(preset_or_path: &str) -> bool {
+    if NETWORK_PRESETS.iter().any(|p| p.name == preset_or_path) {
+        return true;
+    }
+    let Ok(text) = std::fs::read_to_string(preset_or_path) else {
+        return false;
+    };
+    toml::from_str::<toml::Table>(&text)
+        .is_ok_and(|t| t.get("graph").is_some_and(toml::Value::is_table))
 }
 
 /// Loads a network preset or file, applies `key.path=value` overrides, and validates.
