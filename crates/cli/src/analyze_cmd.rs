@@ -1,7 +1,16 @@
 //! `lacs analyze`: analyses of linear delay systems — characteristic roots (`spectrum`) and
 //! curves of critical delays by Hopf continuation (`hopf`).
 
-use anyhow::Result;
+use anyhow::{Context, Result, bail};
+use lacs_analysis::dde_spectrum::{
+    LinearSystem, delay_intervals, load_system, unstable_roots_without_delay,
+};
+use lacs_lti::{Branch, HopfOptions, cuts_at, hopf_branches, rightmost_roots};
+use lacs_report::csv_out::{format_f64, write_columns};
+use lacs_report::output::OutputDir;
+use lacs_report::{Figure, render_svg};
+use lacs_reproduce::chapter3_hopf::{branches_panel, intervals_panel, roots_panel};
+use serde_json::json;
 use std::path::PathBuf;
 
 /// The `lacs analyze` subcommands.
@@ -35,6 +44,9 @@ pub struct SpectrumArgs {
     /// Filter bandwidth ω (rad/s) of `scalar-l1`.
     #[arg(long, allow_hyphen_values = true)]
     pub omega: Option<f64>,
+    /// Any parameter of the system, `name=value` (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub set: Vec<String>,
     /// Number of rightmost roots reported.
     #[arg(long, default_value_t = 8)]
     pub count: usize,
@@ -69,6 +81,12 @@ pub struct HopfArgs {
     /// Bandwidth ω of `scalar-l1` when it is not the parameter.
     #[arg(long, allow_hyphen_values = true)]
     pub omega: Option<f64>,
+    /// Any other parameter of the system, `name=value` (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub set: Vec<String>,
+    /// Parameter values where crossings are searched before continuing.
+    #[arg(long, default_value_t = 6)]
+    pub seeds: usize,
     /// List the stable and unstable delay intervals along this parameter value.
     #[arg(long, allow_hyphen_values = true)]
     pub at: Option<f64>,
@@ -90,10 +108,259 @@ pub fn run(action: AnalyzeAction) -> Result<u8> {
     }
 }
 
-fn spectrum(_args: SpectrumArgs) -> Result<u8> {
-    anyhow::bail!("lacs analyze spectrum is not available in this build yet")
+/// The system with `--gamma`, `--omega` and `--set name=value` applied.
+fn system_with(
+    spec: &str,
+    gamma: Option<f64>,
+    omega: Option<f64>,
+    set: &[String],
+) -> Result<LinearSystem> {
+    let mut sys = load_system(spec)?;
+    if let Some(g) = gamma {
+        sys.set_param("gamma", g)?;
+    }
+    if let Some(w) = omega {
+        sys.set_param("omega", w)?;
+    }
+    for kv in set {
+        let (k, v) = kv
+            .split_once('=')
+            .with_context(|| format!("--set {kv}: expected NAME=VALUE"))?;
+        let v: f64 = v
+            .trim()
+            .parse()
+            .with_context(|| format!("--set {kv}: `{v}` is not a number"))?;
+        sys.set_param(k.trim(), v)?;
+    }
+    Ok(sys)
 }
 
-fn hopf(_args: HopfArgs) -> Result<u8> {
-    anyhow::bail!("lacs analyze hopf is not available in this build yet")
+fn spectrum(args: SpectrumArgs) -> Result<u8> {
+    let mut sys = system_with(&args.system, args.gamma, args.omega, &args.set)?;
+    if let Some(tau) = args.tau {
+        sys.set_delay(tau)?;
+    }
+    if args.count == 0 || !(2..=200).contains(&args.collocation) {
+        bail!("--count must be ≥ 1 and --collocation in 2..=200");
+    }
+    let dde = sys.dde()?;
+    let roots = rightmost_roots(&dde, args.count, args.collocation)?;
+    if let Some(dir) = &args.out {
+        let out = OutputDir::create(dir)?;
+        let cols = vec![
+            roots.iter().map(|r| r.re).collect(),
+            roots.iter().map(|r| r.im).collect(),
+            roots.iter().map(|r| r.residual).collect(),
+        ];
+        let header = ["re", "im", "residual"].map(String::from);
+        out.write("roots.csv", write_columns(&header, &cols)?.as_bytes())?;
+        let fig = Figure {
+            title: format!("Characteristic roots of {}", sys.name),
+            panels: vec![roots_panel(
+                &format!(
+                    "{} rightmost roots (collocation N = {})",
+                    roots.len(),
+                    args.collocation
+                ),
+                &roots,
+            )],
+        };
+        out.write("roots.svg", render_svg(&fig)?.as_bytes())?;
+        out.commit()?;
+    }
+    if args.json {
+        let list: Vec<_> = roots
+            .iter()
+            .map(|r| json!({"re": r.re, "im": r.im, "residual": r.residual}))
+            .collect();
+        println!("{}", json!({ "roots": list }));
+    } else {
+        println!("{} — rightmost characteristic roots", sys.name);
+        println!(
+            "{:>14} {:>14} {:>10}",
+            "Re λ [1/s]", "Im λ [rad/s]", "residual"
+        );
+        for r in &roots {
+            println!("{:>14.6} {:>14.6} {:>10.1e}", r.re, r.im, r.residual);
+        }
+        let unstable = roots.iter().filter(|r| r.re > 0.0).count();
+        println!(
+            "{}",
+            if unstable == 0 {
+                "all listed roots in the left half plane: stable".to_string()
+            } else {
+                format!("{unstable} root(s) in the right half plane: unstable")
+            }
+        );
+        if let Some(dir) = &args.out {
+            println!("wrote {}/roots.csv and roots.svg", dir.display());
+        }
+    }
+    Ok(0)
+}
+
+/// `a..b` with finite a < b.
+fn parse_range(s: &str) -> Result<(f64, f64)> {
+    let (a, b) = s
+        .split_once("..")
+        .with_context(|| format!("--range {s}: expected a..b"))?;
+    let a: f64 = a
+        .trim()
+        .parse()
+        .with_context(|| format!("--range {s}: bad start"))?;
+    let b: f64 = b
+        .trim()
+        .parse()
+        .with_context(|| format!("--range {s}: bad end"))?;
+    if !(a.is_finite() && b.is_finite() && a < b) {
+        bail!("--range {s}: needs finite a < b");
+    }
+    Ok((a, b))
+}
+
+fn hopf(args: HopfArgs) -> Result<u8> {
+    let sys = system_with(&args.system, args.gamma, args.omega, &args.set)?;
+    let param = sys.param_index(&args.param)?;
+    sys.single_delay()?;
+    let range = parse_range(&args.range)?;
+    if !(args.tau_max > 0.0 && args.tau_max.is_finite()) {
+        bail!("--tau-max must be positive, got {}", args.tau_max);
+    }
+    if args.seeds == 0 {
+        bail!("--seeds must be ≥ 1");
+    }
+    if let Some(at) = args.at
+        && !(at >= range.0 && at <= range.1)
+    {
+        bail!("--at {at} lies outside --range {}", args.range);
+    }
+    // continue in log10 p when the window is positive and spans a decade or more
+    let log_param = range.0 > 0.0 && range.1 / range.0 >= 10.0;
+    let opts = HopfOptions {
+        log_param,
+        n_seeds: args.seeds,
+        ..HopfOptions::default()
+    };
+    let branches = hopf_branches(
+        |p, tau| sys.dde_at(param, p, tau),
+        range,
+        args.tau_max,
+        &opts,
+    )?;
+    let name = &args.param;
+    let folds: Vec<(f64, f64)> = branches
+        .iter()
+        .flat_map(|b| b.folds.iter().map(|&k| (b.points[k].0, b.points[k].1)))
+        .collect();
+    let line = match args.at {
+        Some(at) => {
+            let cuts = cuts_at(&branches, at);
+            let at_zero = unstable_roots_without_delay(&sys.dde_at(param, at, 0.0))?;
+            Some((
+                at,
+                cuts.clone(),
+                delay_intervals(&cuts, at_zero, args.tau_max),
+            ))
+        }
+        None => None,
+    };
+    let out = OutputDir::create(&args.out)?;
+    out.write("branches.csv", branches_csv(name, &branches).as_bytes())?;
+    let mut panels = vec![branches_panel(
+        &format!("Hopf curves of {}", sys.name),
+        name,
+        &[(String::new(), branches.clone())],
+        log_param,
+    )];
+    if let Some((at, _, intervals)) = &line {
+        panels.push(intervals_panel(
+            &format!("delay intervals along {name} = {at}"),
+            intervals,
+            &[],
+        ));
+    }
+    let fig = Figure {
+        title: format!("Critical delay versus {name}"),
+        panels,
+    };
+    out.write("branches.svg", render_svg(&fig)?.as_bytes())?;
+    let folds_json: Vec<_> = folds
+        .iter()
+        .map(|(p, tau)| json!({ name.as_str(): p, "tau": tau }))
+        .collect();
+    let mut summary = json!({ "folds": folds_json, "branches": branches.len() });
+    if let Some((at, cuts, intervals)) = &line {
+        summary["at"] = json!(at);
+        summary["cuts"] = cuts
+            .iter()
+            .map(|c| json!({"tau": c.tau, "omega_hopf": c.omega, "crossing": c.crossing}))
+            .collect();
+        summary["intervals"] = serde_json::to_value(intervals)?;
+    }
+    out.write(
+        "hopf.json",
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
+    let dir = out.commit()?;
+    if args.json {
+        println!("{summary}");
+    } else {
+        println!(
+            "{}: {} Hopf branch(es) over {name} ∈ [{}, {}], τ ≤ {} s; {} fold(s)",
+            sys.name,
+            branches.len(),
+            range.0,
+            range.1,
+            args.tau_max,
+            folds.len()
+        );
+        for (p, tau) in &folds {
+            println!("  fold at {name} = {p:.4}, τ = {tau:.5} s");
+        }
+        if let Some((at, cuts, intervals)) = &line {
+            println!("along {name} = {at}:");
+            for c in cuts {
+                println!(
+                    "  cut at τ = {:.5} s, Ω = {:.4} rad/s, {}",
+                    c.tau,
+                    c.omega,
+                    if c.crossing > 0.0 {
+                        "loses stability"
+                    } else {
+                        "regains stability"
+                    }
+                );
+            }
+            for iv in intervals {
+                println!(
+                    "  τ ∈ [{:.5}, {:.5}] s: {} ({} right-half-plane roots)",
+                    iv.from_s,
+                    iv.to_s,
+                    if iv.is_stable() { "stable" } else { "unstable" },
+                    iv.unstable_roots
+                );
+            }
+        }
+        println!(
+            "wrote {}/branches.csv, branches.svg, hopf.json",
+            dir.display()
+        );
+    }
+    Ok(0)
+}
+
+/// `branch,<param>,tau,omega_hopf`, one row per continuation point.
+fn branches_csv(param: &str, branches: &[Branch]) -> String {
+    let mut s = format!("branch,{param},tau,omega_hopf\n");
+    for (i, b) in branches.iter().enumerate() {
+        for (p, tau, om) in &b.points {
+            s.push_str(&format!(
+                "{i},{},{},{}\n",
+                format_f64(*p),
+                format_f64(*tau),
+                format_f64(*om)
+            ));
+        }
+    }
+    s
 }

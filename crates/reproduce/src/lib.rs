@@ -4,6 +4,7 @@
 //! `index.html`).
 
 pub mod artifacts;
+pub mod chapter3_hopf;
 pub mod chapter3_delay;
 pub mod chapter4;
 pub mod claim;
@@ -26,6 +27,9 @@ pub fn registry() -> Vec<Box<dyn Study>> {
         Box::new(chapter3_delay::Sec3_1),
         Box::new(chapter3_delay::Fig3_5),
         Box::new(chapter3_delay::Fig2_7),
+        Box::new(chapter3_hopf::Fig3_6),
+        Box::new(chapter3_hopf::Fig3_7),
+        Box::new(chapter3_hopf::Fig3_8),
     ]
 }
 
