@@ -4,6 +4,7 @@
 //! `index.html`).
 
 pub mod artifacts;
+pub mod chapter2;
 pub mod chapter3_hopf;
 pub mod chapter3_delay;
 pub mod chapter4;
@@ -22,6 +23,11 @@ use std::path::{Path, PathBuf};
 /// Every registered study, in report order.
 pub fn registry() -> Vec<Box<dyn Study>> {
     vec![
+        Box::new(chapter2::Fig2_3),
+        Box::new(chapter2::Fig2_4),
+        Box::new(chapter2::Fig2_5),
+        Box::new(chapter2::Fig2_6),
+        Box::new(chapter2::Fig2_9),
         Box::new(chapter4::Fig4_1),
         Box::new(chapter4::Fig4_2),
         Box::new(chapter3_delay::Sec3_1),
