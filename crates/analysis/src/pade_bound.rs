@@ -44,7 +44,8 @@
 //! Hand-written because no crate computes L1 norms of delay systems or this bound; the rational
 //! machinery (Padé, L1 norms with bounds) is `lacs-lti`'s.
 
-use lacs_lti::{L1Options, LtiError, Matrix, Ss, l1_norm, pade_tf};
+pub use lacs_lti::L1Options;
+use lacs_lti::{LtiError, Matrix, Ss, l1_norm, pade_tf};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -376,7 +377,8 @@ pub enum DelayModel {
 }
 
 /// The L1 norm of `which` at (k, ε): a bracket for a Padé model, an estimate (lower = estimate
-/// = upper) for the exact delay. An unstable realisation gives an infinite bracket.
+/// = upper) for the exact delay. An unstable realisation, or one too close to instability for
+/// its decay to be certified, gives an infinite bracket (which can only lower ε_l).
 pub fn norm(
     sys: &PadeSystem,
     which: Transfer,
@@ -404,7 +406,9 @@ pub fn norm(
             estimate: b.estimate,
             upper: b.upper,
         }),
-        Err(LtiError::Unstable { .. }) => Ok(Bracket::infinite()),
+        Err(LtiError::Unstable { .. } | LtiError::Uncertified(_) | LtiError::NoConvergence(_)) => {
+            Ok(Bracket::infinite())
+        }
         Err(e) => Err(e.into()),
     }
 }

@@ -8,6 +8,7 @@ pub mod chapter2;
 pub mod chapter3_hopf;
 pub mod chapter3_delay;
 pub mod chapter4;
+pub mod chapter4_pade;
 pub mod claim;
 pub mod study;
 
@@ -30,6 +31,9 @@ pub fn registry() -> Vec<Box<dyn Study>> {
         Box::new(chapter2::Fig2_9),
         Box::new(chapter4::Fig4_1),
         Box::new(chapter4::Fig4_2),
+        Box::new(chapter4_pade::Fig4_3),
+        Box::new(chapter4_pade::Fig4_4),
+        Box::new(chapter4_pade::Fig4_5),
         Box::new(chapter3_delay::Sec3_1),
         Box::new(chapter3_delay::Fig3_5),
         Box::new(chapter3_delay::Fig2_7),

@@ -1,0 +1,97 @@
+//! End-to-end checks of `lacs analyze pade-bound` (Sec 4.5): the JSON interface, the paper's
+//! critical bandwidth, ε_l < ε_us, and exit code 2 on bad input.
+
+use std::process::Command;
+
+fn lacs(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_lacs"))
+        .args(args)
+        .output()
+        .expect("lacs runs")
+}
+
+fn json(out: &std::process::Output) -> serde_json::Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "stdout is not one JSON object ({e}): {}",
+            String::from_utf8_lossy(&out.stdout)
+        )
+    })
+}
+
+/// Sec 4.5.1: `critical_k` near the paper's ≈ 2.25 and `eps_l` rows `{k, eps_l, eps_us}` with
+/// 0 < ε_l < ε_us = π/(2 · 1.2 k) (4.59).
+#[test]
+fn unbounded_json_has_critical_k_and_eps_l_rows() {
+    let o = lacs(&[
+        "analyze",
+        "pade-bound",
+        "ch4-unbounded",
+        "--k",
+        "5,40",
+        "--json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v = json(&o);
+    let ck = v["critical_k"].as_f64().unwrap();
+    assert!((ck - 2.25).abs() < 0.1, "critical k {ck}");
+    let rows = v["eps_l"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    for r in rows {
+        let (k, el, eus) = (
+            r["k"].as_f64().unwrap(),
+            r["eps_l"].as_f64().unwrap(),
+            r["eps_us"].as_f64().unwrap(),
+        );
+        assert!((eus - std::f64::consts::PI / (2.4 * k)).abs() < 1e-12);
+        assert!(0.0 < el && el < eus, "k = {k}: {el} vs {eus}");
+    }
+}
+
+/// Sec 4.5.2: without --rho the finite example picks ρ maximising h_l − h(0, ρ) per k.
+#[test]
+fn finite_example_chooses_rho_by_the_gap_heuristic() {
+    let o = lacs(&[
+        "analyze",
+        "pade-bound",
+        "ch4-finite",
+        "--k",
+        "20",
+        "--order",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v = json(&o);
+    assert_eq!(v["rho_ref"], "max-gap");
+    let rho = v["eps_l"][0]["rho"].as_f64().unwrap();
+    // h_l > 0 needs ρ > ρ_ic b_ic; the maximiser is finite because d_η grows with δ
+    assert!(
+        rho > 2.0 * v["rho_ic"]["upper"].as_f64().unwrap() && rho < 1e5,
+        "{rho}"
+    );
+}
+
+#[test]
+fn bad_input_exits_2() {
+    for args in [
+        vec!["analyze", "pade-bound", "no-such-example"],
+        vec!["analyze", "pade-bound", "ch4-unbounded", "--k", "-3"],
+        vec!["analyze", "pade-bound", "ch4-unbounded", "--order", "0"],
+        vec!["analyze", "pade-bound", "ch4-unbounded", "--rho", "0"],
+    ] {
+        let o = lacs(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(o.stdout.is_empty());
+    }
+}
