@@ -31,6 +31,9 @@ fn outcome_json(outcome: &Outcome) -> serde_json::Value {
 
 /// `lacs run`.
 pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) -> Result<u8> {
+    if crate::network_cmd::is_network(scenario) {
+        return crate::network_cmd::run(scenario, out, as_json, ov);
+    }
     let sc = lacs_scenario::load(scenario, &ov.to_set_list())?;
     let mut cl = sc.build_loop().context("building the closed loop")?;
     let start = std::time::Instant::now();

@@ -4,6 +4,7 @@
 mod analyze_cmd;
 mod commands;
 mod lti_margin_cmd;
+mod network_cmd;
 mod pade_cmd;
 mod sweep_cmd;
 
@@ -117,6 +118,8 @@ enum Command {
     },
     /// Parameter sweeps: a metric over a grid of scenario overrides, resumable and shardable.
     Sweep(sweep_cmd::SweepArgs),
+    #[command(flatten)]
+    Net(network_cmd::NetworkCommand),
     /// Regenerate the dissertation's figures and claims, side by side with the paper.
     Reproduce {
         /// Output directory.
@@ -231,6 +234,7 @@ fn main() -> ExitCode {
         ),
         Command::Analyze { action } => analyze_cmd::run(action),
         Command::Sweep(args) => sweep_cmd::sweep(args),
+        Command::Net(cmd) => network_cmd::dispatch(cmd),
         Command::Reproduce { out, quick, only } => {
             commands::reproduce(&out, quick, only.as_deref())
         }

@@ -1,6 +1,6 @@
 //! Running a [`NetworkLoop`] and collecting per-robot trajectories.
 
-use lacs_dde::{Options, Outcome, Stats, solve, uniform_grid};
+use lacs_dde::{Method, Options, Outcome, Stats, solve, uniform_grid};
 
 use crate::network_loop::{Mode, NetworkLoop};
 
@@ -17,9 +17,11 @@ pub struct SimOptions {
     pub atol: f64,
     /// Stop as diverged when some |q_a| exceeds this (rad).
     pub divergence_bound: f64,
-    /// Stop after this many attempted steps (bounds time and the history memory of a run
-    /// whose step size collapses).
+    /// Stop after this many attempted steps (bounds the time of a run whose step size
+    /// collapses).
     pub max_steps: usize,
+    /// The adaptive scheme: explicit Dormand–Prince 5(4) (default) or the stiff RODAS 4(3).
+    pub method: Method,
 }
 
 impl Default for SimOptions {
@@ -31,6 +33,7 @@ impl Default for SimOptions {
             atol: 1e-8,
             divergence_bound: 10.0,
             max_steps: 400_000,
+            method: Method::DormandPrince45,
         }
     }
 }
@@ -84,6 +87,7 @@ pub fn simulate(lp: &mut NetworkLoop, opts: &SimOptions) -> NetworkRun {
         atol: opts.atol,
         divergence_bound: opts.divergence_bound,
         max_steps: opts.max_steps,
+        method: opts.method,
         ..Options::default()
     };
     let sol = solve(lp, 0.0, opts.horizon_s, &grid, &options);

@@ -23,11 +23,13 @@
 //! [reference]
 //! q_d = [1.0, 1.2, 1.5]         # or joints = [{ amplitude = 1.0, freq_rad_s = 1.2 }, …]
 //! [simulation]
-//! horizon_s = 20.0              # also dt_s, rtol, atol, max_steps (default 400 000)
+//! horizon_s = 20.0              # also dt_s, rtol, atol, max_steps (default 400 000),
+//!                               # solver = "dormand-prince" | "rodas4"
 //! ```
 
 use std::ops::Range;
 
+use lacs_dde::Method;
 use lacs_scenario::ScenarioError;
 use serde::Deserialize;
 use toml::Spanned;
@@ -201,6 +203,8 @@ pub struct RawSimulation {
     pub atol: Option<Spanned<f64>>,
     /// Cap on attempted integrator steps (default 400 000).
     pub max_steps: Option<Spanned<i64>>,
+    /// Adaptive solver: `dormand-prince` (default) or `rodas4`.
+    pub solver: Option<Spanned<String>>,
 }
 
 /// `[conditions]`: the bounds the stability conditions use.
@@ -788,6 +792,20 @@ pub fn parse_network_scenario(
         rtol: cx.positive(&s.rtol, "simulation.rtol", defaults.rtol)?,
         atol: cx.positive(&s.atol, "simulation.atol", defaults.atol)?,
         divergence_bound: defaults.divergence_bound,
+        method: match &s.solver {
+            None => defaults.method,
+            Some(v) => match v.get_ref().as_str() {
+                "dormand-prince" => Method::DormandPrince45,
+                "rodas4" => Method::Rodas4,
+                other => {
+                    return Err(cx.err(
+                        v.span(),
+                        "simulation.solver",
+                        format!("must be `dormand-prince` or `rodas4`, got `{other}`"),
+                    ));
+                }
+            },
+        },
         max_steps: match &s.max_steps {
             None => defaults.max_steps,
             Some(m) if *m.get_ref() >= 1 => *m.get_ref() as usize,

@@ -1,0 +1,350 @@
+//! Networks of arms on one ship (Chapters 6–7): `lacs graph info`, `lacs network conditions`,
+//! and `lacs run` of network scenarios (dispatched here from [`crate::commands::run`]).
+
+use crate::{EXIT_DIVERGED, Overrides};
+use anyhow::{Result, bail};
+use clap::Subcommand;
+use lacs_network::network_loop::Mode;
+use lacs_network::{
+    Conditions, GraphInfo, NetworkResult, graph_info, is_network_source, load_network_scenario,
+    network_conditions, run_network,
+};
+use lacs_report::output::OutputDir;
+use lacs_report::render_svg;
+use lacs_reproduce::chapter6_7::{network_run_figures, network_trajectory_csv};
+use lacs_sim::Outcome;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+/// The two network command groups, flattened into the top-level command list.
+#[derive(Subcommand)]
+pub enum NetworkCommand {
+    /// Communication graphs: connectivity, balance, Laplacian, left null vector.
+    Graph {
+        #[command(subcommand)]
+        action: GraphAction,
+    },
+    /// Networked controllers: the stability conditions of Chapter 6.
+    Network {
+        #[command(subcommand)]
+        action: NetworkAction,
+    },
+}
+
+/// `lacs graph …`.
+#[derive(Subcommand)]
+pub enum GraphAction {
+    /// Facts of a graph: strongly connected, balanced, spanning tree, D, A_d, L, eig(L), the
+    /// left null vector (unit 2-norm, positive).
+    Info {
+        /// Graph preset (`fig6-3a`, `fig7-1a`, `fig7-1b`), graph file (top-level `edges`) or
+        /// network scenario file (its `[graph]`).
+        graph: String,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// `lacs network …`.
+#[derive(Subcommand)]
+pub enum NetworkAction {
+    /// Razumikhin threshold (6.18)/(6.55) and Lyapunov–Krasovskii LMI (6.67)–(6.70) for a
+    /// network scenario's graph, A_m, k and T: holds or fails, and by how much.
+    Conditions {
+        /// Network preset (`net-sync`, …) or network scenario file.
+        scenario: String,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Any scenario key, e.g. `--set conditions.omega_h=13` (repeatable).
+        #[arg(
+            long = "set",
+            value_name = "KEY.PATH=VALUE",
+            allow_hyphen_values = true
+        )]
+        set: Vec<String>,
+    },
+}
+
+/// Runs a network command.
+pub fn dispatch(cmd: NetworkCommand) -> Result<u8> {
+    match cmd {
+        NetworkCommand::Graph {
+            action: GraphAction::Info { graph, json },
+        } => info(&graph, json),
+        NetworkCommand::Network {
+            action:
+                NetworkAction::Conditions {
+                    scenario,
+                    json,
+                    set,
+                },
+        } => conditions(&scenario, json, &set),
+    }
+}
+
+/// True when `lacs run` should hand `scenario` to [`run`]: a network preset, or a TOML file
+/// with a top-level `[graph]` table.
+pub fn is_network(scenario: &str) -> bool {
+    is_network_source(scenario)
+}
+
+fn yes_no(b: bool) -> &'static str {
+    if b { "yes" } else { "no" }
+}
+
+fn vec_text(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| format!("{x:.4}")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+fn info(graph: &str, as_json: bool) -> Result<u8> {
+    let g: GraphInfo = graph_info(graph)?;
+    if as_json {
+        println!("{}", serde_json::to_string(&g)?);
+        return Ok(0);
+    }
+    println!("{}: {} nodes, {} edges", g.name, g.nodes, g.edges.len());
+    for (i, s) in g.in_neighbours.iter().enumerate() {
+        let s: Vec<String> = s.iter().map(|j| j.to_string()).collect();
+        println!("  S_{} = {{{}}}", i + 1, s.join(", "));
+    }
+    println!("  strongly connected  {}", yes_no(g.strongly_connected));
+    println!("  balanced            {}", yes_no(g.balanced));
+    println!("  spanning tree       {}", yes_no(g.has_spanning_tree));
+    if let Some(l) = g.leader {
+        println!(
+            "  leader              {l} (reaches every node: {})",
+            yes_no(g.leader_is_root.unwrap_or(false))
+        );
+    }
+    println!("  Laplacian L = D − A_d:");
+    for row in &g.laplacian {
+        let r: Vec<String> = row.iter().map(|x| format!("{x:5.1}")).collect();
+        println!("    [{}]", r.join(" "));
+    }
+    let eig: Vec<String> = g
+        .laplacian_eigenvalues
+        .iter()
+        .map(|[re, im]| {
+            if im.abs() < 1e-12 {
+                format!("{re:.4}")
+            } else {
+                format!("{re:.4}{im:+.4}i")
+            }
+        })
+        .collect();
+    println!("  eig(L)              {}", eig.join(", "));
+    match &g.left_null_vector {
+        Some(l) => println!("  left null vector    {}", vec_text(l)),
+        None => println!("  left null vector    none (no spanning tree)"),
+    }
+    Ok(0)
+}
+
+fn conditions(scenario: &str, as_json: bool, set: &[String]) -> Result<u8> {
+    let sc = load_network_scenario(scenario, set)?;
+    let c: Conditions = network_conditions(&sc)?;
+    if as_json {
+        println!(
+            "{}",
+            serde_json::to_string(&json!({"scenario": sc.name, "conditions": c}))?
+        );
+        return Ok(0);
+    }
+    let verdict = |h: bool| if h { "holds" } else { "fails" };
+    println!(
+        "{}: graph {}, k = {} rad/s, T = {} s, ω ∈ [{}, {}], {:?} design",
+        sc.name,
+        sc.graph.name(),
+        c.krasovskii.k,
+        c.krasovskii.delay_s,
+        sc.omega_l,
+        sc.omega_h,
+        c.design
+    );
+    for (label, r) in [
+        (
+            "Razumikhin, perfect cancellation (6.18)",
+            &c.razumikhin_ideal,
+        ),
+        ("Razumikhin, adaptive network (6.55)", &c.razumikhin),
+    ] {
+        println!(
+            "  {label}: {} — a = {:.4} vs threshold {:.4} (margin {:+.4})",
+            verdict(r.holds),
+            r.a,
+            r.threshold,
+            r.margin
+        );
+    }
+    let k = &c.krasovskii;
+    println!(
+        "  Lyapunov–Krasovskii LMI (6.67): {} — largest eigenvalue {:.4e} (margin {:+.4e}); (6.69) {:.4e}, (6.70) {:.4e}",
+        verdict(k.holds),
+        k.lmi_max_eigenvalue,
+        k.margin,
+        k.cond_6_69_max_eigenvalue,
+        k.cond_6_70_max_eigenvalue
+    );
+    Ok(0)
+}
+
+/// `lacs run` flags as network-scenario overrides; flags a network has no use for are refused.
+fn network_overrides(ov: &Overrides) -> Result<Vec<String>> {
+    if ov.input_delay.is_some() {
+        bail!(
+            "--input-delay: network scenarios have no input delay; set the link delay with --set delay.t_s=…"
+        );
+    }
+    if ov.seed.is_some() {
+        bail!("--seed: network scenarios have no measurement noise");
+    }
+    let mut v = Vec::new();
+    if let Some(x) = ov.gamma {
+        v.push(format!("controller.gamma={x:?}"));
+    }
+    if let Some(x) = ov.bandwidth {
+        v.push(format!("controller.bandwidth={x:?}"));
+    }
+    if let Some(x) = ov.horizon {
+        v.push(format!("simulation.horizon_s={x:?}"));
+    }
+    v.extend(ov.set.iter().cloned());
+    Ok(v)
+}
+
+fn mode_name(mode: Mode) -> &'static str {
+    match mode {
+        Mode::Sync => "sync",
+        Mode::SyncAlternate => "sync-alternate",
+        Mode::Consensus => "consensus",
+        Mode::Leader { .. } => "leader",
+    }
+}
+
+fn outcome_json(outcome: &Outcome) -> serde_json::Value {
+    match outcome {
+        Outcome::Completed => json!({"status": "completed"}),
+        Outcome::Diverged { t, cause } => {
+            json!({"status": "diverged", "diverged_at_s": t, "cause": format!("{cause:?}")})
+        }
+        Outcome::StepSizeUnderflow { t, h } => {
+            json!({"status": "step-size-underflow", "at_s": t, "h": h})
+        }
+        Outcome::MaxStepsReached { t } => json!({"status": "max-steps", "at_s": t}),
+        Outcome::InvalidInput(msg) => {
+            json!({"status": "invalid-input", "message": msg.to_string()})
+        }
+    }
+}
+
+fn report(res: &NetworkResult, delay_s: f64, graph: &str, mode: &str) -> serde_json::Value {
+    let outcome = &res.run.outcome;
+    let status = match outcome {
+        Outcome::Completed => "completed",
+        Outcome::Diverged { .. } => "diverged",
+        _ => "failed",
+    };
+    let diverged_at_s = match outcome {
+        Outcome::Diverged { t, .. } => Some(*t),
+        _ => None,
+    };
+    json!({
+        "scenario": res.name,
+        "plant": res.plant,
+        "mode": mode,
+        "graph": graph,
+        "delay_s": delay_s,
+        "status": status,
+        "diverged_at_s": diverged_at_s,
+        "outcome": outcome_json(outcome),
+        "final_time_s": res.run.t.last().copied().unwrap_or(0.0),
+        "metrics": res.metrics,
+        "integrator": {
+            "accepted_steps": res.accepted_steps,
+            "rejected_steps": res.rejected_steps,
+            "rhs_evaluations": res.rhs_evals,
+        },
+        "wall_time_s": res.wall_time_s,
+    })
+}
+
+fn opt_vec(v: &Option<Vec<f64>>) -> String {
+    v.as_deref().map_or("—".into(), vec_text)
+}
+
+/// `lacs run` of a network scenario: writes trajectory.csv, metrics.json and SVG plots; exit 0
+/// when the horizon is reached, 1 when the run stopped early (diverged, step-size collapse or
+/// step cap — results up to the stop are still written), 2 for bad input.
+pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) -> Result<u8> {
+    let sets = network_overrides(ov)?;
+    let sc = load_network_scenario(scenario, &sets)?;
+    let res = run_network(&sc)?;
+    let delay_s = sc
+        .graph
+        .max_edge_delay()
+        .map_or(sc.delay.upper_bound(), |d| d.max(sc.delay.upper_bound()));
+    let rep = report(&res, delay_s, sc.graph.name(), mode_name(sc.mode));
+    let out_dir = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
+    let dir = OutputDir::create(&out_dir)?;
+    dir.write("trajectory.csv", network_trajectory_csv(&res)?.as_bytes())?;
+    dir.write(
+        "metrics.json",
+        serde_json::to_string_pretty(&rep)?.as_bytes(),
+    )?;
+    for (name, fig) in network_run_figures(&res, &sc.name) {
+        dir.write(&name, render_svg(&fig)?.as_bytes())?;
+    }
+    let written = dir.commit()?;
+    let completed = res.completed;
+    if as_json {
+        let mut r = rep;
+        r["output_dir"] = json!(written.display().to_string());
+        println!("{}", serde_json::to_string(&r)?);
+    } else {
+        let m = &res.metrics;
+        println!(
+            "{}: {} ({}, graph {}, T = {} s)",
+            sc.name,
+            rep["status"].as_str().unwrap_or(""),
+            res.outcome,
+            sc.graph.name(),
+            delay_s
+        );
+        if let Some(e) = m.sync_error {
+            println!("  sync error (last 5 s)   {e:.4} rad");
+        }
+        let rmsd: Vec<String> = m
+            .tracking_rmsd_pct
+            .iter()
+            .map(|x| x.map_or("—".into(), |x| format!("{x:.2}")))
+            .collect();
+        println!("  tracking RMSD %         [{}]", rmsd.join(", "));
+        if m.consensus_reached.is_some() {
+            println!(
+                "  consensus reached       {}",
+                opt_vec(&m.consensus_reached)
+            );
+            println!(
+                "  consensus predicted     {}",
+                opt_vec(&m.consensus_predicted)
+            );
+        }
+        if let Some(lag) = &m.follower_lag_s {
+            let l: Vec<String> = lag
+                .iter()
+                .map(|x| x.map_or("leader".into(), |x| format!("{x:.3}")))
+                .collect();
+            println!("  follower lag s          [{}]", l.join(", "));
+        }
+        println!("  max |u|                 {:.3} N m", m.max_abs_u);
+        println!(
+            "  {} accepted / {} rejected steps, {} rhs evaluations, {:.2} s",
+            res.accepted_steps, res.rejected_steps, res.rhs_evals, res.wall_time_s
+        );
+        println!("  wrote {}", written.display());
+    }
+    Ok(if completed { 0 } else { EXIT_DIVERGED })
+}

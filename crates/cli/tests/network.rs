@@ -1,0 +1,296 @@
+//! End-to-end checks of the network commands: `lacs graph info`, `lacs network conditions`,
+//! `lacs run net-…` (JSON shape, artefacts, exit codes) and bad network scenarios.
+
+use std::path::Path;
+use std::process::Command;
+
+fn lacs(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_lacs"))
+        .args(args)
+        .output()
+        .expect("lacs runs")
+}
+
+fn json(out: &std::process::Output) -> serde_json::Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "stdout is not one JSON object ({e}): {}",
+            String::from_utf8_lossy(&out.stdout)
+        )
+    })
+}
+
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("not an array: {v}"))
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// Fig 7.1(a) is strongly connected and its Laplacian's left null vector is ∝ [1, 2, 3, 3]
+/// (printed as [0.209 0.417 0.626 0.626]), normalised to unit 2-norm and positive.
+#[test]
+fn graph_info_fig7_1a_json_has_strong_connectivity_and_the_left_null_vector() {
+    let o = lacs(&["graph", "info", "fig7-1a", "--json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v = json(&o);
+    assert_eq!(v["strongly_connected"], true);
+    assert_eq!(v["balanced"], false);
+    let l = floats(&v["left_null_vector"]);
+    let norm = 23f64.sqrt();
+    for (got, want) in l.iter().zip([1.0, 2.0, 3.0, 3.0]) {
+        assert!((got - want / norm).abs() < 1e-9, "{l:?}");
+    }
+    let printed = [0.209, 0.417, 0.626, 0.626];
+    for (got, want) in l.iter().zip(printed) {
+        assert!((got - want).abs() < 5e-4, "{l:?}");
+    }
+}
+
+/// A user graph file: a chain is not strongly connected (reported, not refused: `graph info`
+/// only describes), has a spanning tree from node 1, and its text report says so.
+#[test]
+fn graph_info_reads_a_user_graph_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("chain.toml");
+    std::fs::write(&p, "edges = [[1, 2], [2, 3]]\n").unwrap();
+    let o = lacs(&["graph", "info", p.to_str().unwrap(), "--json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v = json(&o);
+    assert_eq!(v["strongly_connected"], false);
+    assert_eq!(v["has_spanning_tree"], true);
+    assert_eq!(v["roots"], serde_json::json!([1]));
+    let t = lacs(&["graph", "info", p.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&t.stdout);
+    assert!(text.contains("strongly connected  no"), "{text}");
+}
+
+/// `network conditions`: both Razumikhin thresholds and the LMI, each with holds and a margin
+/// whose sign agrees with it; with perfect cancellation (6.18) the ring at a = 10 holds.
+#[test]
+fn network_conditions_report_holds_and_margins() {
+    let o = lacs(&["network", "conditions", "net-sync", "--json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v = json(&o);
+    let c = &v["conditions"];
+    for key in ["razumikhin_ideal", "razumikhin", "krasovskii"] {
+        let holds = c[key]["holds"].as_bool().unwrap();
+        let margin = c[key]["margin"].as_f64().unwrap();
+        assert_eq!(holds, margin > 0.0, "{key}: {}", c[key]);
+    }
+    assert_eq!(c["razumikhin_ideal"]["holds"], true);
+    assert_eq!(c["krasovskii"]["delay_s"], 1.0);
+    let t = lacs(&["network", "conditions", "net-consensus"]);
+    let text = String::from_utf8_lossy(&t.stdout);
+    assert!(text.contains("(6.55)") && text.contains("(6.67)"), "{text}");
+}
+
+/// `lacs run net-consensus --json` (short horizon): the single-robot JSON shape, one
+/// predicted and one reached consensus value per joint in joint order 1…3, the prediction
+/// α = lᵀq0 / lᵀ1 = [−0.4222, −0.1778, 0.3222] (Sec 7.4, printed in the order 3, 1, 2), and
+/// the artefacts of a single-robot run.
+#[test]
+fn run_net_consensus_json_has_one_consensus_value_per_joint_and_writes_artefacts() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("nc");
+    let o = lacs(&[
+        "run",
+        "net-consensus",
+        "--horizon",
+        "0.3",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v = json(&o);
+    assert_eq!(v["status"], "completed");
+    assert!(v["diverged_at_s"].is_null());
+    assert_eq!(v["mode"], "consensus");
+    let predicted = floats(&v["metrics"]["consensus_predicted"]);
+    let reached = floats(&v["metrics"]["consensus_reached"]);
+    assert_eq!((predicted.len(), reached.len()), (3, 3));
+    for (p, want) in predicted.iter().zip([-0.4222, -0.1778, 0.3222]) {
+        assert!((p - want).abs() < 1e-4, "{predicted:?}");
+    }
+    for f in [
+        "trajectory.csv",
+        "metrics.json",
+        "joints.svg",
+        "controls.svg",
+        "tracking.svg",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.starts_with("t_s,q_d1,q_d2,q_d3,arm1_q1"), "{header}");
+    assert!(header.ends_with("arm4_u3"), "{header}");
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(written["metrics"], v["metrics"]);
+}
+
+/// A run that stops before its horizon (here a step cap of 20) exits 1 and still writes its
+/// results; the status says it did not complete.
+#[test]
+fn a_network_run_stopped_early_exits_1_with_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("capped");
+    let o = lacs(&[
+        "run",
+        "net-sync",
+        "--set",
+        "simulation.max_steps=20",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v = json(&o);
+    assert_eq!(v["status"], "failed");
+    assert_eq!(v["outcome"]["status"], "max-steps");
+    assert!(out.join("metrics.json").is_file());
+}
+
+const BAD_BASE: &str = r#"name = "bad"
+mode = "leader"
+[graph]
+preset = "fig7-1b"
+[delay]
+t_s = 1.0
+[plant]
+model = "test-arms"
+[leader]
+index = 4
+[reference]
+q_d = [1.0, 1.2, 1.5]
+[simulation]
+horizon_s = 0.2
+"#;
+
+fn assert_bad_input(text: &str, line: usize, key: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("bad.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = dir.path().join("out");
+    let o = lacs(&[
+        "run",
+        file.to_str().unwrap(),
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(&format!("bad.toml:{line}:")),
+        "line {line}: {err}"
+    );
+    assert!(err.contains(key), "key {key}: {err}");
+    assert!(!Path::new(&out).exists(), "output directory left behind");
+    assert!(o.stdout.is_empty());
+}
+
+/// The base file itself is valid (so the failures below come from the one changed line).
+#[test]
+fn the_bad_scenario_base_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("ok.toml");
+    std::fs::write(&file, BAD_BASE).unwrap();
+    let out = dir.path().join("out");
+    let o = lacs(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// Leader 5 of a 4-node graph: exit 2 naming line 10 and `leader.index`, nothing written.
+#[test]
+fn leader_out_of_range_exits_2_with_line_and_key() {
+    assert_bad_input(
+        &BAD_BASE.replace("index = 4", "index = 5"),
+        10,
+        "leader.index",
+    );
+}
+
+/// A negative communication delay: exit 2 naming line 6 and `delay.t_s`.
+#[test]
+fn negative_delay_exits_2_with_line_and_key() {
+    assert_bad_input(&BAD_BASE.replace("t_s = 1.0", "t_s = -0.5"), 6, "delay.t_s");
+}
+
+/// A negative per-edge delay: exit 2 naming the edge's line and key.
+#[test]
+fn negative_edge_delay_exits_2_with_line_and_key() {
+    let text = BAD_BASE
+        .replace("mode = \"leader\"", "mode = \"consensus\"")
+        .replace(
+            "preset = \"fig7-1b\"",
+            "edges = [[1, 2], [2, 3], [3, 4],\n  { from = 4, to = 1, delay_s = -1.0 }]",
+        );
+    assert_bad_input(&text, 5, "graph.edges[3].delay_s");
+}
+
+/// Synchronisation on a chain (not strongly connected): exit 2 naming line 4 and
+/// `graph.edges`.
+#[test]
+fn graph_not_strongly_connected_exits_2_with_line_and_key() {
+    let text = BAD_BASE
+        .replace("mode = \"leader\"", "mode = \"sync\"")
+        .replace("preset = \"fig7-1b\"", "edges = [[1, 2], [2, 3], [3, 4]]");
+    assert_bad_input(&text, 4, "graph.edges");
+}
+
+/// Flags a network run has no use for are bad input, not silently ignored.
+#[test]
+fn input_delay_flag_on_a_network_run_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = lacs(&[
+        "run",
+        "net-sync",
+        "--input-delay",
+        "0.1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--input-delay"));
+    assert!(!out.exists());
+}

@@ -1,0 +1,845 @@
+//! Studies of Secs 6.9 and 7.4 (Figs 6.4, 7.2, 7.3, 7.4) on the four Table 6.1 arms on one
+//! ship, and the bandwidth trade-off of Sec 6.9 ("an increase in the filter bandwidth results
+//! in improved synchronization performance … with a trade-off in the system robustness"); also
+//! the trajectory table and figures of a network run, which `lacs run net-…` writes.
+//!
+//! Fig 6.3(a) is not printed: the synchronisation runs use the directed ring `fig6-3a`
+//! (1 → 2 → 3 → 4 → 1). Figs 7.2–7.4 use `fig7-1a` (S_1 = {2, 4}, S_2 = {1, 4}, S_3 = {2},
+//! S_4 = {3}, left null vector ∝ [1, 2, 3, 3]) and `fig7-1b` (node 4 leads).
+//!
+//! The text sets the filter bandwidth to "20 (Hz)"; the presets follow SPEC 3 (k = 20 rad/s).
+//! Full runs measure both, since the ship-arm consensus at k = 20 rad/s does not stay
+//! bounded while at k = 2π·20 rad/s it does (see the claim notes).
+
+use crate::claim::{Claim, Criterion};
+use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
+use lacs_network::metrics::{PAPER_CONSENSUS, PAPER_PREDICTION};
+use lacs_network::run::NetworkRun;
+use lacs_network::{
+    NetworkResult, NetworkScenario, graph_info, load_network_scenario, network_conditions,
+    run_network,
+};
+use lacs_report::csv_out::write_columns;
+use lacs_report::{Figure, LineStyle, Panel, ReportError, Series};
+
+/// The text's filter bandwidth, "20 (Hz)", in rad/s.
+pub const BANDWIDTH_20_HZ_RAD_S: f64 = 2.0 * std::f64::consts::PI * 20.0;
+
+/// Step cap for the runs at k = 2π·20 rad/s, whose explicit steps are ~1e-5 s (the adaptation
+/// loop Γ P ‖r_t‖² sets the step size).
+const STIFF_MAX_STEPS: usize = 4_000_000;
+
+/// Our reading of "converge to synchronized trajectories" / "consensus": the largest pairwise
+/// joint-angle difference over the last 5 s below 0.05 rad.
+const SYNC_LIMIT_RAD: f64 = 0.05;
+
+/// Our reading of "converge to the respective desired values": final |q − q_d| below 0.05 rad.
+const FINAL_ERROR_LIMIT_RAD: f64 = 0.05;
+
+/// Tolerance on the consensus configuration against the paper's printed values (rad).
+const CONSENSUS_TOL_RAD: f64 = 0.05;
+
+/// `trajectory.csv` of a network run: `t_s`, the desired angles `q_d{k}`, then for every arm i
+/// and joint k `arm{i}_q{k}` (rad), `arm{i}_r{k}` and `arm{i}_u{k}` (N m).
+///
+/// # Errors
+/// [`ReportError`] if the columns disagree in length.
+pub fn network_trajectory_csv(res: &NetworkResult) -> Result<String, ReportError> {
+    let run = &res.run;
+    let mut header = vec!["t_s".to_string()];
+    let mut cols = vec![run.t.clone()];
+    for (k, c) in run.q_d.iter().enumerate() {
+        header.push(format!("q_d{}", k + 1));
+        cols.push(c.clone());
+    }
+    for i in 0..run.q.len() {
+        for (name, data) in [("q", &run.q[i]), ("r", &run.r[i]), ("u", &run.u[i])] {
+            for (k, c) in data.iter().enumerate() {
+                header.push(format!("arm{}_{name}{}", i + 1, k + 1));
+                cols.push(c.clone());
+            }
+        }
+    }
+    write_columns(&header, &cols)
+}
+
+fn joint_panels(run: &NetworkRun, what: &str, unit: &str, with_qd: bool) -> Vec<Panel> {
+    let n = run.q_d.len();
+    (0..n)
+        .map(|k| {
+            let mut p = Panel::new(
+                format!("joint {}: {what}", k + 1),
+                "t (s)",
+                format!("{what}{} ({unit})", k + 1),
+            );
+            for i in 0..run.q.len() {
+                let y = match what {
+                    "u" => &run.u[i][k],
+                    _ => &run.q[i][k],
+                };
+                p.series.push(Series::new(
+                    format!("arm {}", i + 1),
+                    run.t.clone(),
+                    y.clone(),
+                    LineStyle::Solid,
+                ));
+            }
+            if with_qd {
+                p.series.push(Series::new(
+                    "q_d",
+                    run.t.clone(),
+                    run.q_d[k].clone(),
+                    LineStyle::Dashed,
+                ));
+            }
+            p
+        })
+        .collect()
+}
+
+/// The figures of a network run: `joints.svg` (every arm's q_a per joint, q_d dashed where
+/// there is one), `controls.svg` (u per joint) and `tracking.svg` (‖r_i‖∞ per arm).
+pub fn network_run_figures(res: &NetworkResult, title: &str) -> Vec<(String, Figure)> {
+    let run = &res.run;
+    let with_qd =
+        res.metrics.consensus_reached.is_none() || res.metrics.leader_final_error.is_some();
+    let head = if title.is_empty() {
+        format!("{} ({})", res.name, res.outcome)
+    } else {
+        format!("{title} ({})", res.outcome)
+    };
+    let mut r_panel = Panel::new("‖r_i‖∞ per arm", "t (s)", "‖r_i‖∞");
+    for (i, ri) in run.r.iter().enumerate() {
+        let y: Vec<f64> = (0..run.t.len())
+            .map(|s| ri.iter().fold(0.0, |a: f64, c| a.max(c[s].abs())))
+            .collect();
+        r_panel.series.push(Series::new(
+            format!("arm {}", i + 1),
+            run.t.clone(),
+            y,
+            LineStyle::Solid,
+        ));
+    }
+    vec![
+        (
+            "joints.svg".into(),
+            Figure {
+                title: head.clone(),
+                panels: joint_panels(run, "q", "rad", with_qd),
+            },
+        ),
+        (
+            "controls.svg".into(),
+            Figure {
+                title: head.clone(),
+                panels: joint_panels(run, "u", "N m", false),
+            },
+        ),
+        (
+            "tracking.svg".into(),
+            Figure {
+                title: head,
+                panels: vec![r_panel],
+            },
+        ),
+    ]
+}
+
+fn load(name: &str, sets: &[String]) -> Result<NetworkScenario, String> {
+    load_network_scenario(name, sets).map_err(|e| e.to_string())
+}
+
+fn run(sc: &NetworkScenario) -> Result<NetworkResult, String> {
+    run_network(sc).map_err(|e| e.to_string())
+}
+
+/// Per joint, the largest over arms of RMS(q_a − q_d) on t ≥ t0 divided by q_d's peak-to-peak
+/// on the same window, in %.
+fn rmsd_pct_from(run: &NetworkRun, t0: f64) -> Vec<f64> {
+    (0..run.q_d.len())
+        .map(|k| {
+            let idx: Vec<usize> = (0..run.t.len()).filter(|&s| run.t[s] >= t0).collect();
+            let qd: Vec<f64> = idx.iter().map(|&s| run.q_d[k][s]).collect();
+            let p2p = qd.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - qd.iter().copied().fold(f64::INFINITY, f64::min);
+            run.q
+                .iter()
+                .map(|qi| {
+                    let ms = idx
+                        .iter()
+                        .map(|&s| (qi[k][s] - run.q_d[k][s]).powi(2))
+                        .sum::<f64>()
+                        / idx.len().max(1) as f64;
+                    100.0 * ms.sqrt() / p2p
+                })
+                .fold(f64::NAN, f64::max)
+        })
+        .collect()
+}
+
+fn end_time(res: &NetworkResult) -> f64 {
+    res.run.t.last().copied().unwrap_or(0.0)
+}
+
+fn stop_text(res: &NetworkResult) -> String {
+    if res.completed {
+        format!(
+            "completed {:.0} s in {} steps ({:.1} s wall)",
+            end_time(res),
+            res.accepted_steps,
+            res.wall_time_s
+        )
+    } else {
+        format!(
+            "stopped at t = {:.2} s ({}) after {} steps",
+            end_time(res),
+            res.outcome,
+            res.accepted_steps + res.rejected_steps
+        )
+    }
+}
+
+fn failed(study: &str, id: &str, msg: &str) -> StudyOutput {
+    StudyOutput {
+        claims: vec![Claim::qualitative(
+            id,
+            study,
+            "the study runs",
+            &format!("setup failed: {msg}"),
+            false,
+            "",
+        )],
+        ..StudyOutput::default()
+    }
+}
+
+fn figure_of(res: &NetworkResult, file: &str, caption: &str) -> StudyFigure {
+    let figs = network_run_figures(res, caption);
+    let mut panels = Vec::new();
+    for (name, f) in figs {
+        if name != "tracking.svg" {
+            panels.extend(f.panels);
+        }
+    }
+    StudyFigure {
+        file_name: file.into(),
+        caption: caption.into(),
+        figure: Figure {
+            title: format!("{caption} — {}", stop_text(res)),
+            panels,
+        },
+    }
+}
+
+/// Fig 6.4: tracking synchronisation, T = 1 s on every edge of the directed ring `fig6-3a`.
+pub struct Fig6_4;
+
+impl Study for Fig6_4 {
+    fn id(&self) -> &'static str {
+        "fig6.4"
+    }
+
+    fn title(&self) -> &'static str {
+        "Fig 6.4: tracking synchronisation of four ship arms, T = 1 s, directed ring fig6-3a"
+    }
+
+    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+        let study = self.id();
+        let sc = match load("net-sync", &[]) {
+            Ok(s) => s,
+            Err(e) => return failed(study, "fig6.4-setup", &e),
+        };
+        let res = match run(&sc) {
+            Ok(r) => r,
+            Err(e) => return failed(study, "fig6.4-setup", &e),
+        };
+        let mut out = StudyOutput::default();
+        let sync = res.metrics.sync_error.unwrap_or(f64::NAN);
+        out.claims.push(Claim::numeric(
+            "fig6.4-sync-error-k20",
+            study,
+            "rad",
+            Criterion::Below {
+                limit: SYNC_LIMIT_RAD,
+            },
+            sync,
+            format!(
+                "paper: \"quickly converge to synchronized trajectories\"; ours: max over arm pairs and joints of |q_ai − q_aj| over the last 5 s at k = 20 rad/s (SPEC 3), {}. The same run with T = 0 gives about 0.43 rad, so the residual is not caused by the delay but by the filtered adaptive loop at this bandwidth on the ship arms.",
+                stop_text(&res)
+            ),
+        ));
+        let tail = rmsd_pct_from(&res.run, 10.0);
+        let worst_tail = tail.iter().copied().fold(f64::NAN, f64::max);
+        out.claims.push(Claim::numeric(
+            "fig6.4-rmsd-after-10s",
+            study,
+            "%",
+            Criterion::Below { limit: 5.0 },
+            worst_tail,
+            format!(
+                "the Chapter 2 goal RMSD% < 5 (Sec 2.5), applied to Fig 6.4 after the transient (t ≥ 10 s), worst arm per joint: {:?}",
+                tail.iter().map(|v| (v * 100.0).round() / 100.0).collect::<Vec<_>>()
+            ),
+        ));
+        let whole = res
+            .metrics
+            .tracking_rmsd_pct
+            .iter()
+            .map(|v| v.unwrap_or(f64::NAN))
+            .fold(f64::NAN, f64::max);
+        out.claims.push(Claim::numeric(
+            "fig6.4-rmsd-whole-run",
+            study,
+            "%",
+            Criterion::Below { limit: 5.0 },
+            whole,
+            "over the whole run, the Table 6.1 initial angles (up to 3 rad from q_d(0)) dominate: with λ = 1 the start-up error decays like e^{−t}, which alone gives RMSD% ≈ 20–30 over 20 s",
+        ));
+        out.figures.push(figure_of(
+            &res,
+            "fig6_4.svg",
+            "Fig 6.4: joint angles of the four arms and q_d (dashed), and control torques; T = 1 s, graph fig6-3a, k = 20 rad/s",
+        ));
+        if ctx.quick {
+            out.claims.push(Claim::not_run(
+                "fig6.4-sync-error-20hz",
+                study,
+                serde_json::json!(format!("< {SYNC_LIMIT_RAD}")),
+                "rad",
+                "full mode only: k = 2π·20 rad/s needs ~1e-5 s explicit steps (about a minute)",
+            ));
+        } else {
+            let r20 = load(
+                "net-sync",
+                &[
+                    format!("controller.bandwidth={BANDWIDTH_20_HZ_RAD_S}"),
+                    format!("simulation.max_steps={STIFF_MAX_STEPS}"),
+                ],
+            )
+            .and_then(|s| run(&s));
+            match r20 {
+                Ok(r) => out.claims.push(Claim::numeric(
+                    "fig6.4-sync-error-20hz",
+                    study,
+                    "rad",
+                    Criterion::Below {
+                        limit: SYNC_LIMIT_RAD,
+                    },
+                    if r.completed {
+                        r.metrics.sync_error.unwrap_or(f64::NAN)
+                    } else {
+                        f64::NAN
+                    },
+                    format!(
+                        "as above at the text's \"20 (Hz)\" = {BANDWIDTH_20_HZ_RAD_S:.2} rad/s; {}; RMSD% after 10 s {:?}",
+                        stop_text(&r),
+                        rmsd_pct_from(&r.run, 10.0)
+                            .iter()
+                            .map(|v| (v * 100.0).round() / 100.0)
+                            .collect::<Vec<_>>()
+                    ),
+                )),
+                Err(e) => out.claims.push(Claim::qualitative(
+                    "fig6.4-sync-error-20hz",
+                    study,
+                    "runs",
+                    &e,
+                    false,
+                    "",
+                )),
+            }
+        }
+        out.text = format!(
+            "Graph fig6-3a (directed ring 1→2→3→4→1; Fig 6.3(a) is not printed), T = 1 s on every edge, q_d = [sin 1.2t, sin 0.8t, cos t], Γ = 1e5, λ = 1, A_m = −diag(15, 20, 10), k = 20 rad/s. {}.",
+            stop_text(&res)
+        );
+        out
+    }
+}
+
+fn consensus_claims(
+    study: &str,
+    tag: &str,
+    res: &NetworkResult,
+    label: &str,
+    out: &mut StudyOutput,
+) {
+    let reached = res.metrics.consensus_reached.clone().unwrap_or_default();
+    let spread = res.metrics.consensus_spread.clone().unwrap_or_default();
+    for k in 0..3 {
+        let measured = if res.completed {
+            reached.get(k).copied().unwrap_or(f64::NAN)
+        } else {
+            f64::NAN
+        };
+        out.claims.push(Claim::numeric(
+            &format!("fig7.2-consensus-joint{}-{tag}", k + 1),
+            study,
+            "rad",
+            Criterion::Within {
+                paper: PAPER_CONSENSUS[k],
+                tol: CONSENSUS_TOL_RAD,
+            },
+            measured,
+            format!(
+                "joint {} (the paper prints joints in the order 3, 1, 2: [0.1503, −0.2134, −0.0892]); {label}; mean over arms of the last second {:.4}, spread {:.4} rad; {}",
+                k + 1,
+                reached.get(k).copied().unwrap_or(f64::NAN),
+                spread.get(k).copied().unwrap_or(f64::NAN),
+                stop_text(res)
+            ),
+        ));
+    }
+}
+
+/// Fig 7.2: consensus (7.1) on the unbalanced strongly connected graph `fig7-1a`, T = 1 s.
+pub struct Fig7_2;
+
+impl Study for Fig7_2 {
+    fn id(&self) -> &'static str {
+        "fig7.2"
+    }
+
+    fn title(&self) -> &'static str {
+        "Fig 7.2: consensus of four ship arms on fig7-1a, T = 1 s, against the unbiased prediction and the paper"
+    }
+
+    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+        let study = self.id();
+        let mut out = StudyOutput::default();
+        let info = match graph_info("fig7-1a") {
+            Ok(i) => i,
+            Err(e) => return failed(study, "fig7.2-setup", &e.to_string()),
+        };
+        let printed_l = [0.209, 0.417, 0.626, 0.626];
+        let l = info.left_null_vector.clone().unwrap_or_default();
+        let l_err = printed_l
+            .iter()
+            .zip(&l)
+            .map(|(a, b)| (a - b).abs())
+            .fold(if l.len() == 4 { 0.0 } else { f64::NAN }, f64::max);
+        out.claims.push(Claim::numeric(
+            "fig7.2-left-null-vector",
+            study,
+            "",
+            Criterion::Within {
+                paper: 0.0,
+                tol: 5e-4,
+            },
+            l_err,
+            format!(
+                "largest |l_ours − l_paper| over the entries; paper lᵀ = [0.209 0.417 0.626 0.626], ours {:?}",
+                l.iter().map(|v| (v * 1e4).round() / 1e4).collect::<Vec<_>>()
+            ),
+        ));
+        let sc = match load("net-consensus", &[]) {
+            Ok(s) => s,
+            Err(e) => return failed(study, "fig7.2-setup", &e),
+        };
+        let predicted = sc
+            .graph
+            .predicted_consensus(&sc.q0)
+            .ok()
+            .flatten()
+            .unwrap_or_default();
+        for k in 0..3 {
+            out.claims.push(Claim::numeric(
+                &format!("fig7.2-prediction-joint{}", k + 1),
+                study,
+                "rad",
+                Criterion::Within {
+                    paper: PAPER_PREDICTION[k],
+                    tol: 1e-4,
+                },
+                predicted.get(k).copied().unwrap_or(f64::NAN),
+                "α^k = lᵀq0^k / lᵀ1 with the Table 6.1 q0 (the paper prints joints 3, 1, 2: [0.3222, −0.4222, −0.1778])",
+            ));
+        }
+        if ctx.quick {
+            for k in 0..3 {
+                out.claims.push(Claim::not_run(
+                    &format!("fig7.2-consensus-joint{}-k20", k + 1),
+                    study,
+                    serde_json::json!(PAPER_CONSENSUS[k]),
+                    "rad",
+                    "full mode only: the ship-arm consensus run takes 20 s or more",
+                ));
+            }
+            out.text = "Quick mode: graph facts and the unbiased prediction only.".into();
+            return out;
+        }
+        match run(&sc) {
+            Ok(res) => {
+                consensus_claims(study, "k20", &res, "k = 20 rad/s (SPEC 3)", &mut out);
+                out.figures.push(figure_of(
+                    &res,
+                    "fig7_2.svg",
+                    "Fig 7.2: consensus (7.1) on fig7-1a, T = 1 s, k = 20 rad/s",
+                ));
+            }
+            Err(e) => return failed(study, "fig7.2-run", &e),
+        }
+        let r20 = load(
+            "net-consensus",
+            &[
+                format!("controller.bandwidth={BANDWIDTH_20_HZ_RAD_S}"),
+                format!("simulation.max_steps={STIFF_MAX_STEPS}"),
+            ],
+        )
+        .and_then(|s| run(&s));
+        match r20 {
+            Ok(res) => {
+                consensus_claims(
+                    study,
+                    "20hz",
+                    &res,
+                    "k = 2π·20 rad/s (the text's \"20 (Hz)\")",
+                    &mut out,
+                );
+                out.figures.push(figure_of(
+                    &res,
+                    "fig7_2_20hz.svg",
+                    "Fig 7.2 at k = 2π·20 rad/s: consensus (7.1) on fig7-1a, T = 1 s",
+                ));
+            }
+            Err(e) => return failed(study, "fig7.2-run-20hz", &e),
+        }
+        out.text = format!(
+            "Unbiased prediction {:?} (joint order 1, 2, 3); the delayed protocol (7.6) from rest predicts {:?}. At k = 20 rad/s the arms do not settle: r grows and the explicit step size collapses (the run stops at its step cap); the same happens with T = 0 and with all arms started at the predicted consensus, so neither the delay nor the graph is the cause.",
+            predicted,
+            sc.graph
+                .delayed_consensus(&sc.q0, 1.0)
+                .ok()
+                .flatten()
+                .unwrap_or_default()
+        );
+        out
+    }
+}
+
+fn leader_study(
+    study: &'static str,
+    preset: &str,
+    sets: &[String],
+    caption: &str,
+    out: &mut StudyOutput,
+) {
+    let res = match load(preset, sets).and_then(|s| run(&s)) {
+        Ok(r) => r,
+        Err(e) => {
+            *out = failed(study, &format!("{study}-setup"), &e);
+            return;
+        }
+    };
+    let tag = if sets.is_empty() { "k20" } else { "20hz" };
+    let lead = res.metrics.leader_final_error.clone().unwrap_or_default();
+    let worst_lead = lead.iter().copied().fold(f64::NAN, f64::max);
+    out.claims.push(Claim::numeric(
+        &format!("{study}-leader-final-error-{tag}"),
+        study,
+        "rad",
+        Criterion::Below {
+            limit: FINAL_ERROR_LIMIT_RAD,
+        },
+        if res.completed { worst_lead } else { f64::NAN },
+        format!(
+            "paper: the leader's angles \"converge to the respective desired values\"; ours: largest |q_4 − q_d| at the end, per joint {:?}; {}",
+            lead.iter().map(|v| (v * 1e4).round() / 1e4).collect::<Vec<_>>(),
+            stop_text(&res)
+        ),
+    ));
+    let run = &res.run;
+    let last = run.t.len().saturating_sub(1);
+    let worst_follower = (0..3)
+        .flat_map(|i| (0..3).map(move |k| (i, k)))
+        .map(|(i, k)| (run.q[i][k][last] - run.q_d[k][last]).abs())
+        .fold(f64::NAN, f64::max);
+    out.claims.push(Claim::numeric(
+        &format!("{study}-followers-final-error-{tag}"),
+        study,
+        "rad",
+        Criterion::Below {
+            limit: FINAL_ERROR_LIMIT_RAD,
+        },
+        if res.completed {
+            worst_follower
+        } else {
+            f64::NAN
+        },
+        format!(
+            "paper: \"the joint angles of the robots follow those of the leader\"; ours: largest |q_i − q_d(t_end)| over followers 1–3 and joints; {}",
+            stop_text(&res)
+        ),
+    ));
+    let lags = res.metrics.follower_lag_s.clone().unwrap_or_default();
+    let lag_vals: Vec<f64> = lags.iter().flatten().copied().collect();
+    let min_lag = lag_vals.iter().copied().fold(f64::NAN, f64::min);
+    out.claims.push(Claim::numeric(
+        &format!("{study}-follower-lag-{tag}"),
+        study,
+        "s",
+        Criterion::Above { limit: 0.0 },
+        if res.completed { min_lag } else { f64::NAN },
+        format!(
+            "paper: followers lag the leader (\"a phase gap\"); ours: smallest best-fit time shift of a follower behind the leader, per follower {:?} s",
+            lag_vals
+                .iter()
+                .map(|v| (v * 1e3).round() / 1e3)
+                .collect::<Vec<_>>()
+        ),
+    ));
+    out.figures.push(figure_of(
+        &res,
+        &format!("{}_{tag}.svg", study.replace('.', "_")),
+        caption,
+    ));
+}
+
+/// Fig 7.3: leader–follower consensus (7.35), arm 4 leads, constant q_d = [1, 1.2, 1.5], T = 1 s.
+pub struct Fig7_3;
+
+impl Study for Fig7_3 {
+    fn id(&self) -> &'static str {
+        "fig7.3"
+    }
+
+    fn title(&self) -> &'static str {
+        "Fig 7.3: leader–follower consensus, constant q_d, T = 1 s (fig7-1b, arm 4 leads)"
+    }
+
+    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+        leader_figure(
+            self.id(),
+            "net-leader-const",
+            ctx,
+            "Fig 7.3: leader–follower (7.35), q_d = [1, 1.2, 1.5] (dashed), T = 1 s",
+        )
+    }
+}
+
+/// Fig 7.4: leader–follower consensus (7.35), q_d = [sin 0.2t, sin 0.2t, cos 0.2t], T = 0.5 s.
+pub struct Fig7_4;
+
+impl Study for Fig7_4 {
+    fn id(&self) -> &'static str {
+        "fig7.4"
+    }
+
+    fn title(&self) -> &'static str {
+        "Fig 7.4: leader–follower consensus, sinusoidal q_d, T = 0.5 s (fig7-1b, arm 4 leads)"
+    }
+
+    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+        leader_figure(
+            self.id(),
+            "net-leader-sine",
+            ctx,
+            "Fig 7.4: leader–follower (7.35), q_d = [sin 0.2t, sin 0.2t, cos 0.2t] (dashed), T = 0.5 s",
+        )
+    }
+}
+
+fn leader_figure(
+    study: &'static str,
+    preset: &str,
+    ctx: &StudyContext,
+    caption: &str,
+) -> StudyOutput {
+    let mut out = StudyOutput::default();
+    if ctx.quick {
+        for what in [
+            "leader-final-error",
+            "followers-final-error",
+            "follower-lag",
+        ] {
+            out.claims.push(Claim::not_run(
+                &format!("{study}-{what}-k20"),
+                study,
+                serde_json::Value::Null,
+                if what == "follower-lag" { "s" } else { "rad" },
+                "full mode only: the ship-arm leader–follower runs take 20 s or more",
+            ));
+        }
+        return out;
+    }
+    leader_study(
+        study,
+        preset,
+        &[],
+        &format!("{caption}, k = 20 rad/s"),
+        &mut out,
+    );
+    leader_study(
+        study,
+        preset,
+        &[
+            format!("controller.bandwidth={BANDWIDTH_20_HZ_RAD_S}"),
+            format!("simulation.max_steps={STIFF_MAX_STEPS}"),
+        ],
+        &format!("{caption}, k = 2π·20 rad/s"),
+        &mut out,
+    );
+    out
+}
+
+/// The bandwidths of the trade-off sweep (rad/s).
+pub const SWEEP_BANDWIDTHS_RAD_S: [f64; 3] = [10.0, 20.0, 40.0];
+
+/// Largest T in [0, t_max] for which the Lyapunov–Krasovskii LMI (6.67) holds, by bisection
+/// (0 when it fails already at T = 0; `t_max` when it holds throughout).
+pub fn krasovskii_delay_bound(sc: &NetworkScenario, t_max: f64) -> Result<f64, String> {
+    let holds = |t: f64| -> Result<bool, String> {
+        let mut s = sc.clone();
+        s.delay = lacs_network::links::LinkDelay::Constant(t);
+        network_conditions(&s)
+            .map(|c| c.krasovskii.holds)
+            .map_err(|e| e.to_string())
+    };
+    if !holds(0.0)? {
+        return Ok(0.0);
+    }
+    if holds(t_max)? {
+        return Ok(t_max);
+    }
+    let (mut lo, mut hi) = (0.0, t_max);
+    while hi - lo > 1e-3 * t_max.max(1e-3) {
+        let mid = 0.5 * (lo + hi);
+        if holds(mid)? {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(lo)
+}
+
+/// Sec 6.9: higher filter bandwidth k, better synchronisation, smaller delay tolerance.
+pub struct BandwidthTradeOff;
+
+impl Study for BandwidthTradeOff {
+    fn id(&self) -> &'static str {
+        "sec6.9-bandwidth"
+    }
+
+    fn title(&self) -> &'static str {
+        "Sec 6.9: filter bandwidth trade-off — synchronisation error and delay tolerance against k"
+    }
+
+    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+        let study = self.id();
+        let mut out = StudyOutput::default();
+        let base = match load("net-sync", &[]) {
+            Ok(s) => s,
+            Err(e) => return failed(study, "sec6.9-setup", &e),
+        };
+        let mut bounds = Vec::new();
+        for &k in &SWEEP_BANDWIDTHS_RAD_S {
+            let mut s = base.clone();
+            s.tuning.bandwidth_rad_s = k;
+            match krasovskii_delay_bound(&s, 10.0) {
+                Ok(b) => bounds.push(b),
+                Err(e) => return failed(study, "sec6.9-lmi", &e),
+            }
+        }
+        let lmi_decreasing = bounds.windows(2).all(|w| w[1] <= w[0]);
+        out.claims.push(Claim::qualitative(
+            "sec6.9-lmi-delay-bound-decreases-with-k",
+            study,
+            "higher bandwidth, smaller delay tolerance",
+            &format!(
+                "largest T with the LMI (6.67) holding at k = {:?} rad/s: {:?} s",
+                SWEEP_BANDWIDTHS_RAD_S,
+                bounds
+                    .iter()
+                    .map(|v| (v * 1e3).round() / 1e3)
+                    .collect::<Vec<_>>()
+            ),
+            lmi_decreasing,
+            format!(
+                "bisection on T ∈ [0, 10] s of the (6.67) LMI with the scenario's ω bounds [{}, {}] (the ship arms' λ(M_a⁻¹) spans about 0.7–13 over their workspace, so these bounds are the ideal ω = I case)",
+                base.omega_l, base.omega_h
+            ),
+        ));
+        if ctx.quick {
+            out.claims.push(Claim::not_run(
+                "sec6.9-sync-error-decreases-with-k",
+                study,
+                serde_json::json!("higher bandwidth, better synchronisation"),
+                "",
+                "full mode only: one 20 s ship-arm run per bandwidth",
+            ));
+            out.claims.push(Claim::not_run(
+                "sec6.9-simulated-delay-tolerance",
+                study,
+                serde_json::json!("higher bandwidth, smaller delay tolerance"),
+                "",
+                "full mode only: a delay scan per bandwidth",
+            ));
+            return out;
+        }
+        let mut errors = Vec::new();
+        let mut tolerance = Vec::new();
+        let delays = [0.5, 1.0, 2.0, 4.0];
+        for &k in &SWEEP_BANDWIDTHS_RAD_S {
+            let mut s = base.clone();
+            s.tuning.bandwidth_rad_s = k;
+            let e = run(&s)
+                .map(|r| {
+                    if r.completed {
+                        r.metrics.sync_error.unwrap_or(f64::NAN)
+                    } else {
+                        f64::NAN
+                    }
+                })
+                .unwrap_or(f64::NAN);
+            errors.push(e);
+            // Largest scanned delay up to which every run completes with a sync error below
+            // 10× the T = 1 s value of this bandwidth.
+            let mut ok_up_to = 0.0;
+            for &d in &delays {
+                let mut sd = s.clone();
+                sd.delay = lacs_network::links::LinkDelay::Constant(d);
+                let good = run(&sd).is_ok_and(|r| {
+                    r.completed
+                        && r.metrics
+                            .sync_error
+                            .is_some_and(|x| x.is_finite() && x < 10.0 * e.max(SYNC_LIMIT_RAD))
+                });
+                if !good {
+                    break;
+                }
+                ok_up_to = d;
+            }
+            tolerance.push(ok_up_to);
+        }
+        let decreasing = errors.windows(2).all(|w| w[1] < w[0]);
+        out.claims.push(Claim::qualitative(
+            "sec6.9-sync-error-decreases-with-k",
+            study,
+            "higher bandwidth, better synchronisation",
+            &format!(
+                "sync error (last 5 s, T = 1 s) at k = {:?} rad/s: {:?} rad",
+                SWEEP_BANDWIDTHS_RAD_S,
+                errors
+                    .iter()
+                    .map(|v| (v * 1e4).round() / 1e4)
+                    .collect::<Vec<_>>()
+            ),
+            decreasing,
+            "net-sync with only k changed; NaN marks a run that did not reach 20 s",
+        ));
+        let tol_decreasing = tolerance.windows(2).all(|w| w[1] <= w[0]);
+        out.claims.push(Claim::qualitative(
+            "sec6.9-simulated-delay-tolerance",
+            study,
+            "higher bandwidth, smaller delay tolerance",
+            &format!(
+                "largest scanned T ∈ {delays:?} s with a completed, synchronising run at k = {:?} rad/s: {:?} s",
+                SWEEP_BANDWIDTHS_RAD_S, tolerance
+            ),
+            tol_decreasing && tolerance.first() != tolerance.last(),
+            "a run counts as synchronising when it completes with a sync error below 10× that of the same k at T = 1 s (at least 0.5 rad); equal tolerances at every k do not show the trade-off",
+        ));
+        out
+    }
+}
