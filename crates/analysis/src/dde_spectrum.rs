@@ -566,3 +566,17 @@ pub fn unstable_roots_without_delay(sys: &DdeLinear) -> Result<i64, SystemError>
     }
     Ok(a.eigenvalues()?.iter().filter(|z| z.re > 0.0).count() as i64)
 }
+
+/// Number of characteristic roots with positive real part among the `n_roots` rightmost (by
+/// collocation with `n_collocation` intervals): the independent check of a delay interval
+/// obtained from Hopf cuts.
+pub fn unstable_roots(
+    sys: &DdeLinear,
+    n_roots: usize,
+    n_collocation: usize,
+) -> Result<i64, SystemError> {
+    Ok(lacs_lti::rightmost_roots(sys, n_roots, n_collocation)?
+        .iter()
+        .filter(|r| r.re > 0.0)
+        .count() as i64)
+}

@@ -3,7 +3,7 @@
 
 use anyhow::{Context, Result, bail};
 use lacs_analysis::dde_spectrum::{
-    LinearSystem, delay_intervals, load_system, unstable_roots_without_delay,
+    LinearSystem, delay_intervals, load_system, unstable_roots, unstable_roots_without_delay,
 };
 use lacs_lti::{Branch, HopfOptions, cuts_at, hopf_branches, rightmost_roots};
 use lacs_report::csv_out::{format_f64, write_columns};
@@ -87,6 +87,10 @@ pub struct HopfArgs {
     /// Parameter values where crossings are searched before continuing.
     #[arg(long, default_value_t = 6)]
     pub seeds: usize,
+    /// Rightmost roots tracked when searching crossings (raise it, with --seeds, when the
+    /// interval check along --at reports a missed curve).
+    #[arg(long, default_value_t = 12)]
+    pub roots: usize,
     /// List the stable and unstable delay intervals along this parameter value.
     #[arg(long, allow_hyphen_values = true)]
     pub at: Option<f64>,
@@ -226,8 +230,8 @@ fn hopf(args: HopfArgs) -> Result<u8> {
     if !(args.tau_max > 0.0 && args.tau_max.is_finite()) {
         bail!("--tau-max must be positive, got {}", args.tau_max);
     }
-    if args.seeds == 0 {
-        bail!("--seeds must be ≥ 1");
+    if args.seeds == 0 || args.roots == 0 {
+        bail!("--seeds and --roots must be ≥ 1");
     }
     if let Some(at) = args.at
         && !(at >= range.0 && at <= range.1)
@@ -239,6 +243,7 @@ fn hopf(args: HopfArgs) -> Result<u8> {
     let opts = HopfOptions {
         log_param,
         n_seeds: args.seeds,
+        n_roots: args.roots,
         ..HopfOptions::default()
     };
     let branches = hopf_branches(
@@ -256,11 +261,18 @@ fn hopf(args: HopfArgs) -> Result<u8> {
         Some(at) => {
             let cuts = cuts_at(&branches, at);
             let at_zero = unstable_roots_without_delay(&sys.dde_at(param, at, 0.0))?;
-            Some((
-                at,
-                cuts.clone(),
-                delay_intervals(&cuts, at_zero, args.tau_max),
-            ))
+            let intervals = delay_intervals(&cuts, at_zero, args.tau_max);
+            // independent check: right-half-plane roots of the spectrum at each midpoint
+            let mut spectrum = Vec::with_capacity(intervals.len());
+            for iv in &intervals {
+                let mid = 0.5 * (iv.from_s + iv.to_s);
+                spectrum.push(unstable_roots(
+                    &sys.dde_at(param, at, mid),
+                    2 * args.roots,
+                    24,
+                )?);
+            }
+            Some((at, cuts, intervals, spectrum))
         }
         None => None,
     };
@@ -272,7 +284,7 @@ fn hopf(args: HopfArgs) -> Result<u8> {
         &[(String::new(), branches.clone())],
         log_param,
     )];
-    if let Some((at, _, intervals)) = &line {
+    if let Some((at, _, intervals, _)) = &line {
         panels.push(intervals_panel(
             &format!("delay intervals along {name} = {at}"),
             intervals,
@@ -289,13 +301,31 @@ fn hopf(args: HopfArgs) -> Result<u8> {
         .map(|(p, tau)| json!({ name.as_str(): p, "tau": tau }))
         .collect();
     let mut summary = json!({ "folds": folds_json, "branches": branches.len() });
-    if let Some((at, cuts, intervals)) = &line {
+    if let Some((at, cuts, intervals, spectrum)) = &line {
         summary["at"] = json!(at);
         summary["cuts"] = cuts
             .iter()
             .map(|c| json!({"tau": c.tau, "omega_hopf": c.omega, "crossing": c.crossing}))
             .collect();
         summary["intervals"] = serde_json::to_value(intervals)?;
+        summary["spectrum_unstable_roots"] = json!(spectrum);
+        let missed: Vec<String> = intervals
+            .iter()
+            .zip(spectrum)
+            .filter(|(iv, n)| iv.unstable_roots != **n)
+            .map(|(iv, n)| {
+                format!(
+                    "τ ∈ [{:.4}, {:.4}]: cuts give {}, the spectrum {n}",
+                    iv.from_s, iv.to_s, iv.unstable_roots
+                )
+            })
+            .collect();
+        if !missed.is_empty() {
+            eprintln!(
+                "warning: a Hopf curve was missed ({}); raise --seeds / --roots",
+                missed.join("; ")
+            );
+        }
     }
     out.write(
         "hopf.json",
@@ -317,7 +347,7 @@ fn hopf(args: HopfArgs) -> Result<u8> {
         for (p, tau) in &folds {
             println!("  fold at {name} = {p:.4}, τ = {tau:.5} s");
         }
-        if let Some((at, cuts, intervals)) = &line {
+        if let Some((at, cuts, intervals, _)) = &line {
             println!("along {name} = {at}:");
             for c in cuts {
                 println!(

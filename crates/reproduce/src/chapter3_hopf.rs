@@ -30,6 +30,19 @@ const OMEGA_LINE: f64 = 10.0;
 const GAMMA_RANGE: (f64, f64) = (1.0, 5000.0);
 /// Largest delay of the Fig 3.7 window (s).
 const TAU_MAX: f64 = 1.0;
+/// Continuation settings of the studies: with the default six seed lines and 12 tracked roots
+/// the ω = 10 continuation misses the curve that cuts Γ = 800 at τ ≈ 0.728 and 0.814 (the
+/// interval check of Fig 3.8 against the spectrum exposed it); 12 seed lines and 20 roots find
+/// it.
+const HOPF_OPTIONS: HopfOptions = HopfOptions {
+    log_param: true,
+    n_seeds: 12,
+    n_tau_scan: 32,
+    n_collocation: 12,
+    n_roots: 20,
+    max_step: 0.02,
+    max_points: 20_000,
+};
 
 /// The roots in the complex plane (Fig 3.6): markers at (Re λ, Im λ), with the imaginary axis.
 pub fn roots_panel(title: &str, roots: &[Root]) -> Panel {
@@ -124,7 +137,7 @@ pub fn scalar_l1_branches(omega: f64) -> Result<Vec<Branch>, String> {
         |g, tau| scalar_l1_example(g, tau, omega),
         GAMMA_RANGE,
         TAU_MAX,
-        &HopfOptions::default(),
+        &HOPF_OPTIONS,
     )
     .map_err(|e| e.to_string())
 }
@@ -386,16 +399,16 @@ impl Study for Fig3_7 {
         // plateau at large Γ and fall-off at small Γ, read on the first critical delay
         for (label, branches) in &curves {
             let at = |g| first_critical(branches, g).unwrap_or(f64::NAN);
-            let (t1, t30, t2000, t4000) = (at(1.0), at(30.0), at(2000.0), at(4000.0));
-            let change = ((t4000 - t2000) / t2000).abs();
+            let (t1, t30, t_lo, t_hi) = (at(1.0), at(30.0), at(3000.0), at(4400.0));
+            let change = ((t_hi - t_lo) / t_lo).abs();
             let tag = label.replace("ω = ", "omega-");
             out.claims.push(Claim::qualitative(
                 &format!("fig3.7-plateau-{tag}"),
                 study,
                 "for large Γ the critical delay plateaus at a fixed value",
-                &format!("{label}: τ_crit = {t2000:.4} s at Γ = 2000, {t4000:.4} s at Γ = 4000 ({:.1} % change)", 100.0 * change),
+                &format!("{label}: τ_crit = {t_lo:.4} s at Γ = 3000, {t_hi:.4} s at Γ = 4400 ({:.1} % change)", 100.0 * change),
                 change < 0.1,
-                "plateau read as less than 10 % change of the first critical delay between Γ = 2000 and 4000 (the computed curves end near Γ ≈ 4700, where the continuation stops short of the window edge)",
+                "plateau read as less than 10 % change of the first critical delay between Γ = 3000 and 4400, above the ω = 15 folds (Γ ≈ 1470, 2456); the last continuation points lie within one step (a factor ≈ 1.2 in Γ) of the window edge 5000",
             ));
             out.claims.push(Claim::qualitative(
                 &format!("fig3.7-fall-off-{tag}"),
@@ -436,7 +449,7 @@ impl Study for Fig3_7 {
                 panels: vec![branches_panel("τ_crit(Γ)", "Γ", &curves, true)],
             },
         });
-        out.text = "Hopf curves of (3.26)–(3.27) continued in (log10 Γ, τ, Ω) through folds, seeded from spectra at six values of Γ. The lowest ω = 10 curve folds at Γ ≈ 687 and 879, so the line Γ = 800 cuts it three times (Fig 3.8).".into();
+        out.text = "Hopf curves of (3.26)–(3.27) continued in (log10 Γ, τ, Ω) through folds, seeded from spectra at twelve values of Γ (20 tracked roots). The lowest ω = 10 curve folds at Γ ≈ 687 and 879, so the line Γ = 800 cuts it three times (Fig 3.8).".into();
         out
     }
 }
