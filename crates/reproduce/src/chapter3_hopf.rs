@@ -461,6 +461,10 @@ struct PointRun {
     diverged: bool,
     early: f64,
     late: f64,
+    /// Envelope growth rate on [5, 20] s (1/s), while a decaying response is still above the
+    /// solver's noise floor.
+    rate_early: f64,
+    /// Envelope growth rate on [30, 60] s (1/s).
     rate: f64,
 }
 
@@ -489,6 +493,7 @@ fn run_point(tau: f64) -> PointRun {
         diverged: !sol.outcome.is_completed(),
         early: peak_abs(&t, &e, 0.5 * HORIZON, 0.75 * HORIZON),
         late: peak_abs(&t, &e, 0.75 * HORIZON, HORIZON),
+        rate_early: peak_growth_rate(&t, &e, 5.0, 20.0).unwrap_or(f64::NAN),
         rate: peak_growth_rate(&t, &e, 0.5 * HORIZON, HORIZON).unwrap_or(f64::NAN),
         t,
         x,
@@ -600,20 +605,21 @@ impl Study for Fig3_8 {
         for ((label, tau), statement) in points.iter().zip(statements) {
             let r = run_point(*tau);
             let observed = format!(
-                "τ = {tau:.4} s: {}peak |x − 1| {:.2e} on [30, 45) s, {:.2e} on [45, 60] s, growth rate {:.3} /s",
+                "τ = {tau:.4} s: {}peak |x − 1| {:.2e} on [30, 45) s, {:.2e} on [45, 60] s; envelope growth rate {:.3} /s on [5, 20] s, {:.3} /s on [30, 60] s",
                 if r.diverged { "diverged; " } else { "" },
                 r.early,
                 r.late,
+                r.rate_early,
                 r.rate
             );
             let holds = match *label {
-                "A" | "C" => !r.diverged && r.late < 1e-3 * X_OFFSET && r.rate < 0.0,
+                "A" | "C" => !r.diverged && r.late < 1e-3 * X_OFFSET && r.rate_early < 0.0,
                 "B" => !r.diverged && r.late > r.early,
                 _ => !r.diverged && r.late > X_OFFSET && (r.late - r.early).abs() < 0.1 * r.early,
             };
             let reading = match *label {
                 "A" | "C" => {
-                    "stable read as: bounded, decaying envelope and |x − 1| below 1e-3 of the initial offset in the last quarter"
+                    "stable read as: bounded, decaying envelope on [5, 20] s and |x − 1| below 1e-3 of the initial offset in the last quarter"
                 }
                 "B" => {
                     "growing read as: bounded over 60 s with a larger peak in the last quarter than in the third"
