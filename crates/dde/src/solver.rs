@@ -116,7 +116,10 @@ impl Run<'_> {
             h_max
         };
         let h = h.min(cap);
-        if self.t + 1.01 * h >= target && target - self.t <= cap {
+        // `self.t + h >= target` catches a step of exactly h_max whose end rounds onto the target
+        // although `target − t` exceeds h_max by an ulp: it must count as landing, or the next
+        // step would start on the target with zero length.
+        if (self.t + 1.01 * h >= target && target - self.t <= cap) || self.t + h >= target {
             (target, true)
         } else {
             (self.t + h, false)
