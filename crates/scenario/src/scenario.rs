@@ -17,8 +17,8 @@ use lacs_plants::ship_arms::ShipArms;
 use lacs_plants::urdf_arm::{Platform, UrdfArm};
 use lacs_plants::{Measurement, Plant};
 use lacs_sim::{
-    Baseline, BaselineKind, ClosedLoop, HeldNoise, LoopConfig, Reference, Signal, SimOptions,
-    Solver,
+    Baseline, BaselineKind, ClosedLoop, HeldNoise, InputForm, LoopConfig, Reference, Signal,
+    SimOptions, Solver,
 };
 use nalgebra::DMatrix;
 use std::ops::Range;
@@ -182,6 +182,8 @@ pub struct Scenario {
     pub reference: Reference,
     /// Measurement noise.
     pub noise: Option<HeldNoise>,
+    /// How the control reaches a Lagrangian plant (torque, or (3.3)).
+    pub input_form: InputForm,
     /// Integration and output settings.
     pub simulation: SimOptions,
 }
@@ -204,6 +206,7 @@ impl Scenario {
                 output_matrix: self.plant.output_matrix(),
                 reference: self.reference.clone(),
                 noise: self.noise.clone(),
+                input_form: self.input_form,
             };
             return ClosedLoop::with_baseline(
                 plant,
@@ -252,6 +255,7 @@ impl Scenario {
             output_matrix: self.plant.output_matrix(),
             reference: self.reference.clone(),
             noise: self.noise.clone(),
+            input_form: self.input_form,
         };
         ClosedLoop::new(plant, self.initial_state.clone(), controller, config)
             .map_err(|e| BuildError(e.to_string()))
@@ -528,6 +532,27 @@ pub(crate) fn validate(
         }
     };
     let lagrangian = matches!(measurement, Measurement::Lagrangian { .. });
+    let input_form = match &p.input_form {
+        None => InputForm::Torque,
+        Some(v) if !lagrangian => {
+            return Err(cx.err(
+                v.span(),
+                "plant.input_form",
+                "applies to robot (Lagrangian) plants only",
+            ));
+        }
+        Some(v) => match v.get_ref().as_str() {
+            "torque" => InputForm::Torque,
+            "inertia-weighted" => InputForm::InertiaWeighted,
+            other => {
+                return Err(cx.err(
+                    v.span(),
+                    "plant.input_form",
+                    format!("must be `torque` or `inertia-weighted`, got `{other}`"),
+                ));
+            }
+        },
+    };
     let p_out = plant.output_matrix().map_or(n, |d| d.nrows());
 
     // controller
@@ -792,6 +817,11 @@ pub(crate) fn validate(
         atol: cx.opt(&s.atol, "simulation.atol", d.atol, Ctx::positive)?,
         h_max: cx.opt(&s.h_max, "simulation.h_max", d.h_max, Ctx::positive)?,
         divergence_bound,
+        max_steps: match &s.max_steps {
+            None => d.max_steps,
+            Some(v) if *v.get_ref() > 0 => *v.get_ref() as usize,
+            Some(v) => return Err(cx.err(v.span(), "simulation.max_steps", "must be > 0")),
+        },
         solver: match &s.solver {
             None => Solver::DormandPrince45,
             Some(v) => match v.get_ref().as_str() {
@@ -832,6 +862,7 @@ pub(crate) fn validate(
         predictor_delay_s,
         reference,
         noise,
+        input_form,
         simulation,
     })
 }

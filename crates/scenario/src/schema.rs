@@ -70,6 +70,8 @@ pub struct RawPlant {
     pub urdf: Option<Spanned<String>>,
     /// `model = "urdf"`: `fixed`, `ship` or `rover`.
     pub platform: Option<Spanned<String>>,
+    /// Robots: `torque` (u is the joint torque) or `inertia-weighted` (u_T = M(q)(A_m r + u), (3.3)).
+    pub input_form: Option<Spanned<String>>,
     /// Chapter 4 models: input gain ω.
     pub omega: Option<Spanned<RawMatrix>>,
 }
@@ -200,4 +202,6 @@ pub struct RawSimulation {
     pub fixed_step: Option<Spanned<f64>>,
     /// Adaptive solver: `dormand-prince` or `rodas4`.
     pub solver: Option<Spanned<String>>,
+    /// Step budget.
+    pub max_steps: Option<Spanned<i64>>,
 }

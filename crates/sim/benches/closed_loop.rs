@@ -6,7 +6,7 @@ use lacs_control::adaptive::{
 };
 use lacs_control::filter::LowPassFilter;
 use lacs_plants::chapter4::{Chapter4Plant, Example, LinearPart};
-use lacs_sim::{ClosedLoop, LoopConfig, Reference, SimOptions, simulate};
+use lacs_sim::{ClosedLoop, InputForm, LoopConfig, Reference, SimOptions, simulate};
 use std::hint::black_box;
 
 fn three_d_loop(eps: f64) -> ClosedLoop {
@@ -35,6 +35,7 @@ fn three_d_loop(eps: f64) -> ClosedLoop {
         output_matrix: Some(ex.d()),
         reference: Reference::constant(&[1.0, 1.0, 1.0]),
         noise: None,
+        input_form: InputForm::Torque,
     };
     ClosedLoop::new(
         Box::new(Chapter4Plant::new(ex, LinearPart::Design)),

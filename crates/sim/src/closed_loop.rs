@@ -33,6 +33,20 @@ pub struct LoopConfig {
     pub reference: Reference,
     /// Velocity (Lagrangian) or r (direct) measurement noise.
     pub noise: Option<HeldNoise>,
+    /// How the (delayed) control reaches a Lagrangian plant.
+    pub input_form: InputForm,
+}
+
+/// How the control u reaches a Lagrangian plant's joints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InputForm {
+    /// u is the joint torque, (2.1)/(2.50) (Chapter 2).
+    #[default]
+    Torque,
+    /// The torque decomposition u_T = M(q)(A_m r + u) of (3.3) (Sec 3.1), so that
+    /// ṙ = A_m r + u − f (3.4). M(q) is applied through the plant's model (for an arm on a moving
+    /// platform: the collocated inertia seen by the actuated joints); A_m is the controller's.
+    InertiaWeighted,
 }
 
 /// The controller of a loop.
@@ -112,6 +126,10 @@ pub struct ClosedLoop {
     plant: Box<dyn Plant>,
     controller: LoopController,
     baseline_scratch: BaselineScratch,
+    /// A_m row-major, for the (3.3) input form (empty for the torque form).
+    a_m_rows: Vec<f64>,
+    /// Scratch of the (3.3) input form: v = A_m r + u, τ(v), τ(0).
+    weighted: Vec<f64>,
     config: LoopConfig,
     measurement: Measurement,
     x0_plant: Vec<f64>,
@@ -262,6 +280,30 @@ impl ClosedLoop {
             LoopController::Adaptive(c) => (c.state_dim(), c.m()),
             LoopController::Baseline(_) => (0, n),
         };
+        let a_m_rows = match (&controller, config.input_form) {
+            (_, InputForm::Torque) => Vec::new(),
+            (LoopController::Adaptive(c), InputForm::InertiaWeighted) => {
+                if !matches!(measurement, Measurement::Lagrangian { .. }) {
+                    return Err(WiringError(
+                        "the (3.3) input form u_T = M(q)(A_m r + u) needs a Lagrangian plant"
+                            .into(),
+                    ));
+                }
+                let accel = vec![0.0; m];
+                let mut tau = vec![0.0; m];
+                plant
+                    .model_torque(0.0, &x0_plant, &accel, &mut tau)
+                    .map_err(|e| {
+                        WiringError(format!("the (3.3) input form needs the plant's model: {e}"))
+                    })?;
+                c.params().a_m.transpose().as_slice().to_vec()
+            }
+            (LoopController::Baseline(_), InputForm::InertiaWeighted) => {
+                return Err(WiringError(
+                    "the (3.3) input form applies to the adaptive controller only".into(),
+                ));
+            }
+        };
         let baseline_scratch = match &controller {
             LoopController::Adaptive(_) => BaselineScratch::default(),
             LoopController::Baseline(_) => BaselineScratch {
@@ -274,6 +316,8 @@ impl ClosedLoop {
         };
         Ok(Self {
             baseline_scratch,
+            a_m_rows,
+            weighted: vec![0.0; 3 * m],
             past: vec![0.0; np + nc + 1],
             r: vec![0.0; n],
             y: vec![0.0; p],
@@ -291,6 +335,28 @@ impl ClosedLoop {
             np,
             nc,
         })
+    }
+
+    /// Replaces `u_plant` by u_T = M(q)(A_m r + u) (3.3), with M(q) v = τ(v) − τ(0) from the
+    /// plant's model torque (collocated accelerations v). A model failure gives NaN torques, which
+    /// the integrator reports as divergence.
+    fn inertia_weighted_torque(&mut self, t: f64, xp: &[f64]) {
+        let m = self.u_plant.len();
+        let (v, rest) = self.weighted.split_at_mut(m);
+        let (tau_v, tau_0) = rest.split_at_mut(m);
+        for i in 0..m {
+            v[i] = self.u_plant[i]
+                + (0..m)
+                    .map(|j| self.a_m_rows[i * m + j] * self.r[j])
+                    .sum::<f64>();
+        }
+        let ok = self.plant.model_torque(t, xp, v, tau_v).is_ok() && {
+            v.fill(0.0);
+            self.plant.model_torque(t, xp, v, tau_0).is_ok()
+        };
+        for i in 0..m {
+            self.u_plant[i] = if ok { tau_v[i] - tau_0[i] } else { f64::NAN };
+        }
     }
 
     /// The plant.
@@ -623,6 +689,9 @@ impl DdeProblem for ClosedLoop {
                 &mut self.yd,
                 &mut self.yd_dot,
             );
+        }
+        if self.config.input_form == InputForm::InertiaWeighted {
+            self.inertia_weighted_torque(t, &x[..np]);
         }
         self.plant.rhs(t, &x[..np], &self.u_plant, &mut dx[..np]);
         if let LoopController::Adaptive(c) = &self.controller {

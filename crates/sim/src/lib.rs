@@ -9,7 +9,7 @@ pub mod run;
 pub mod signal;
 
 pub use baseline::{Baseline, BaselineKind};
-pub use closed_loop::{ClosedLoop, LoopConfig, LoopController, Signals, WiringError};
+pub use closed_loop::{ClosedLoop, InputForm, LoopConfig, LoopController, Signals, WiringError};
 pub use lacs_dde::{DivergenceCause, Outcome, Stats};
 pub use noise::HeldNoise;
 pub use run::{SimOptions, SimResult, Solver, Trajectory, simulate};

@@ -23,6 +23,9 @@ pub struct SimOptions {
     pub fixed_step: Option<f64>,
     /// The adaptive solver.
     pub solver: Solver,
+    /// Step budget (accepted and rejected): a run that exhausts it ends with
+    /// `Outcome::MaxStepsReached` (a stiff runaway, typically) instead of running for hours.
+    pub max_steps: usize,
 }
 
 /// The adaptive integration method of a run.
@@ -47,6 +50,7 @@ impl Default for SimOptions {
             divergence_bound: 1e3,
             fixed_step: None,
             solver: Solver::DormandPrince45,
+            max_steps: 2_000_000,
         }
     }
 }
@@ -112,6 +116,7 @@ pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
         h_max: options.h_max,
         breakpoints: cl.breakpoints(0.0, options.t_end),
         divergence_bound: options.divergence_bound,
+        max_steps: options.max_steps,
         ..Options::default()
     };
     let sol = solve(cl, 0.0, options.t_end, &grid, &opts);

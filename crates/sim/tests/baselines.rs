@@ -6,7 +6,9 @@ use lacs_plants::Plant;
 use lacs_plants::chapter4::{Chapter4Plant, Example, LinearPart};
 use lacs_plants::fixed_arm::FixedArm;
 use lacs_plants::ship_arm::ShipArm;
-use lacs_sim::{Baseline, BaselineKind, ClosedLoop, LoopConfig, Reference, SimOptions, simulate};
+use lacs_sim::{
+    Baseline, BaselineKind, ClosedLoop, InputForm, LoopConfig, Reference, SimOptions, simulate,
+};
 
 fn config(reference: Reference) -> LoopConfig {
     LoopConfig {
@@ -16,6 +18,7 @@ fn config(reference: Reference) -> LoopConfig {
         output_matrix: None,
         reference,
         noise: None,
+        input_form: InputForm::Torque,
     }
 }
 
