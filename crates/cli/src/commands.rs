@@ -43,6 +43,7 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
     let status = match res.outcome {
         Outcome::Completed => "completed",
         Outcome::Diverged { .. } => "diverged",
+        Outcome::MaxStepsReached { .. } => "step-budget-exhausted",
         _ => "failed",
     };
     let out_dir = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
@@ -119,7 +120,7 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
         );
         println!("  wrote {}", written.display());
     }
-    Ok(if res.diverged_at_s().is_some() {
+    Ok(if !matches!(res.outcome, Outcome::Completed) {
         EXIT_DIVERGED
     } else {
         0
