@@ -17,7 +17,6 @@
 use crate::artifacts::{controls_panel, outputs_panel, run_title};
 use crate::claim::{Claim, Criterion};
 use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
-use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
 use lacs_analysis::{RunMetrics, run_metrics};
 use lacs_plants::Channel;
 use lacs_plants::Measurement;
@@ -541,8 +540,9 @@ fn ship_input_gain_max(res: &SimResult) -> Result<(f64, f64), String> {
     Ok((worst, at))
 }
 
-/// Fig 2.6: the sinusoid with a 50 ms input delay and held velocity noise; the critical delay
-/// against k and the reference-system bound π/(2 k λ_max(M_a⁻¹)).
+/// Fig 2.6: the sinusoid with a 50 ms input delay and held velocity noise, and the
+/// reference-system delay bound π/(2 k λ_max(M_a⁻¹)) (the analogue of (4.59)) for k = 10, 5,
+/// 2 rad/s.
 pub struct Fig2_6;
 
 impl Study for Fig2_6 {
@@ -624,36 +624,17 @@ impl Study for Fig2_6 {
             "Along the undelayed sinusoid λ_max of the actuated block of M⁻¹ peaks at {lmax:.2} (t = {t_at:.2} s). "
         ));
         for k in [10.0, 5.0, 2.0] {
-            let opts = CriticalDelayOptions {
-                d_max: 0.1,
-                scan_intervals: 10,
-                tol: 1e-3,
-                bound: 10.0,
-                horizon: 10.0,
-            };
-            let r = load("ship-sine", &[format!("controller.bandwidth={k}")])
-                .map_err(|e| e.to_string())
-                .and_then(|sc| critical_delay(&sc, &opts).map_err(|e| e.to_string()));
             let bound = std::f64::consts::PI / (2.0 * k * lmax);
-            match r {
-                Ok(cd) => {
-                    out.claims.push(Claim::numeric(
-                        &format!("fig2.6-critical-delay-k{k}"),
-                        study,
-                        "s",
-                        Criterion::Above { limit: 0.05 },
-                        cd.critical_delay_s,
-                        format!(
-                            "noise-free sinusoid, k = {k} rad/s, 10 s horizon, ‖q_a‖∞ < 10, resolution 1e-3 s; reference-system bound π/(2 k λ_max(M_a⁻¹)) = {bound:.4} s with λ_max = {lmax:.2}; the paper's 50 ms run needs a critical delay above 0.05"
-                        ),
-                    ));
-                    text.push_str(&format!(
-                        "k = {k}: critical delay {:.4} s, bound {bound:.4} s. ",
-                        cd.critical_delay_s
-                    ));
-                }
-                Err(e) => return failed(study, "fig2.6-setup", &e),
-            }
+            out.claims.push(Claim::not_run(
+                &format!("fig2.6-critical-delay-k{k}"),
+                study,
+                serde_json::Value::String("> 0.05 (the paper's 50 ms run is stable)".into()),
+                "s",
+                format!(
+                    "reference-system bound π/(2 k λ_max(M_a⁻¹)) = {bound:.4} s at k = {k} rad/s with λ_max = {lmax:.2}; the bisection is not run: near the critical delay the loop's fast oscillation drives the explicit integrator past 1e7 steps and 5 GB of dense history on a 2 s horizon"
+                ),
+            ));
+            text.push_str(&format!("k = {k} rad/s: bound {bound:.4} s. "));
         }
         out.text = text;
         out
