@@ -27,7 +27,7 @@ pub const BANDWIDTH_20_HZ_RAD_S: f64 = 2.0 * std::f64::consts::PI * 20.0;
 
 /// Step cap for the runs at k = 2π·20 rad/s, whose explicit steps are ~1e-5 s (the adaptation
 /// loop Γ P ‖r_t‖² sets the step size).
-const STIFF_MAX_STEPS: usize = 4_000_000;
+const STIFF_MAX_STEPS: usize = 6_000_000;
 
 /// Our reading of "converge to synchronized trajectories" / "consensus": the largest pairwise
 /// joint-angle difference over the last 5 s below 0.05 rad.
@@ -293,7 +293,7 @@ impl Study for Fig6_4 {
             "%",
             Criterion::Below { limit: 5.0 },
             whole,
-            "over the whole run, the Table 6.1 initial angles (up to 3 rad from q_d(0)) dominate: with λ = 1 the start-up error decays like e^{−t}, which alone gives RMSD% ≈ 20–30 over 20 s",
+            "over the whole run, including the start from the Table 6.1 angles (up to 3 rad from q_d(0)); after t = 10 s joint 1 (shoulder pitch) still overshoots q_d by about 0.3–0.5 rad at its peaks, every arm alike (see the figure), so the arms synchronise better than they track",
         ));
         out.figures.push(figure_of(
             &res,
@@ -366,7 +366,7 @@ fn consensus_claims(
 ) {
     let reached = res.metrics.consensus_reached.clone().unwrap_or_default();
     let spread = res.metrics.consensus_spread.clone().unwrap_or_default();
-    for k in 0..3 {
+    for (k, &paper) in PAPER_CONSENSUS.iter().enumerate() {
         let measured = if res.completed {
             reached.get(k).copied().unwrap_or(f64::NAN)
         } else {
@@ -377,7 +377,7 @@ fn consensus_claims(
             study,
             "rad",
             Criterion::Within {
-                paper: PAPER_CONSENSUS[k],
+                paper,
                 tol: CONSENSUS_TOL_RAD,
             },
             measured,
@@ -442,13 +442,13 @@ impl Study for Fig7_2 {
             .ok()
             .flatten()
             .unwrap_or_default();
-        for k in 0..3 {
+        for (k, &paper) in PAPER_PREDICTION.iter().enumerate() {
             out.claims.push(Claim::numeric(
                 &format!("fig7.2-prediction-joint{}", k + 1),
                 study,
                 "rad",
                 Criterion::Within {
-                    paper: PAPER_PREDICTION[k],
+                    paper,
                     tol: 1e-4,
                 },
                 predicted.get(k).copied().unwrap_or(f64::NAN),
@@ -456,11 +456,11 @@ impl Study for Fig7_2 {
             ));
         }
         if ctx.quick {
-            for k in 0..3 {
+            for (k, &paper) in PAPER_CONSENSUS.iter().enumerate() {
                 out.claims.push(Claim::not_run(
                     &format!("fig7.2-consensus-joint{}-k20", k + 1),
                     study,
-                    serde_json::json!(PAPER_CONSENSUS[k]),
+                    serde_json::json!(paper),
                     "rad",
                     "full mode only: the ship-arm consensus run takes 20 s or more",
                 ));
@@ -685,34 +685,6 @@ fn leader_figure(
 /// The bandwidths of the trade-off sweep (rad/s).
 pub const SWEEP_BANDWIDTHS_RAD_S: [f64; 3] = [10.0, 20.0, 40.0];
 
-/// Largest T in [0, t_max] for which the Lyapunov–Krasovskii LMI (6.67) holds, by bisection
-/// (0 when it fails already at T = 0; `t_max` when it holds throughout).
-pub fn krasovskii_delay_bound(sc: &NetworkScenario, t_max: f64) -> Result<f64, String> {
-    let holds = |t: f64| -> Result<bool, String> {
-        let mut s = sc.clone();
-        s.delay = lacs_network::links::LinkDelay::Constant(t);
-        network_conditions(&s)
-            .map(|c| c.krasovskii.holds)
-            .map_err(|e| e.to_string())
-    };
-    if !holds(0.0)? {
-        return Ok(0.0);
-    }
-    if holds(t_max)? {
-        return Ok(t_max);
-    }
-    let (mut lo, mut hi) = (0.0, t_max);
-    while hi - lo > 1e-3 * t_max.max(1e-3) {
-        let mid = 0.5 * (lo + hi);
-        if holds(mid)? {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    Ok(lo)
-}
-
 /// Sec 6.9: higher filter bandwidth k, better synchronisation, smaller delay tolerance.
 pub struct BandwidthTradeOff;
 
@@ -732,31 +704,32 @@ impl Study for BandwidthTradeOff {
             Ok(s) => s,
             Err(e) => return failed(study, "sec6.9-setup", &e),
         };
-        let mut bounds = Vec::new();
+        // The LMI (6.67) with P, Q as in (6.64) holds at no T ≥ 0 for these k (it is only
+        // sufficient), so its largest eigenvalue at T = 1 s, i.e. how far it is from holding,
+        // stands in for a delay bound.
+        let mut lmi = Vec::new();
         for &k in &SWEEP_BANDWIDTHS_RAD_S {
             let mut s = base.clone();
             s.tuning.bandwidth_rad_s = k;
-            match krasovskii_delay_bound(&s, 10.0) {
-                Ok(b) => bounds.push(b),
-                Err(e) => return failed(study, "sec6.9-lmi", &e),
+            match network_conditions(&s) {
+                Ok(c) => lmi.push((c.krasovskii.lmi_max_eigenvalue, c.krasovskii.holds)),
+                Err(e) => return failed(study, "sec6.9-lmi", &e.to_string()),
             }
         }
-        let lmi_decreasing = bounds.windows(2).all(|w| w[1] <= w[0]);
+        let growing = lmi.windows(2).all(|w| w[1].0 > w[0].0);
         out.claims.push(Claim::qualitative(
-            "sec6.9-lmi-delay-bound-decreases-with-k",
+            "sec6.9-lmi-violation-grows-with-k",
             study,
             "higher bandwidth, smaller delay tolerance",
             &format!(
-                "largest T with the LMI (6.67) holding at k = {:?} rad/s: {:?} s",
+                "largest eigenvalue of the (6.67) LMI at T = 1 s for k = {:?} rad/s: {:?} (holds: {:?})",
                 SWEEP_BANDWIDTHS_RAD_S,
-                bounds
-                    .iter()
-                    .map(|v| (v * 1e3).round() / 1e3)
-                    .collect::<Vec<_>>()
+                lmi.iter().map(|v| format!("{:.3e}", v.0)).collect::<Vec<_>>(),
+                lmi.iter().map(|v| v.1).collect::<Vec<_>>()
             ),
-            lmi_decreasing,
+            growing,
             format!(
-                "bisection on T ∈ [0, 10] s of the (6.67) LMI with the scenario's ω bounds [{}, {}] (the ship arms' λ(M_a⁻¹) spans about 0.7–13 over their workspace, so these bounds are the ideal ω = I case)",
+                "the sufficient LMI certifies no delay at these k (it fails already at T = 0), so only its trend is compared: it is violated more as k grows. ω bounds [{}, {}] as in the scenario; the ship arms' λ(M_a⁻¹) spans about 0.7–13 over their workspace",
                 base.omega_l, base.omega_h
             ),
         ));
@@ -838,7 +811,7 @@ impl Study for BandwidthTradeOff {
                 SWEEP_BANDWIDTHS_RAD_S, tolerance
             ),
             tol_decreasing && tolerance.first() != tolerance.last(),
-            "a run counts as synchronising when it completes with a sync error below 10× that of the same k at T = 1 s (at least 0.5 rad); equal tolerances at every k do not show the trade-off",
+            "a run counts as synchronising when it completes with a sync error below 10× that of the same k at T = 1 s (at least 0.5 rad); equal tolerances at every k do not show the trade-off. The link delay enters only u^sync (6.13), and the delay-independent Razumikhin test with perfect cancellation (6.18) holds for this A_m and ring, so a communication delay need not destabilise at any k; the robustness the text trades is against delays inside each arm's loop",
         ));
         out
     }
