@@ -29,9 +29,10 @@ pub enum InputFormArg {
 pub struct LtiMarginArgs {
     /// Preset name or scenario TOML (a fully actuated arm with a constant reference).
     pub scenario: String,
-    /// Torque map of the linearisation.
-    #[arg(long, value_enum, default_value = "torque")]
-    pub input_form: InputFormArg,
+    /// Torque map of the linearisation (default: the scenario's `plant.input_form`; `torque`
+    /// there is `torque` here, `inertia-weighted` (3.3) is `computed-torque`).
+    #[arg(long, value_enum)]
+    pub input_form: Option<InputFormArg>,
     /// Lowest frequency of the scan (rad/s).
     #[arg(long, default_value_t = 1e-2)]
     pub omega_min: f64,
@@ -58,8 +59,12 @@ pub struct LtiMarginArgs {
 pub fn run(args: LtiMarginArgs) -> Result<u8> {
     let sc = lacs_scenario::load(&args.scenario, &args.overrides.to_set_list())?;
     let form = match args.input_form {
-        InputFormArg::Torque => InputForm::Torque,
-        InputFormArg::ComputedTorque => InputForm::ComputedTorque,
+        Some(InputFormArg::Torque) => InputForm::Torque,
+        Some(InputFormArg::ComputedTorque) => InputForm::ComputedTorque,
+        None => match sc.input_form {
+            lacs_sim::InputForm::Torque => InputForm::Torque,
+            lacs_sim::InputForm::InertiaWeighted => InputForm::ComputedTorque,
+        },
     };
     let lin = linearize_scenario(&sc, form)
         .map_err(|e| anyhow::anyhow!("linearising the plant (Sec 3.2): {e}"))?;

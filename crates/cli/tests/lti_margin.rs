@@ -63,7 +63,14 @@ fn fig_3_5_margins_in_json_and_plots_on_disk() {
 
 #[test]
 fn torque_input_loop_unstable_without_delay_exits_1() {
-    let o = lacs(&["analyze", "lti-margin", "fixed-arm", "--json"]);
+    let o = lacs(&[
+        "analyze",
+        "lti-margin",
+        "fixed-arm",
+        "--input-form",
+        "torque",
+        "--json",
+    ]);
     assert_eq!(
         o.status.code(),
         Some(1),
@@ -82,4 +89,20 @@ fn plants_outside_sec_3_2_are_bad_input() {
         assert_eq!(o.status.code(), Some(2), "{sc}");
         assert!(o.stdout.is_empty());
     }
+}
+
+#[test]
+fn default_input_form_follows_the_scenario() {
+    // the fixed-arm preset uses the (3.3) decomposition, so the default linearisation does too
+    let o = lacs(&["analyze", "lti-margin", "fixed-arm", "--json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["input_form"], "computed-torque");
+    let tau = v["tau_m_s"].as_f64().unwrap();
+    assert!(tau > 0.0 && tau < v["lti_delay_margin_s"].as_f64().unwrap());
 }

@@ -255,7 +255,7 @@ impl Study for Sec3_1 {
                 statement,
                 &describe(&res),
                 decays(&res),
-                "decaying read as bounded over 20 s with a smaller error peak-to-peak on [15, 20] s than on [5, 10) s; our loop feeds u to the joints as torque and diverges even without delay (its large-Γ linearisation has a right-half-plane pair, see fig3.5)",
+                "decaying read as bounded over 20 s with a smaller error peak-to-peak on [15, 20] s than on [5, 10) s; the loop uses the torque decomposition u_T = M(q)(A_m r + u) of (3.3) (plant.input_form = \"inertia-weighted\"); fed to the joints as plain torque the same loop diverges even without delay (its large-Γ linearisation has a right-half-plane pair, see fig3.5)",
             ));
             out.figures.push(StudyFigure {
                 file_name: file.into(),
