@@ -31,6 +31,9 @@ pub struct RunMetrics {
     pub max_prediction_error: f64,
     /// Time the run diverged, if it did.
     pub diverged_at_s: Option<f64>,
+    /// Whether the run reached its horizon (false after a divergence, and after a step-size
+    /// underflow or an exhausted step budget, which end it early without a divergence).
+    pub completed: bool,
     /// Time the run ended (the horizon, or the divergence time).
     pub final_time_s: f64,
 }
@@ -116,6 +119,7 @@ pub fn run_metrics(result: &SimResult) -> RunMetrics {
             .flat_map(|c| c.iter())
             .fold(0.0, |a: f64, &x| a.max(x.abs())),
         diverged_at_s: result.diverged_at_s(),
+        completed: matches!(result.outcome, lacs_sim::Outcome::Completed),
         final_time_s: result
             .diverged_at_s()
             .unwrap_or_else(|| tr.t.last().copied().unwrap_or(0.0)),

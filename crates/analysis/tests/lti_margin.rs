@@ -274,9 +274,10 @@ fn sec_3_2_tau_m_is_below_the_exact_delay_margin_of_the_linear_loop() {
 
 #[test]
 fn torque_input_fixed_arm_loop_is_unstable_without_delay() {
-    // Our fixed-arm loop feeds u to the joints as torque; its large-Γ linear loop has a
-    // right-half-plane pair, as the simulation diverges at zero delay.
-    let sc = fixed_arm(&["delay.input=0.0"]);
+    // Fed to the joints as plain torque (not the (3.3) decomposition of the preset), the
+    // fixed-arm loop's large-Γ linearisation has a right-half-plane pair, and the simulation
+    // diverges at zero delay.
+    let sc = fixed_arm(&["delay.input=0.0", "plant.input_form=\"torque\""]);
     let lp = LtiLoop::from_scenario(&sc, InputForm::Torque).unwrap();
     let m = lti_margin(&lp, &MarginOptions::default()).unwrap();
     assert!(!m.nominally_stable, "{m:?}");
@@ -308,4 +309,24 @@ fn unsupported_scenarios_are_errors() {
         LtiLoop::from_scenario(&pred, InputForm::Torque),
         Err(LtiMarginError::PredictorDelay(_))
     ));
+}
+
+#[test]
+fn inertia_weighted_fixed_arm_tracks_at_zero_delay() {
+    // The preset's (3.3) decomposition: the same arm is stable without delay, and its linear
+    // loop is nominally stable with a positive exact delay margin.
+    let sc = fixed_arm(&["delay.input=0.0"]);
+    let lp = LtiLoop::from_scenario(&sc, InputForm::ComputedTorque).unwrap();
+    let m = lti_margin(&lp, &MarginOptions::default()).unwrap();
+    assert!(m.nominally_stable, "{m:?}");
+    let mut cl = sc.build_loop().unwrap();
+    let res = lacs_sim::simulate(&mut cl, &sc.simulation);
+    assert!(matches!(res.outcome, lacs_sim::Outcome::Completed));
+    let err = res
+        .trajectory
+        .y
+        .iter()
+        .map(|y| (y.last().unwrap() - 1.0).abs())
+        .fold(0.0, f64::max);
+    assert!(err < 1e-3, "final error {err}");
 }

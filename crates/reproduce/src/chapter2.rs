@@ -156,9 +156,13 @@ fn fmt_list(v: &[Option<f64>]) -> String {
 }
 
 fn outcome(m: &RunMetrics) -> String {
-    match m.diverged_at_s {
-        Some(t) => format!("diverged at t = {t:.3} s"),
-        None => "completed".into(),
+    match (m.diverged_at_s, m.completed) {
+        (Some(t), _) => format!("diverged at t = {t:.3} s"),
+        (None, true) => "completed".into(),
+        (None, false) => format!(
+            "stopped at t = {:.3} s without reaching the horizon (step budget or step-size underflow)",
+            m.final_time_s
+        ),
     }
 }
 
@@ -277,7 +281,7 @@ impl Study for Fig2_4 {
                     Ok(r) => r,
                     Err(e) => return failed(study, "fig2.4-setup", &e),
                 };
-                let (os, ts) = if m.diverged_at_s.is_some() {
+                let (os, ts) = if !m.completed {
                     (None, None)
                 } else {
                     (max_of(&m.overshoot_pct), max_of(&m.settling_time_s))
@@ -451,7 +455,7 @@ impl Study for Fig2_5 {
                 Ok(r) => r,
                 Err(e) => return failed(study, "fig2.5-setup", &e),
             };
-            let worst = if m.diverged_at_s.is_some() {
+            let worst = if !m.completed {
                 f64::NAN
             } else {
                 max_of(&m.rmsd_pct).unwrap_or(f64::NAN)
@@ -576,7 +580,7 @@ impl Study for Fig2_6 {
                 Ok(r) => r,
                 Err(e) => return failed(study, "fig2.6-setup", &e),
             };
-            let worst = if m.diverged_at_s.is_some() {
+            let worst = if !m.completed {
                 f64::NAN
             } else {
                 max_of(&m.rmsd_pct).unwrap_or(f64::NAN)

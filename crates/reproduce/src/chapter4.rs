@@ -115,7 +115,7 @@ impl Study for Fig4_1 {
                 study,
                 "good tracking with smooth control for ε ∈ [0, 0.04]",
                 &observed,
-                m.diverged_at_s.is_none() && worst < GOOD_TRACKING_ERROR && tail < GOOD_TRACKING_ERROR,
+                m.completed && worst < GOOD_TRACKING_ERROR && tail < GOOD_TRACKING_ERROR,
                 format!(
                     "ε = {eps} s; good tracking read as final error and last-quarter error peak-to-peak below {GOOD_TRACKING_ERROR}; max |u| = {:.3}",
                     m.max_abs_u.iter().copied().fold(0.0, f64::max)
