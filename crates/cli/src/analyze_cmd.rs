@@ -185,7 +185,19 @@ fn spectrum(args: SpectrumArgs) -> Result<u8> {
             "Re λ [1/s]", "Im λ [rad/s]", "residual"
         );
         for r in &roots {
-            println!("{:>14.6} {:>14.6} {:>10.1e}", r.re, r.im, r.residual);
+            // a collocation eigenvalue far from the origin may not be refined to a root
+            let converged = r.residual <= 1e-6 * (1.0 + r.re.hypot(r.im));
+            println!(
+                "{:>14.6} {:>14.6} {:>10.1e}{}",
+                r.re,
+                r.im,
+                r.residual,
+                if converged {
+                    ""
+                } else {
+                    "  not converged: raise --collocation"
+                }
+            );
         }
         let unstable = roots.iter().filter(|r| r.re > 0.0).count();
         println!(
