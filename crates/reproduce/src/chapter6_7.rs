@@ -177,6 +177,49 @@ fn rmsd_pct_from(run: &NetworkRun, t0: f64) -> Vec<f64> {
         .collect()
 }
 
+/// Our reading of "smooth and clean" control signals: over the last 10 s, the RMS change of u
+/// between 10 ms samples below 10 % of u's RMS (a 1 rad/s sinusoid gives about 1.4 %; chatter
+/// near the sampling rate gives about 100 %).
+const CHATTER_LIMIT: f64 = 0.1;
+
+/// Worst over arms and joints of RMS(Δu) / RMS(u) on t ≥ t0, Δu between successive samples.
+fn chatter_index(run: &NetworkRun, t0: f64) -> f64 {
+    let start = run.t.iter().position(|&t| t >= t0).unwrap_or(run.t.len());
+    run.u
+        .iter()
+        .flatten()
+        .map(|u| {
+            let w = &u[start.min(u.len())..];
+            if w.len() < 2 {
+                return f64::NAN;
+            }
+            let du =
+                w.windows(2).map(|p| (p[1] - p[0]).powi(2)).sum::<f64>() / (w.len() - 1) as f64;
+            let uu = w.iter().map(|v| v * v).sum::<f64>() / w.len() as f64;
+            (du / uu).sqrt()
+        })
+        .fold(f64::NAN, f64::max)
+}
+
+fn chatter_claim(study: &str, id: &str, res: &NetworkResult, label: &str) -> Claim {
+    Claim::numeric(
+        id,
+        study,
+        "",
+        Criterion::Below {
+            limit: CHATTER_LIMIT,
+        },
+        if res.completed {
+            chatter_index(&res.run, end_time(res) - 10.0)
+        } else {
+            f64::NAN
+        },
+        format!(
+            "paper: \"the control signals are smooth and clean\"; ours: worst arm and joint of RMS(Δu)/RMS(u) between 10 ms samples over the last 10 s, {label}"
+        ),
+    )
+}
+
 fn end_time(res: &NetworkResult) -> f64 {
     res.run.t.last().copied().unwrap_or(0.0)
 }
@@ -295,6 +338,12 @@ impl Study for Fig6_4 {
             whole,
             "over the whole run, including the start from the Table 6.1 angles (up to 3 rad from q_d(0)); after t = 10 s joint 1 (shoulder pitch) still overshoots q_d by about 0.3–0.5 rad at its peaks, every arm alike (see the figure), so the arms synchronise better than they track",
         ));
+        out.claims.push(chatter_claim(
+            study,
+            "fig6.4-smooth-control-k20",
+            &res,
+            "k = 20 rad/s",
+        ));
         out.figures.push(figure_of(
             &res,
             "fig6_4.svg",
@@ -317,6 +366,14 @@ impl Study for Fig6_4 {
                 ],
             )
             .and_then(|s| run(&s));
+            if let Ok(r) = &r20 {
+                out.claims.push(chatter_claim(
+                    study,
+                    "fig6.4-smooth-control-20hz",
+                    r,
+                    "k = 2π·20 rad/s",
+                ));
+            }
             match r20 {
                 Ok(r) => out.claims.push(Claim::numeric(
                     "fig6.4-sync-error-20hz",
