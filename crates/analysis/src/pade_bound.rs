@@ -448,6 +448,9 @@ fn abs_trapezoid(a: f64, b: f64, h: f64) -> f64 {
 /// the delay equations (4.6), (4.31), (4.34) integrated by the trapezoidal rule on a grid with
 /// `ε = M h` (so the jumps of the delayed impulse response fall on grid points). Second-order
 /// accurate; no error bound. Not decayed within `max_steps` (ε at or beyond ε_us) gives ∞.
+// The trapezoidal delay-equation kernel indexes several arrays in lockstep (state, delayed
+// history ring, ω and propagator entries); index loops read closer to the equations here.
+#[allow(clippy::needless_range_loop)]
 pub fn exact_l1(
     sys: &PadeSystem,
     which: Transfer,
@@ -560,7 +563,7 @@ pub fn exact_l1(
             let size = r.iter().chain(u.iter()).fold(0.0f64, |a, x| a.max(x.abs()));
             peak = peak.max(size);
             window_max = window_max.max(size);
-            if step % mm == 0 {
+            if step.is_multiple_of(mm) {
                 if step > 2 * mm && window_max <= opts.decay * peak {
                     break;
                 }
@@ -816,7 +819,7 @@ impl PadeBound {
         rel_tol: f64,
     ) -> Result<[Option<f64>; 3]> {
         check_positive("k_lo", k_lo)?;
-        if !(k_hi > k_lo && k_hi.is_finite()) || !(rel_tol > 0.0 && rel_tol < 1.0) {
+        if !(k_hi > k_lo && k_hi.is_finite() && rel_tol > 0.0 && rel_tol < 1.0) {
             return Err(PadeBoundError::InvalidParameter(
                 "need 0 < k_lo < k_hi and rel_tol in (0, 1)".into(),
             ));

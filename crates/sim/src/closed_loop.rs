@@ -344,18 +344,16 @@ impl ClosedLoop {
         let m = self.u_plant.len();
         let (v, rest) = self.weighted.split_at_mut(m);
         let (tau_v, tau_0) = rest.split_at_mut(m);
-        for i in 0..m {
-            v[i] = self.u_plant[i]
-                + (0..m)
-                    .map(|j| self.a_m_rows[i * m + j] * self.r[j])
-                    .sum::<f64>();
+        for (i, (vi, ui)) in v.iter_mut().zip(&self.u_plant).enumerate() {
+            let row = &self.a_m_rows[i * m..(i + 1) * m];
+            *vi = ui + row.iter().zip(&self.r).map(|(a, r)| a * r).sum::<f64>();
         }
         let ok = self.plant.model_torque(t, xp, v, tau_v).is_ok() && {
             v.fill(0.0);
             self.plant.model_torque(t, xp, v, tau_0).is_ok()
         };
-        for i in 0..m {
-            self.u_plant[i] = if ok { tau_v[i] - tau_0[i] } else { f64::NAN };
+        for ((u, tv), t0) in self.u_plant.iter_mut().zip(tau_v.iter()).zip(tau_0.iter()) {
+            *u = if ok { tv - t0 } else { f64::NAN };
         }
     }
 
