@@ -5,8 +5,8 @@
 
 pub mod artifacts;
 pub mod chapter2;
-pub mod chapter3_hopf;
 pub mod chapter3_delay;
+pub mod chapter3_hopf;
 pub mod chapter4;
 pub mod chapter4_pade;
 pub mod chapter6_7;
@@ -38,14 +38,14 @@ pub fn registry() -> Vec<Box<dyn Study>> {
         Box::new(chapter3_delay::Sec3_1),
         Box::new(chapter3_delay::Fig3_5),
         Box::new(chapter3_delay::Fig2_7),
+        Box::new(chapter3_hopf::Fig3_6),
+        Box::new(chapter3_hopf::Fig3_7),
+        Box::new(chapter3_hopf::Fig3_8),
         Box::new(chapter6_7::Fig6_4),
         Box::new(chapter6_7::Fig7_2),
         Box::new(chapter6_7::Fig7_3),
         Box::new(chapter6_7::Fig7_4),
         Box::new(chapter6_7::BandwidthTradeOff),
-        Box::new(chapter3_hopf::Fig3_6),
-        Box::new(chapter3_hopf::Fig3_7),
-        Box::new(chapter3_hopf::Fig3_8),
     ]
 }
 
