@@ -127,22 +127,46 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
     })
 }
 
-/// `lacs scenarios`.
+/// The `description = "…"` line of a preset's TOML text.
+fn description_of(toml_text: &str) -> &str {
+    toml_text
+        .lines()
+        .find_map(|l| l.strip_prefix("description = \""))
+        .and_then(|d| d.strip_suffix('"'))
+        .unwrap_or("")
+}
+
+/// `lacs scenarios`: single-robot and network presets.
 pub fn list_scenarios() -> Result<u8> {
     for p in PRESETS {
         let sc = lacs_scenario::parse(&format!("preset:{}", p.name), p.toml)?;
-        println!("{:<16} {}", p.name, sc.description);
+        println!("{:<22} {}", p.name, sc.description);
+    }
+    for p in lacs_network::NETWORK_PRESETS {
+        println!("{:<22} {}", p.name, description_of(p.toml));
     }
     Ok(0)
 }
 
 /// `lacs scenario show`.
 pub fn show_scenario(name: &str) -> Result<u8> {
-    let p = lacs_scenario::presets::find(name).with_context(|| {
-        let names: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
-        format!("no preset `{name}` (presets: {})", names.join(", "))
-    })?;
-    print!("{}", p.toml);
+    let text = lacs_scenario::presets::find(name)
+        .map(|p| p.toml)
+        .or_else(|| {
+            lacs_network::NETWORK_PRESETS
+                .iter()
+                .find(|p| p.name == name)
+                .map(|p| p.toml)
+        })
+        .with_context(|| {
+            let names: Vec<&str> = PRESETS
+                .iter()
+                .map(|p| p.name)
+                .chain(lacs_network::NETWORK_PRESETS.iter().map(|p| p.name))
+                .collect();
+            format!("no preset `{name}` (presets: {})", names.join(", "))
+        })?;
+    print!("{text}");
     Ok(0)
 }
 
