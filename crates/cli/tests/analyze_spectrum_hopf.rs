@@ -1,15 +1,8 @@
 //! End-to-end checks of `lacs analyze spectrum` and `lacs analyze hopf`: the JSON shapes other
 //! tools rely on, the Sec 3.3 numbers (rightmost pair at (800, 0.4, 10), folds of the ω = 10
 //! curve near Γ ≈ 687 and 879, cuts of Γ = 800), system files, and exit code 2 on bad input.
-
-use std::process::Command;
-
-fn lacs(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lacs"))
-        .args(args)
-        .output()
-        .expect("lacs runs")
-}
+mod common;
+use common::lacs;
 
 fn json(out: &std::process::Output) -> serde_json::Value {
     assert_eq!(
@@ -18,12 +11,7 @@ fn json(out: &std::process::Output) -> serde_json::Value {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "stdout is not one JSON object ({e}): {}",
-            String::from_utf8_lossy(&out.stdout)
-        )
-    })
+    common::json(out)
 }
 
 #[test]

@@ -1,23 +1,8 @@
 //! End-to-end checks of the `lacs` binary: exit codes, JSON shapes, atomic output, determinism.
 
 use std::path::Path;
-use std::process::Command;
-
-fn lacs(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lacs"))
-        .args(args)
-        .output()
-        .expect("lacs runs")
-}
-
-fn json(out: &std::process::Output) -> serde_json::Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "stdout is not one JSON object ({e}): {}",
-            String::from_utf8_lossy(&out.stdout)
-        )
-    })
-}
+mod common;
+use common::{json, lacs};
 
 #[test]
 fn fig_4_1_eps_0_04_is_bounded_with_small_final_error() {

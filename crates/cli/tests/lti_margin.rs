@@ -1,22 +1,6 @@
 //! End-to-end checks of `lacs analyze lti-margin` (Sec 3.2, Fig 3.5).
-
-use std::process::Command;
-
-fn lacs(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lacs"))
-        .args(args)
-        .output()
-        .expect("lacs runs")
-}
-
-fn json(out: &std::process::Output) -> serde_json::Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "stdout is not one JSON object ({e}): {}",
-            String::from_utf8_lossy(&out.stdout)
-        )
-    })
-}
+mod common;
+use common::{json, lacs};
 
 #[test]
 fn fig_3_5_margins_in_json_and_plots_on_disk() {

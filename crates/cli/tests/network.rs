@@ -2,23 +2,8 @@
 //! `lacs run net-…` (JSON shape, artefacts, exit codes) and bad network scenarios.
 
 use std::path::Path;
-use std::process::Command;
-
-fn lacs(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lacs"))
-        .args(args)
-        .output()
-        .expect("lacs runs")
-}
-
-fn json(out: &std::process::Output) -> serde_json::Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "stdout is not one JSON object ({e}): {}",
-            String::from_utf8_lossy(&out.stdout)
-        )
-    })
-}
+mod common;
+use common::{json, lacs};
 
 fn floats(v: &serde_json::Value) -> Vec<f64> {
     v.as_array()

@@ -1,23 +1,7 @@
 //! End-to-end checks of `lacs analyze pade-bound` (Sec 4.5): the JSON interface, the paper's
 //! critical bandwidth, ε_l < ε_us, and exit code 2 on bad input.
-
-use std::process::Command;
-
-fn lacs(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lacs"))
-        .args(args)
-        .output()
-        .expect("lacs runs")
-}
-
-fn json(out: &std::process::Output) -> serde_json::Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "stdout is not one JSON object ({e}): {}",
-            String::from_utf8_lossy(&out.stdout)
-        )
-    })
-}
+mod common;
+use common::{json, lacs};
 
 /// Sec 4.5.1: `critical_k` near the paper's ≈ 2.25 and `eps_l` rows `{k, eps_l, eps_us}` with
 /// 0 < ε_l < ε_us = π/(2 · 1.2 k) (4.59).
