@@ -22,7 +22,6 @@ use nalgebra::Vector3;
 use crate::error::{PlantError, non_negative, positive};
 use crate::inspect::{Energy, Inspection};
 use crate::mount::{ArmMount, TreeCore, fixed_base};
-use crate::{Measurement, Plant};
 
 /// Parameters of [`FixedArm`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -182,32 +181,4 @@ impl FixedArm {
     }
 }
 
-impl Plant for FixedArm {
-    fn name(&self) -> &str {
-        self.core.name()
-    }
-    fn state_dim(&self) -> usize {
-        self.core.state_dim()
-    }
-    fn input_dim(&self) -> usize {
-        self.core.input_dim()
-    }
-    fn state_names(&self) -> Vec<String> {
-        self.core.state_names()
-    }
-    fn measurement(&self) -> Measurement {
-        self.core.measurement()
-    }
-    fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        self.core.rhs(t, x, u, dx)
-    }
-    fn model_torque(
-        &self,
-        t: f64,
-        x: &[f64],
-        accel: &[f64],
-        u: &mut [f64],
-    ) -> Result<(), PlantError> {
-        self.core.model_torque(t, x, accel, u)
-    }
-}
+crate::mount::plant_via_core!(FixedArm);

@@ -930,3 +930,40 @@ impl RoverCore {
         })
     }
 }
+
+/// Implements [`crate::Plant`] for a plant whose `core` field (a [`TreeCore`] or [`RoverCore`])
+/// carries the dynamics: every trait method forwards to the core's method of the same name.
+macro_rules! plant_via_core {
+    ($plant:ty) => {
+        impl $crate::Plant for $plant {
+            fn name(&self) -> &str {
+                self.core.name()
+            }
+            fn state_dim(&self) -> usize {
+                self.core.state_dim()
+            }
+            fn input_dim(&self) -> usize {
+                self.core.input_dim()
+            }
+            fn state_names(&self) -> Vec<String> {
+                self.core.state_names()
+            }
+            fn measurement(&self) -> $crate::Measurement {
+                self.core.measurement()
+            }
+            fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
+                self.core.rhs(t, x, u, dx)
+            }
+            fn model_torque(
+                &self,
+                t: f64,
+                x: &[f64],
+                accel: &[f64],
+                u: &mut [f64],
+            ) -> Result<(), $crate::error::PlantError> {
+                self.core.model_torque(t, x, accel, u)
+            }
+        }
+    };
+}
+pub(crate) use plant_via_core;

@@ -53,7 +53,6 @@ use nalgebra::Vector3;
 use crate::error::{PlantError, finite, non_negative, positive};
 use crate::inspect::{Energy, Inspection};
 use crate::mount::{ArmMount, RoverCore, rover_base};
-use crate::{Measurement, Plant};
 
 /// The suspended platform and chassis of Sec 2.6 (without the arm).
 #[derive(Debug, Clone)]
@@ -289,32 +288,4 @@ impl Rover {
     }
 }
 
-impl Plant for Rover {
-    fn name(&self) -> &str {
-        self.core.name()
-    }
-    fn state_dim(&self) -> usize {
-        self.core.state_dim()
-    }
-    fn input_dim(&self) -> usize {
-        self.core.input_dim()
-    }
-    fn state_names(&self) -> Vec<String> {
-        self.core.state_names()
-    }
-    fn measurement(&self) -> Measurement {
-        self.core.measurement()
-    }
-    fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        self.core.rhs(t, x, u, dx)
-    }
-    fn model_torque(
-        &self,
-        t: f64,
-        x: &[f64],
-        accel: &[f64],
-        u: &mut [f64],
-    ) -> Result<(), PlantError> {
-        self.core.model_torque(t, x, accel, u)
-    }
-}
+crate::mount::plant_via_core!(Rover);

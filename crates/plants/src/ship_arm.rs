@@ -54,7 +54,6 @@ use crate::inspect::{Energy, Inspection};
 use crate::mount::{ArmMount, TreeCore, ship_base};
 pub use crate::ship_arms::{ArmParams, ShipParams};
 use crate::ship_arms::{arm_model, arm_order};
-use crate::{Measurement, Plant};
 
 /// The initial joint angles of the sinusoid runs of Sec 2.5.2, q0 = (0.5, 0.5, 0.5) rad.
 pub const SINUSOID_Q0: [f64; 3] = [0.5, 0.5, 0.5];
@@ -150,32 +149,4 @@ impl ShipArm {
     }
 }
 
-impl Plant for ShipArm {
-    fn name(&self) -> &str {
-        self.core.name()
-    }
-    fn state_dim(&self) -> usize {
-        self.core.state_dim()
-    }
-    fn input_dim(&self) -> usize {
-        self.core.input_dim()
-    }
-    fn state_names(&self) -> Vec<String> {
-        self.core.state_names()
-    }
-    fn measurement(&self) -> Measurement {
-        self.core.measurement()
-    }
-    fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        self.core.rhs(t, x, u, dx)
-    }
-    fn model_torque(
-        &self,
-        t: f64,
-        x: &[f64],
-        accel: &[f64],
-        u: &mut [f64],
-    ) -> Result<(), PlantError> {
-        self.core.model_torque(t, x, accel, u)
-    }
-}
+crate::mount::plant_via_core!(ShipArm);

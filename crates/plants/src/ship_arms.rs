@@ -12,7 +12,6 @@ use nalgebra::Vector3;
 use crate::error::{PlantError, check_len, finite, non_negative, positive};
 use crate::inspect::{Energy, Inspection};
 use crate::mount::{ArmMount, TreeCore, ship_base};
-use crate::{Measurement, Plant};
 
 /// The ship and its interaction with the sea (Sec 2.5.1, Sec 6.9): a rigid hull moving in the
 /// w1–w3 plane with roll φ_b about w2, surge x_b along w1 and heave z_b along w3, held by linear
@@ -346,32 +345,4 @@ impl ShipArms {
     }
 }
 
-impl Plant for ShipArms {
-    fn name(&self) -> &str {
-        self.core.name()
-    }
-    fn state_dim(&self) -> usize {
-        self.core.state_dim()
-    }
-    fn input_dim(&self) -> usize {
-        self.core.input_dim()
-    }
-    fn state_names(&self) -> Vec<String> {
-        self.core.state_names()
-    }
-    fn measurement(&self) -> Measurement {
-        self.core.measurement()
-    }
-    fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
-        self.core.rhs(t, x, u, dx)
-    }
-    fn model_torque(
-        &self,
-        t: f64,
-        x: &[f64],
-        accel: &[f64],
-        u: &mut [f64],
-    ) -> Result<(), PlantError> {
-        self.core.model_torque(t, x, accel, u)
-    }
-}
+crate::mount::plant_via_core!(ShipArms);
