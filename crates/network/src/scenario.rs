@@ -40,31 +40,23 @@ use crate::links::LinkDelay;
 use crate::network_loop::Mode;
 use crate::reference::{Trajectory, Wave};
 use crate::run::SimOptions;
-
-/// A built-in network scenario.
-#[derive(Debug, Clone, Copy)]
-pub struct NetworkPreset {
-    /// Name used on the command line.
-    pub name: &'static str,
-    /// The TOML text.
-    pub toml: &'static str,
-}
+use lacs_scenario::presets::Preset;
 
 /// Every built-in network scenario (SPEC 3: Fig 6.4, Fig 7.2, Fig 7.3, Fig 7.4).
-pub const NETWORK_PRESETS: &[NetworkPreset] = &[
-    NetworkPreset {
+pub const NETWORK_PRESETS: &[Preset] = &[
+    Preset {
         name: "net-sync",
         toml: include_str!("../presets/net-sync.toml"),
     },
-    NetworkPreset {
+    Preset {
         name: "net-consensus",
         toml: include_str!("../presets/net-consensus.toml"),
     },
-    NetworkPreset {
+    Preset {
         name: "net-leader-const",
         toml: include_str!("../presets/net-leader-const.toml"),
     },
-    NetworkPreset {
+    Preset {
         name: "net-leader-sine",
         toml: include_str!("../presets/net-leader-sine.toml"),
     },
