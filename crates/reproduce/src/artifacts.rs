@@ -159,3 +159,21 @@ pub fn run_figures(scenario: &Scenario, result: &SimResult) -> Vec<(String, Figu
         one("estimates.svg", estimates_panel(result)),
     ]
 }
+
+/// Peak-to-peak of the largest channel's tracking error y − y_d on the window [t0, t1) (0 when
+/// the window holds no sample): a residual oscillation amplitude.
+pub fn tracking_error_peak_to_peak(result: &SimResult, t0: f64, t1: f64) -> f64 {
+    let tr = &result.trajectory;
+    (0..tr.y.len())
+        .map(|i| {
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for (t, (y, yd)) in tr.t.iter().zip(tr.y[i].iter().zip(&tr.y_d[i])) {
+                if *t >= t0 && *t < t1 {
+                    lo = lo.min(y - yd);
+                    hi = hi.max(y - yd);
+                }
+            }
+            if hi >= lo { hi - lo } else { 0.0 }
+        })
+        .fold(0.0, f64::max)
+}

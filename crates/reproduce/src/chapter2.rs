@@ -128,20 +128,6 @@ fn run(sc: &Scenario) -> Result<(SimResult, RunMetrics), String> {
     Ok((res, m))
 }
 
-fn failed(study: &str, id: &str, msg: &str) -> StudyOutput {
-    StudyOutput {
-        claims: vec![Claim::qualitative(
-            id,
-            study,
-            "study runs",
-            "error",
-            false,
-            msg.to_string(),
-        )],
-        ..StudyOutput::default()
-    }
-}
-
 fn max_of(v: &[Option<f64>]) -> Option<f64> {
     v.iter()
         .try_fold(f64::NEG_INFINITY, |a, x| x.map(|x| a.max(x)))
@@ -209,7 +195,7 @@ impl Study for Fig2_3 {
             .and_then(|sc| run(&sc));
         let (res, _) = match res {
             Ok(r) => r,
-            Err(e) => return failed(study, "fig2.3-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig2.3-setup", &e),
         };
         let tr = &res.trajectory;
         let roll_deg = ptp(&tr.plant[3]).to_degrees();
@@ -279,7 +265,7 @@ impl Study for Fig2_4 {
                     .and_then(|(_, sc)| run(&sc).map(|r| (sc, r)));
                 let (sc, (res, m)) = match r {
                     Ok(r) => r,
-                    Err(e) => return failed(study, "fig2.4-setup", &e),
+                    Err(e) => return StudyOutput::failed(study, "fig2.4-setup", &e),
                 };
                 let (os, ts) = if !m.completed {
                     (None, None)
@@ -453,7 +439,7 @@ impl Study for Fig2_5 {
                 .and_then(|sc| run(&sc).map(|r| (sc, r)));
             let (sc, (res, m)) = match r {
                 Ok(r) => r,
-                Err(e) => return failed(study, "fig2.5-setup", &e),
+                Err(e) => return StudyOutput::failed(study, "fig2.5-setup", &e),
             };
             let worst = if !m.completed {
                 f64::NAN
@@ -578,7 +564,7 @@ impl Study for Fig2_6 {
                 .and_then(|sc| run(&sc).map(|r| (sc, r)));
             let (sc, (res, m)) = match r {
                 Ok(r) => r,
-                Err(e) => return failed(study, "fig2.6-setup", &e),
+                Err(e) => return StudyOutput::failed(study, "fig2.6-setup", &e),
             };
             let worst = if !m.completed {
                 f64::NAN
@@ -622,7 +608,7 @@ impl Study for Fig2_6 {
             .and_then(|(res, _)| ship_input_gain_max(&res));
         let (lmax, t_at) = match gain {
             Ok(g) => g,
-            Err(e) => return failed(study, "fig2.6-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig2.6-setup", &e),
         };
         text.push_str(&format!(
             "Along the undelayed sinusoid λ_max of the actuated block of M⁻¹ peaks at {lmax:.2} (t = {t_at:.2} s). "
@@ -681,7 +667,7 @@ impl Study for Fig2_9 {
                 .and_then(|sc| run(&sc).map(|r| (sc, r)));
             let (sc, (res, m)) = match r {
                 Ok(r) => r,
-                Err(e) => return failed(study, "fig2.9-setup", &e),
+                Err(e) => return StudyOutput::failed(study, "fig2.9-setup", &e),
             };
             let id = ctrl.id();
             let status = match (&res.outcome, m.diverged_at_s) {

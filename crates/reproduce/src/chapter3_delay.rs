@@ -7,7 +7,9 @@
 //! both torque maps ([`InputForm`]), so the table shows which reading the paper's values belong
 //! to.
 
-use crate::artifacts::{controls_panel, outputs_panel, prediction_error_panel, run_title};
+use crate::artifacts::{
+    controls_panel, outputs_panel, prediction_error_panel, run_title, tracking_error_peak_to_peak,
+};
 use crate::claim::{Claim, Criterion};
 use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
 use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
@@ -72,20 +74,6 @@ pub fn fig_3_5_sigma_panels(curves: &SigmaCurves, margin: &LtiMargin) -> (Panel,
     (top, mid)
 }
 
-fn failed(study: &str, id: &str, msg: &str) -> StudyOutput {
-    StudyOutput {
-        claims: vec![Claim::qualitative(
-            id,
-            study,
-            "study runs",
-            "error",
-            false,
-            msg.to_string(),
-        )],
-        ..StudyOutput::default()
-    }
-}
-
 fn fixed_arm(sets: &[String]) -> Result<Scenario, String> {
     lacs_scenario::load("fixed-arm", sets).map_err(|e| e.to_string())
 }
@@ -95,30 +83,13 @@ fn run(sc: &Scenario) -> Result<SimResult, String> {
     Ok(simulate(&mut cl, &sc.simulation))
 }
 
-/// Peak-to-peak of the largest channel's tracking error on [t0, t1).
-fn error_ptp(res: &SimResult, t0: f64, t1: f64) -> f64 {
-    let tr = &res.trajectory;
-    (0..tr.y.len())
-        .map(|i| {
-            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            for (t, (y, yd)) in tr.t.iter().zip(tr.y[i].iter().zip(&tr.y_d[i])) {
-                if *t >= t0 && *t < t1 {
-                    lo = lo.min(y - yd);
-                    hi = hi.max(y - yd);
-                }
-            }
-            if hi >= lo { hi - lo } else { 0.0 }
-        })
-        .fold(0.0, f64::max)
-}
-
 fn describe(res: &SimResult) -> String {
     match res.outcome {
         Outcome::Diverged { t, .. } => format!("diverged (‖q_a‖∞ > 10) at t = {t:.2} s"),
         Outcome::Completed => format!(
             "bounded; error peak-to-peak {:.3} on [5, 10) s, {:.3} on [15, 20] s",
-            error_ptp(res, 5.0, 10.0),
-            error_ptp(res, 15.0, 20.0)
+            tracking_error_peak_to_peak(res, 5.0, 10.0),
+            tracking_error_peak_to_peak(res, 15.0, 20.0)
         ),
         ref other => format!("stopped: {other:?}"),
     }
@@ -126,7 +97,8 @@ fn describe(res: &SimResult) -> String {
 
 fn decays(res: &SimResult) -> bool {
     matches!(res.outcome, Outcome::Completed)
-        && error_ptp(res, 15.0, 20.0) < error_ptp(res, 5.0, 10.0)
+        && tracking_error_peak_to_peak(res, 15.0, 20.0)
+            < tracking_error_peak_to_peak(res, 5.0, 10.0)
 }
 
 fn run_figure(sc: &Scenario, res: &SimResult) -> Figure {
@@ -243,11 +215,11 @@ impl Study for Sec3_1 {
                 format!("delay.predictor={pred}"),
             ]) {
                 Ok(s) => s,
-                Err(e) => return failed(study, "sec3.1-setup", &e),
+                Err(e) => return StudyOutput::failed(study, "sec3.1-setup", &e),
             };
             let res = match run(&sc) {
                 Ok(r) => r,
-                Err(e) => return failed(study, "sec3.1-setup", &e),
+                Err(e) => return StudyOutput::failed(study, "sec3.1-setup", &e),
             };
             out.claims.push(Claim::qualitative(
                 &format!("{id}-eps-{eps}"),
@@ -288,7 +260,7 @@ impl Study for Sec3_1 {
         for (id, paper, sets, predictor) in variants {
             let sc = match fixed_arm(&sets) {
                 Ok(s) => s,
-                Err(e) => return failed(study, id, &e),
+                Err(e) => return StudyOutput::failed(study, id, &e),
             };
             let lti_note = if predictor {
                 String::new()
@@ -355,7 +327,7 @@ impl Study for Fig3_5 {
         let mut out = StudyOutput::default();
         let base = match fixed_arm(&[]) {
             Ok(s) => s,
-            Err(e) => return failed(study, "fig3.5-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig3.5-setup", &e),
         };
         let margin_of = |sc: &Scenario, form| {
             LtiLoop::from_scenario(sc, form)
@@ -367,7 +339,7 @@ impl Study for Fig3_5 {
             margin_of(&base, InputForm::Torque),
         ) {
             (Ok(a), Ok(b)) => (a, b),
-            (Err(e), _) | (_, Err(e)) => return failed(study, "fig3.5-setup", &e),
+            (Err(e), _) | (_, Err(e)) => return StudyOutput::failed(study, "fig3.5-setup", &e),
         };
         let torque_note = format!(
             "with the (3.3) torque decomposition u_T = M(q)(A_m r + u); the arm geometry is not printed (ours: crates/plants/src/fixed_arm.rs), so L2 and these values are ours, not the paper's; with u applied as torque (our simulated loop): ω_gc = {:.2} rad/s, β_σ = {:.2} dB, φ_m = {:.3} rad, τ_m = {:.4} s, but that linear loop is unstable without delay (rightmost pole {:.3} ± {:.3}i), so τ_m is no margin there",
@@ -419,7 +391,7 @@ impl Study for Fig3_5 {
                     },
                 });
             }
-            Err(e) => return failed(study, "fig3.5-setup", &e.to_string()),
+            Err(e) => return StudyOutput::failed(study, "fig3.5-setup", &e.to_string()),
         }
         // bandwidth sweep
         let mut tau_ct = Vec::new();
@@ -430,7 +402,7 @@ impl Study for Fig3_5 {
             sc.controller.filter = FilterSpec::FirstOrder { bandwidth: bw };
             let m = match margin_of(&sc, InputForm::ComputedTorque) {
                 Ok((_, m)) => m,
-                Err(e) => return failed(study, "fig3.5-setup", &e),
+                Err(e) => return StudyOutput::failed(study, "fig3.5-setup", &e),
             };
             tau_ct.push(m.tau_m_s.unwrap_or(f64::NAN));
             if !ctx.quick {
@@ -576,13 +548,13 @@ impl Study for Fig2_7 {
         }
         let base = match lacs_scenario::load("ship-step", &["simulation.horizon=20.0".into()]) {
             Ok(s) => s,
-            Err(e) => return failed(study, "fig2.7-setup", &e.to_string()),
+            Err(e) => return StudyOutput::failed(study, "fig2.7-setup", &e.to_string()),
         };
         // probe: one run at zero delay must complete before a sweep is worth starting
         let start = std::time::Instant::now();
         let probe = match run(&base) {
             Ok(r) => r,
-            Err(e) => return failed(study, "fig2.7-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig2.7-setup", &e),
         };
         let probe_s = start.elapsed().as_secs_f64();
         if !matches!(probe.outcome, Outcome::Completed) {
@@ -637,7 +609,7 @@ impl Study for Fig2_7 {
             ],
         ) {
             Ok(s) => s,
-            Err(e) => return failed(study, "fig2.7-setup", &e.to_string()),
+            Err(e) => return StudyOutput::failed(study, "fig2.7-setup", &e.to_string()),
         };
         let mr: Vec<f64> = gammas
             .iter()

@@ -142,20 +142,6 @@ pub fn scalar_l1_branches(omega: f64) -> Result<Vec<Branch>, String> {
     .map_err(|e| e.to_string())
 }
 
-fn failed(study: &str, id: &str, msg: &str) -> StudyOutput {
-    StudyOutput {
-        claims: vec![Claim::qualitative(
-            id,
-            study,
-            "study runs",
-            "error",
-            false,
-            msg.to_string(),
-        )],
-        ..StudyOutput::default()
-    }
-}
-
 fn roots_at(gamma: f64, tau: f64, omega: f64, count: usize) -> Result<Vec<Root>, String> {
     rightmost_roots(&scalar_l1_example(gamma, tau, omega), count, N_COLLOCATION)
         .map_err(|e| e.to_string())
@@ -195,7 +181,7 @@ impl Study for Fig3_6 {
         for tau in [0.05, 0.08, 0.4] {
             let roots = match roots_at(GAMMA_LINE, tau, OMEGA_LINE, 12) {
                 Ok(r) => r,
-                Err(e) => return failed(study, "fig3.6-setup", &e),
+                Err(e) => return StudyOutput::failed(study, "fig3.6-setup", &e),
             };
             panels.push(roots_panel(
                 &format!(
@@ -355,7 +341,7 @@ impl Study for Fig3_7 {
         for omega in [5.0, 10.0, 15.0] {
             match scalar_l1_branches(omega) {
                 Ok(b) => curves.push((format!("ω = {omega}"), b)),
-                Err(e) => return failed(study, "fig3.7-setup", &e),
+                Err(e) => return StudyOutput::failed(study, "fig3.7-setup", &e),
             }
         }
         for ((label, branches), paper_folds) in curves.iter().zip([None, Some(2.0), Some(2.0)]) {
@@ -518,13 +504,13 @@ impl Study for Fig3_8 {
         let mut out = StudyOutput::default();
         let branches = match scalar_l1_branches(OMEGA_LINE) {
             Ok(b) => b,
-            Err(e) => return failed(study, "fig3.8-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig3.8-setup", &e),
         };
         let cuts = cuts_at(&branches, GAMMA_LINE);
         let at_zero =
             match unstable_roots_without_delay(&scalar_l1_example(GAMMA_LINE, 0.0, OMEGA_LINE)) {
                 Ok(n) => n,
-                Err(e) => return failed(study, "fig3.8-setup", &e.to_string()),
+                Err(e) => return StudyOutput::failed(study, "fig3.8-setup", &e.to_string()),
             };
         let intervals = delay_intervals(&cuts, at_zero, TAU_MAX);
         let signs: String = cuts

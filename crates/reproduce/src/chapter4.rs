@@ -3,7 +3,7 @@
 //! The paper: good tracking for ε ∈ [0, 0.04]; decaying transient oscillations slightly above
 //! 0.04; a sustained finite-amplitude oscillation near 0.065; escape to infinity above ≈ 0.07.
 
-use crate::artifacts::{controls_panel, outputs_panel, run_title};
+use crate::artifacts::{controls_panel, outputs_panel, run_title, tracking_error_peak_to_peak};
 use crate::claim::{Claim, Criterion};
 use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
 use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
@@ -36,38 +36,6 @@ fn figure(base: &Scenario, eps: f64, res: &SimResult) -> Figure {
     }
 }
 
-/// Peak-to-peak of the largest channel's tracking error on the window [t0, t1).
-fn error_ptp(res: &SimResult, t0: f64, t1: f64) -> f64 {
-    let tr = &res.trajectory;
-    (0..tr.y.len())
-        .map(|i| {
-            let e: Vec<f64> =
-                tr.t.iter()
-                    .zip(tr.y[i].iter().zip(&tr.y_d[i]))
-                    .filter(|(t, _)| **t >= t0 && **t < t1)
-                    .map(|(_, (y, yd))| y - yd)
-                    .collect();
-            let lo = e.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = e.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            if e.is_empty() { 0.0 } else { hi - lo }
-        })
-        .fold(0.0, f64::max)
-}
-
-fn failed(study: &str, id: &str, msg: &str) -> StudyOutput {
-    StudyOutput {
-        claims: vec![Claim::qualitative(
-            id,
-            study,
-            "study runs",
-            "error",
-            false,
-            msg.to_string(),
-        )],
-        ..StudyOutput::default()
-    }
-}
-
 /// Fig 4.1: good tracking with smooth control at ε = 0.04.
 pub struct Fig4_1;
 
@@ -84,7 +52,7 @@ impl Study for Fig4_1 {
         let study = self.id();
         let base = match preset() {
             Ok(b) => b,
-            Err(e) => return failed(study, "fig4.1-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig4.1-setup", &e),
         };
         let delays: &[f64] = if ctx.quick {
             &[0.04]
@@ -95,7 +63,7 @@ impl Study for Fig4_1 {
         for &eps in delays {
             let res = match run_at(&base, eps) {
                 Ok(r) => r,
-                Err(e) => return failed(study, "fig4.1-setup", &e),
+                Err(e) => return StudyOutput::failed(study, "fig4.1-setup", &e),
             };
             let m = run_metrics(&res);
             let worst = m.final_error.iter().fold(0.0f64, |a, e| a.max(e.abs()));
@@ -151,14 +119,14 @@ impl Study for Fig4_2 {
         let study = self.id();
         let base = match preset() {
             Ok(b) => b,
-            Err(e) => return failed(study, "fig4.2-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig4.2-setup", &e),
         };
         let mut out = StudyOutput::default();
         let horizon = base.simulation.t_end;
         let windows = |r: &SimResult| {
             (
-                error_ptp(r, 0.5 * horizon, 0.75 * horizon),
-                error_ptp(r, 0.75 * horizon, horizon),
+                tracking_error_peak_to_peak(r, 0.5 * horizon, 0.75 * horizon),
+                tracking_error_peak_to_peak(r, 0.75 * horizon, horizon),
             )
         };
         if !ctx.quick {
@@ -167,11 +135,11 @@ impl Study for Fig4_2 {
                 match run_at(&base, eps) {
                     Ok(r) => decaying.push((
                         eps,
-                        error_ptp(&r, 0.25 * horizon, 0.5 * horizon),
-                        error_ptp(&r, 0.75 * horizon, horizon),
+                        tracking_error_peak_to_peak(&r, 0.25 * horizon, 0.5 * horizon),
+                        tracking_error_peak_to_peak(&r, 0.75 * horizon, horizon),
                         r.diverged_at_s().is_none(),
                     )),
-                    Err(e) => return failed(study, "fig4.2-setup", &e),
+                    Err(e) => return StudyOutput::failed(study, "fig4.2-setup", &e),
                 }
             }
             let (eps, early, late, bounded) = decaying[0];
@@ -189,7 +157,7 @@ impl Study for Fig4_2 {
         }
         let r065 = match run_at(&base, 0.065) {
             Ok(r) => r,
-            Err(e) => return failed(study, "fig4.2-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig4.2-setup", &e),
         };
         let (mid, tail) = windows(&r065);
         let observed = match r065.diverged_at_s() {
@@ -213,7 +181,7 @@ impl Study for Fig4_2 {
         });
         let r08 = match run_at(&base, 0.08) {
             Ok(r) => r,
-            Err(e) => return failed(study, "fig4.2-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig4.2-setup", &e),
         };
         out.claims.push(Claim::qualitative(
             "fig4.2-escape-eps-0.08",

@@ -35,20 +35,6 @@ fn analysis(id: &str, model: DelayModel) -> Result<PadeBound, String> {
     .map_err(|e| e.to_string())
 }
 
-fn failed(study: &str, id: &str, msg: &str) -> StudyOutput {
-    StudyOutput {
-        claims: vec![Claim::qualitative(
-            id,
-            study,
-            "study runs",
-            "error",
-            false,
-            msg.to_string(),
-        )],
-        ..StudyOutput::default()
-    }
-}
-
 /// Forward-simulation margin: the largest ε with ‖r‖∞ < bound over 20 s, for a preset with
 /// bandwidth k, a reference table and a linear-part reading.
 fn sim_margin(
@@ -191,7 +177,7 @@ impl Study for Fig4_3 {
         let study = self.id();
         let pb = match analysis("ch4-unbounded", DelayModel::Pade(4)) {
             Ok(p) => p,
-            Err(e) => return failed(study, "fig4.3-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig4.3-setup", &e),
         };
         let rho = 1000.0;
         let mut out = StudyOutput::default();
@@ -208,7 +194,7 @@ impl Study for Fig4_3 {
                     o.map_or("—".into(), |v| format!("{v:.4}"))
                 ),
             )),
-            Err(e) => return failed(study, "fig4.3-critical-k", &e.to_string()),
+            Err(e) => return StudyOutput::failed(study, "fig4.3-critical-k", &e.to_string()),
         }
         let hl = pb.h_l(rho);
         let curve_ks: &[f64] = if ctx.quick {
@@ -236,7 +222,7 @@ impl Study for Fig4_3 {
                         y.push(p.h.upper);
                     }
                     Ok(_) => break,
-                    Err(e) => return failed(study, "fig4.3-h", &e.to_string()),
+                    Err(e) => return StudyOutput::failed(study, "fig4.3-h", &e.to_string()),
                 }
             }
             match pb.eps_l(k, rho, &SearchOptions::default()) {
@@ -245,7 +231,7 @@ impl Study for Fig4_3 {
                         slopes.push((k, (hl.lower - h0) / el));
                     }
                 }
-                Err(e) => return failed(study, "fig4.3-eps-l", &e.to_string()),
+                Err(e) => return StudyOutput::failed(study, "fig4.3-eps-l", &e.to_string()),
             }
             eps_max = eps_max.max(x.last().copied().unwrap_or(0.0));
             panel
@@ -435,12 +421,12 @@ impl Study for Fig4_4 {
         let study = self.id();
         let pb = match analysis("ch4-unbounded", DelayModel::Pade(4)) {
             Ok(p) => p,
-            Err(e) => return failed(study, "fig4.4-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig4.4-setup", &e),
         };
         let ks = ks(ctx.quick);
         let rows = match pb.table(&ks, RhoChoice::Fixed(1000.0), &SearchOptions::default()) {
             Ok(r) => r,
-            Err(e) => return failed(study, "fig4.4-eps-l", &e.to_string()),
+            Err(e) => return StudyOutput::failed(study, "fig4.4-eps-l", &e.to_string()),
         };
         let mut out = StudyOutput::default();
         let mut panel = eps_panel("Unbounded example (4.104)–(4.105), ρ = 1000", &rows);
@@ -547,12 +533,12 @@ impl Study for Fig4_5 {
         let study = self.id();
         let pb = match analysis("ch4-finite", DelayModel::Pade(4)) {
             Ok(p) => p,
-            Err(e) => return failed(study, "fig4.5-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig4.5-setup", &e),
         };
         let ks = ks(ctx.quick);
         let rows = match pb.table(&ks, RhoChoice::MaximiseGap, &SearchOptions::default()) {
             Ok(r) => r,
-            Err(e) => return failed(study, "fig4.5-eps-l", &e.to_string()),
+            Err(e) => return StudyOutput::failed(study, "fig4.5-eps-l", &e.to_string()),
         };
         let mut out = StudyOutput::default();
         let rhos: Vec<f64> = rows.iter().map(|r| r.rho).collect();

@@ -242,20 +242,6 @@ fn stop_text(res: &NetworkResult) -> String {
     }
 }
 
-fn failed(study: &str, id: &str, msg: &str) -> StudyOutput {
-    StudyOutput {
-        claims: vec![Claim::qualitative(
-            id,
-            study,
-            "the study runs",
-            &format!("setup failed: {msg}"),
-            false,
-            "",
-        )],
-        ..StudyOutput::default()
-    }
-}
-
 fn figure_of(res: &NetworkResult, file: &str, caption: &str) -> StudyFigure {
     let figs = network_run_figures(res, caption);
     let mut panels = Vec::new();
@@ -290,11 +276,11 @@ impl Study for Fig6_4 {
         let study = self.id();
         let sc = match load("net-sync", &[]) {
             Ok(s) => s,
-            Err(e) => return failed(study, "fig6.4-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig6.4-setup", &e),
         };
         let res = match run(&sc) {
             Ok(r) => r,
-            Err(e) => return failed(study, "fig6.4-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig6.4-setup", &e),
         };
         let mut out = StudyOutput::default();
         let sync = res.metrics.sync_error.unwrap_or(f64::NAN);
@@ -466,7 +452,7 @@ impl Study for Fig7_2 {
         let mut out = StudyOutput::default();
         let info = match graph_info("fig7-1a") {
             Ok(i) => i,
-            Err(e) => return failed(study, "fig7.2-setup", &e.to_string()),
+            Err(e) => return StudyOutput::failed(study, "fig7.2-setup", &e.to_string()),
         };
         let printed_l = [0.209, 0.417, 0.626, 0.626];
         let l = info.left_null_vector.clone().unwrap_or_default();
@@ -491,7 +477,7 @@ impl Study for Fig7_2 {
         ));
         let sc = match load("net-consensus", &[]) {
             Ok(s) => s,
-            Err(e) => return failed(study, "fig7.2-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "fig7.2-setup", &e),
         };
         let predicted = sc
             .graph
@@ -534,7 +520,7 @@ impl Study for Fig7_2 {
                     "Fig 7.2: consensus (7.1) on fig7-1a, T = 1 s, k = 20 rad/s",
                 ));
             }
-            Err(e) => return failed(study, "fig7.2-run", &e),
+            Err(e) => return StudyOutput::failed(study, "fig7.2-run", &e),
         }
         let r20 = load(
             "net-consensus",
@@ -559,7 +545,7 @@ impl Study for Fig7_2 {
                     "Fig 7.2 at k = 2π·20 rad/s: consensus (7.1) on fig7-1a, T = 1 s",
                 ));
             }
-            Err(e) => return failed(study, "fig7.2-run-20hz", &e),
+            Err(e) => return StudyOutput::failed(study, "fig7.2-run-20hz", &e),
         }
         out.text = format!(
             "Unbiased prediction {:?} (joint order 1, 2, 3); the delayed protocol (7.6) from rest predicts {:?}. At k = 20 rad/s the arms do not settle: r grows and the explicit step size collapses (the run stops at its step cap); the same happens with T = 0 and with all arms started at the predicted consensus, so neither the delay nor the graph is the cause.",
@@ -584,7 +570,7 @@ fn leader_study(
     let res = match load(preset, sets).and_then(|s| run(&s)) {
         Ok(r) => r,
         Err(e) => {
-            *out = failed(study, &format!("{study}-setup"), &e);
+            *out = StudyOutput::failed(study, &format!("{study}-setup"), &e);
             return;
         }
     };
@@ -759,7 +745,7 @@ impl Study for BandwidthTradeOff {
         let mut out = StudyOutput::default();
         let base = match load("net-sync", &[]) {
             Ok(s) => s,
-            Err(e) => return failed(study, "sec6.9-setup", &e),
+            Err(e) => return StudyOutput::failed(study, "sec6.9-setup", &e),
         };
         // The LMI (6.67) with P, Q as in (6.64) holds at no T ≥ 0 for these k (it is only
         // sufficient), so its largest eigenvalue at T = 1 s, i.e. how far it is from holding,
@@ -770,7 +756,7 @@ impl Study for BandwidthTradeOff {
             s.tuning.bandwidth_rad_s = k;
             match network_conditions(&s) {
                 Ok(c) => lmi.push((c.krasovskii.lmi_max_eigenvalue, c.krasovskii.holds)),
-                Err(e) => return failed(study, "sec6.9-lmi", &e.to_string()),
+                Err(e) => return StudyOutput::failed(study, "sec6.9-lmi", &e.to_string()),
             }
         }
         let growing = lmi.windows(2).all(|w| w[1].0 > w[0].0);

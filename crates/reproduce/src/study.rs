@@ -25,6 +25,24 @@ pub struct StudyOutput {
     pub text: String,
 }
 
+impl StudyOutput {
+    /// The output of a study that could not run (its setup failed): one `differs` claim `id`
+    /// carrying the error, so the failure shows in the report instead of aborting it.
+    pub fn failed(study: &str, id: &str, msg: &str) -> Self {
+        Self {
+            claims: vec![Claim::qualitative(
+                id,
+                study,
+                "study runs",
+                "error",
+                false,
+                msg.to_string(),
+            )],
+            ..Self::default()
+        }
+    }
+}
+
 /// Settings shared by every study.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StudyContext {
