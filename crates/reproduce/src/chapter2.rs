@@ -5,6 +5,19 @@
 //! "10 (Hz)" but uses it as the pole of k/(s + k); both readings (k = 10 rad/s, and
 //! k = 2π·10 rad/s) are run and compared with the paper.
 //!
+//! What the controller output u is, is read two ways, and every adaptive claim is measured
+//! under both (rows without suffix: the first; rows ending in `-inertia-weighted`: the second):
+//!
+//! - u is the joint torque (the default, `plant.input_form = "torque"`). Chapter 2 says so
+//!   throughout: u is the actuated block of the generalised forces in (2.1) and (2.92), μ = M_a⁻¹ u
+//!   enters (2.50), and Sec 2.5.5 delays the plant input by "replac[ing] u(t) in Eq. (2.1), and in
+//!   the definition of μ preceding Eq. (2.50), by u(t − d)".
+//! - u_T = M_a(q)(A_m r + u), the decomposition (3.3) that Sec 3.1 applies to the same controller
+//!   ("designed in Chapter 2") on the fixed-base arm, noting that "the dependence on M(q) may be
+//!   removed without loss of generality" (`plant.input_form = "inertia-weighted"`, M_a the
+//!   reduced inertia (2.7)). The filter loop then has the gain k instead of k M_a⁻¹(q), so the
+//!   reference-system delay bound is π/(2k) instead of π/(2 k λ_max(M_a⁻¹)).
+//!
 //! Baseline gains (chosen once, not tuned to any result): computed torque gets the error poles
 //! of the adaptive design's reference system, K_d = λ − a, K_p = −λ a per channel (a the
 //! diagonal of A_m; a rate channel gets K_d = −a); PD gets the same gains multiplied by the
@@ -12,7 +25,11 @@
 //! the nominal inertia, without gravity, platform or coupling model). The nominal pose of the ship
 //! arm is q_a = (1, 1, 1), the unit step's target (at q1 = 0 the arm is vertical and its yaw
 //! inertia nearly vanishes, which would leave q3 almost without feedback); the rover's is its
-//! initial pose.
+//! initial pose. The baselines output torque, so they are run under the first reading only.
+//!
+//! The runs with a 50 ms input delay start with the explicit solver; a run that exhausts its
+//! step budget is run again with Rodas4 (full mode), which follows the runaway of an unstable
+//! loop to the divergence bound instead of creeping along at tiny explicit steps.
 
 use crate::artifacts::{controls_panel, outputs_panel, run_title};
 use crate::claim::{Claim, Criterion};
@@ -24,7 +41,7 @@ use lacs_plants::rover::Rover;
 use lacs_plants::ship_arm::ShipArm;
 use lacs_report::Figure;
 use lacs_scenario::{ControllerKind, PlantSpec, Scenario};
-use lacs_sim::{Baseline, BaselineKind, SimResult, simulate};
+use lacs_sim::{Baseline, BaselineKind, Outcome, SimResult, Solver, simulate};
 use nalgebra::{DMatrix, SymmetricEigen};
 
 /// Tolerance of the overshoot comparison with the paper (percentage points).
@@ -47,14 +64,92 @@ enum Ctrl {
 }
 
 impl Ctrl {
-    const ALL: [Ctrl; 3] = [Ctrl::Adaptive, Ctrl::Pd, Ctrl::ComputedTorque];
-
     fn id(self) -> &'static str {
         match self {
             Ctrl::Adaptive => "adaptive",
             Ctrl::Pd => "pd",
             Ctrl::ComputedTorque => "computed-torque",
         }
+    }
+}
+
+/// The two readings of the controller output u (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Reading {
+    /// u is the joint torque, (2.1), (2.50), (2.92).
+    Torque,
+    /// u_T = M_a(q)(A_m r + u), (3.3).
+    InertiaWeighted,
+}
+
+impl Reading {
+    /// Suffix of the claim ids measured under this reading.
+    fn suffix(self) -> &'static str {
+        match self {
+            Reading::Torque => "",
+            Reading::InertiaWeighted => "-inertia-weighted",
+        }
+    }
+
+    /// The scenario override selecting this reading.
+    fn set(self) -> String {
+        match self {
+            Reading::Torque => "plant.input_form=\"torque\"".into(),
+            Reading::InertiaWeighted => "plant.input_form=\"inertia-weighted\"".into(),
+        }
+    }
+
+    /// The reading in words, for notes.
+    fn label(self) -> &'static str {
+        match self {
+            Reading::Torque => "u as joint torque (2.1)",
+            Reading::InertiaWeighted => "u_T = M_a(q)(A_m r + u) (3.3)",
+        }
+    }
+}
+
+/// One loop of a comparison: a controller under a reading of u.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Variant {
+    ctrl: Ctrl,
+    reading: Reading,
+}
+
+impl Variant {
+    /// The adaptive controller under both readings, then the two baselines (torque only).
+    const ALL: [Variant; 4] = [
+        Variant {
+            ctrl: Ctrl::Adaptive,
+            reading: Reading::Torque,
+        },
+        Variant {
+            ctrl: Ctrl::Adaptive,
+            reading: Reading::InertiaWeighted,
+        },
+        Variant {
+            ctrl: Ctrl::Pd,
+            reading: Reading::Torque,
+        },
+        Variant {
+            ctrl: Ctrl::ComputedTorque,
+            reading: Reading::Torque,
+        },
+    ];
+
+    /// Identifier used in the objective rows, e.g. `adaptive-inertia-weighted`.
+    fn id(self) -> String {
+        format!("{}{}", self.ctrl.id(), self.reading.suffix())
+    }
+
+    fn adaptive(self) -> bool {
+        self.ctrl == Ctrl::Adaptive
+    }
+
+    /// The preset with `overrides`, this reading and this controller.
+    fn scenario(self, preset: &str, overrides: &[String]) -> Result<Scenario, String> {
+        let mut sets = overrides.to_vec();
+        sets.push(self.reading.set());
+        load(preset, &sets).and_then(|sc| with_controller(&sc, self.ctrl))
     }
 }
 
@@ -126,6 +221,24 @@ fn run(sc: &Scenario) -> Result<(SimResult, RunMetrics), String> {
     let res = simulate(&mut cl, &sc.simulation);
     let m = run_metrics(&res);
     Ok((res, m))
+}
+
+/// A run with the input delay: the explicit solver within `budget` steps, then, if the budget
+/// is exhausted and `stiff_fallback`, Rodas4 (module docs). The flag says whether it reran.
+fn run_delayed(
+    sc: &Scenario,
+    budget: usize,
+    stiff_fallback: bool,
+) -> Result<(SimResult, RunMetrics, bool), String> {
+    let mut sc = sc.clone();
+    sc.simulation.max_steps = budget;
+    let (res, m) = run(&sc)?;
+    if stiff_fallback && matches!(res.outcome, Outcome::MaxStepsReached { .. }) {
+        sc.simulation.solver = Solver::Rodas4;
+        let (res, m) = run(&sc)?;
+        return Ok((res, m, true));
+    }
+    Ok((res, m, false))
 }
 
 fn max_of(v: &[Option<f64>]) -> Option<f64> {
@@ -256,13 +369,13 @@ impl Study for Fig2_4 {
         let mut text = String::from(
             "Max over the joints (and over α) of the overshoot and 2 % settling time. ",
         );
-        for ctrl in Ctrl::ALL {
+        for v in Variant::ALL {
             let (mut worst_os, mut worst_ts) = (Some(0.0f64), Some(0.0f64));
             let mut rows = Vec::new();
             for &alpha in alphas {
-                let r = load("ship-step", &[format!("reference.alpha={alpha}")])
-                    .and_then(|sc| with_controller(&sc, ctrl).map(|c| (sc, c)))
-                    .and_then(|(_, sc)| run(&sc).map(|r| (sc, r)));
+                let r = v
+                    .scenario("ship-step", &[format!("reference.alpha={alpha}")])
+                    .and_then(|sc| run(&sc).map(|r| (sc, r)));
                 let (sc, (res, m)) = match r {
                     Ok(r) => r,
                     Err(e) => return StudyOutput::failed(study, "fig2.4-setup", &e),
@@ -284,13 +397,18 @@ impl Study for Fig2_4 {
                         .collect::<Vec<_>>(),
                     outcome(&m)
                 ));
-                if ctrl == Ctrl::Adaptive && alpha == 1.0 {
-                    out.figures.push(figure(
-                        &sc,
-                        &res,
-                        "fig2_4.svg",
-                        "Fig 2.4: joint angles (solid) and the step q_d = (1, 1, 1) (dashed), α = 1, adaptive controller; control torques below.",
-                    ));
+                if v.adaptive() && alpha == 1.0 {
+                    let (file, caption) = match v.reading {
+                        Reading::Torque => (
+                            "fig2_4.svg",
+                            "Fig 2.4: joint angles (solid) and the step q_d = (1, 1, 1) (dashed), α = 1, adaptive controller, u as joint torque; control torques below.",
+                        ),
+                        Reading::InertiaWeighted => (
+                            "fig2_4_inertia_weighted.svg",
+                            "Fig 2.4: joint angles (solid) and the step q_d = (1, 1, 1) (dashed), α = 1, adaptive controller, torque u_T = M_a(q)(A_m r + u) (3.3); controller outputs u below.",
+                        ),
+                    };
+                    out.figures.push(figure(&sc, &res, file, caption));
                 }
             }
             let scope = if ctx.quick {
@@ -299,7 +417,7 @@ impl Study for Fig2_4 {
                 format!("α ∈ {alphas:?}")
             };
             let detail = rows.join("; ");
-            let id = ctrl.id();
+            let id = v.id();
             let os = worst_os.unwrap_or(f64::NAN);
             let ts = worst_ts.unwrap_or(f64::INFINITY);
             let unsettled = if worst_ts.is_none() {
@@ -307,9 +425,11 @@ impl Study for Fig2_4 {
             } else {
                 ""
             };
-            if ctrl == Ctrl::Adaptive {
+            if v.adaptive() {
+                let sfx = v.reading.suffix();
+                let reading = v.reading.label();
                 out.claims.push(Claim::numeric(
-                    "fig2.4-max-overshoot",
+                    &format!("fig2.4-max-overshoot{sfx}"),
                     study,
                     "%",
                     Criterion::Within {
@@ -317,10 +437,10 @@ impl Study for Fig2_4 {
                         tol: OVERSHOOT_TOL_PCT,
                     },
                     os,
-                    format!("{scope}, k = 10 rad/s; {detail}"),
+                    format!("{reading}, {scope}, k = 10 rad/s; {detail}"),
                 ));
                 out.claims.push(Claim::numeric(
-                    "fig2.4-max-settling",
+                    &format!("fig2.4-max-settling{sfx}"),
                     study,
                     "s",
                     Criterion::Within {
@@ -328,7 +448,7 @@ impl Study for Fig2_4 {
                         tol: SETTLING_TOL_S,
                     },
                     ts,
-                    format!("{scope}{unsettled}"),
+                    format!("{reading}, {scope}{unsettled}"),
                 ));
             }
             out.claims.push(Claim::numeric(
@@ -349,7 +469,8 @@ impl Study for Fig2_4 {
             ));
             text.push_str(&format!("{id}: overshoot {os:.3} %, settling {ts:.3} s. "));
         }
-        // The k-units question on the α = 1 step: k = 10 rad/s against k = 2π·10 rad/s.
+        // The k-units question on the α = 1 step: k = 10 rad/s against k = 2π·10 rad/s, under
+        // both readings of u.
         if ctx.quick {
             out.claims.push(Claim::not_run(
                 "fig2.4-k-units",
@@ -360,37 +481,48 @@ impl Study for Fig2_4 {
             ));
         } else {
             let k_hz = 2.0 * std::f64::consts::PI * 10.0;
-            let both = [
-                "controller.bandwidth=10".to_string(),
-                format!("controller.bandwidth={k_hz}"),
-            ]
-            .map(|o| load("ship-step", &[o]).and_then(|sc| run(&sc)));
-            match both {
-                [Ok((_, a)), Ok((_, b))] => {
-                    let score = |m: &RunMetrics| {
-                        let os = max_of(&m.overshoot_pct).unwrap_or(f64::NAN);
-                        let ts = max_of(&m.settling_time_s).unwrap_or(f64::INFINITY);
-                        (os, ts)
-                    };
-                    let ((os_r, ts_r), (os_h, ts_h)) = (score(&a), score(&b));
+            let score = |m: &RunMetrics| {
+                let os = max_of(&m.overshoot_pct).unwrap_or(f64::NAN);
+                let ts = max_of(&m.settling_time_s).unwrap_or(f64::INFINITY);
+                (os, ts)
+            };
+            let step = |reading: Reading, k: f64| {
+                load(
+                    "ship-step",
+                    &[reading.set(), format!("controller.bandwidth={k}")],
+                )
+                .and_then(|sc| run(&sc))
+                .map(|(_, m)| score(&m))
+            };
+            let runs = [
+                step(Reading::Torque, 10.0),
+                step(Reading::Torque, k_hz),
+                step(Reading::InertiaWeighted, 10.0),
+                step(Reading::InertiaWeighted, k_hz),
+            ];
+            match runs {
+                [
+                    Ok((os_r, ts_r)),
+                    Ok((os_h, ts_h)),
+                    Ok((os_ri, ts_ri)),
+                    Ok((os_hi, ts_hi)),
+                ] => {
                     let rad_closer = (os_r - 4.1).abs() < (os_h - 4.1).abs();
                     out.claims.push(Claim::qualitative(
                         "fig2.4-k-units",
                         study,
                         "k = 10 is the pole of k/(s + k) in rad/s (the text says \"10 (Hz)\")",
                         &format!(
-                            "k = 10 rad/s: max overshoot {os_r:.3} %, max settling {} s; k = 2π·10 rad/s: {os_h:.3} %, {} s",
-                            fmt_list(&[max_of(&a.settling_time_s)]),
-                            fmt_list(&[max_of(&b.settling_time_s)])
+                            "u as torque: k = 10 rad/s: max overshoot {os_r:.3} %, max settling {ts_r:.3} s; k = 2π·10 rad/s: {os_h:.3} %, {ts_h:.3} s"
                         ),
                         rad_closer,
                         format!(
-                            "paper 4.1 %, 2.76 s. Neither reading reproduces the paper's overshoot; the rad/s reading is the closer one (a wider filter only damps the overshoot further, {ts_h:.3} s vs {ts_r:.3} s settling), and it is the only one compatible with the delay results: the reference-system delay bound π/(2 k λ_max(M_a⁻¹)) shrinks by 2π with k in Hz. We use k in rad/s throughout."
+                            "paper 4.1 %, 2.76 s (∞: some joint never settles). With u as torque neither reading reproduces the overshoot and the rad/s reading is the closer one. With the (3.3) torque: k = 10 rad/s {os_ri:.3} %, {ts_ri:.3} s; k = 2π·10 rad/s {os_hi:.3} %, {ts_hi:.3} s. The delay results decide: the 50 ms runs of Figs 2.6 and 2.9 can only stay bounded if k·0.05 s < π/2 under (3.3), i.e. k < 31 rad/s (see fig2.6-k-units-inertia-weighted). We use k in rad/s throughout."
                         ),
                     ));
                 }
-                [a, b] => {
-                    let e = a.err().or(b.err()).unwrap_or_default();
+                runs => {
+                    let e = runs.into_iter().find_map(Result::err).unwrap_or_default();
                     out.claims.push(Claim::qualitative(
                         "fig2.4-k-units",
                         study,
@@ -421,21 +553,14 @@ impl Study for Fig2_5 {
 
     fn run(&self, ctx: &StudyContext) -> StudyOutput {
         let study = self.id();
-        let overrides: Vec<String> = if ctx.quick {
-            vec![format!("simulation.horizon={QUICK_SINE_HORIZON_S}")]
-        } else {
-            vec![]
-        };
-        let horizon = if ctx.quick {
-            QUICK_SINE_HORIZON_S
-        } else {
-            20.0
-        };
         let mut out = StudyOutput::default();
-        let mut text = format!("RMSD% per joint over {horizon} s. ");
-        for ctrl in Ctrl::ALL {
-            let r = load("ship-sine", &overrides)
-                .and_then(|sc| with_controller(&sc, ctrl))
+        let mut text = String::from("RMSD% per joint. ");
+        for v in Variant::ALL {
+            // The (3.3) loop is cheap (6 k steps over 20 s): its quick run is the full one.
+            let quick = ctx.quick && v.reading == Reading::Torque;
+            let horizon = if quick { QUICK_SINE_HORIZON_S } else { 20.0 };
+            let r = v
+                .scenario("ship-sine", &[format!("simulation.horizon={horizon}")])
                 .and_then(|sc| run(&sc).map(|r| (sc, r)));
             let (sc, (res, m)) = match r {
                 Ok(r) => r,
@@ -446,7 +571,7 @@ impl Study for Fig2_5 {
             } else {
                 max_of(&m.rmsd_pct).unwrap_or(f64::NAN)
             };
-            let id = ctrl.id();
+            let id = v.id();
             let detail = format!(
                 "{id}, {horizon} s: RMSD% {}, {}, {} accepted / {} rejected steps",
                 fmt_list(&m.rmsd_pct),
@@ -454,10 +579,11 @@ impl Study for Fig2_5 {
                 res.stats.accepted,
                 res.stats.rejected
             );
-            if ctrl == Ctrl::Adaptive {
-                if ctx.quick {
+            if v.adaptive() {
+                let cid = format!("fig2.5-max-rmsd{}", v.reading.suffix());
+                if quick {
                     out.claims.push(Claim::not_run(
-                        "fig2.5-max-rmsd",
+                        &cid,
                         study,
                         serde_json::json!(3.64),
                         "%",
@@ -465,7 +591,7 @@ impl Study for Fig2_5 {
                     ));
                 } else {
                     out.claims.push(Claim::numeric(
-                        "fig2.5-max-rmsd",
+                        &cid,
                         study,
                         "%",
                         Criterion::Within {
@@ -473,17 +599,22 @@ impl Study for Fig2_5 {
                             tol: RMSD_TOL_PCT,
                         },
                         worst,
-                        detail.clone(),
+                        format!("{}; {detail}", v.reading.label()),
                     ));
                 }
-                out.figures.push(figure(
-                    &sc,
-                    &res,
-                    "fig2_5.svg",
-                    "Fig 2.5: joint angles (solid) and the sinusoid q_d (dashed), adaptive controller; control torques below.",
-                ));
+                let (file, caption) = match v.reading {
+                    Reading::Torque => (
+                        "fig2_5.svg",
+                        "Fig 2.5: joint angles (solid) and the sinusoid q_d (dashed), adaptive controller, u as joint torque; control torques below.",
+                    ),
+                    Reading::InertiaWeighted => (
+                        "fig2_5_inertia_weighted.svg",
+                        "Fig 2.5: joint angles (solid) and the sinusoid q_d (dashed), adaptive controller, torque u_T = M_a(q)(A_m r + u) (3.3); controller outputs u below.",
+                    ),
+                };
+                out.figures.push(figure(&sc, &res, file, caption));
             }
-            if ctx.quick {
+            if quick {
                 out.claims.push(Claim::not_run(
                     &format!("fig2.5-rmsd-objective-{id}"),
                     study,
@@ -547,35 +678,53 @@ impl Study for Fig2_6 {
     fn run(&self, ctx: &StudyContext) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
-        if ctx.quick {
-            out.claims.push(Claim::not_run(
-                "fig2.6-max-rmsd",
-                study,
-                serde_json::json!(4.21),
-                "%",
-                "three 20 s delayed runs and critical-delay searches: full mode only",
-            ));
-            return out;
-        }
+        let delayed = DelayedRuns::new(ctx);
         let mut text = String::new();
-        for ctrl in Ctrl::ALL {
-            let r = load("ship-sine-delay-noise", &[])
-                .and_then(|sc| with_controller(&sc, ctrl))
-                .and_then(|sc| run(&sc).map(|r| (sc, r)));
-            let (sc, (res, m)) = match r {
+        // The outcome of the adaptive (3.3) run at k = 10 rad/s, for the k-units row.
+        let mut at_rad = None;
+        for v in Variant::ALL {
+            let r = v
+                .scenario("ship-sine-delay-noise", &delayed.overrides())
+                .and_then(|sc| delayed.run(&sc).map(|r| (sc, r)));
+            let (sc, (res, m, rerun)) = match r {
                 Ok(r) => r,
                 Err(e) => return StudyOutput::failed(study, "fig2.6-setup", &e),
             };
+            let id = v.id();
+            let detail = format!(
+                "{id}, {} s: RMSD% {}, {}{}",
+                delayed.horizon,
+                fmt_list(&m.rmsd_pct),
+                outcome(&m),
+                if rerun {
+                    " (rerun with Rodas4 after the explicit solver exhausted its step budget)"
+                } else {
+                    ""
+                }
+            );
+            out.claims.push(Claim::qualitative(
+                &format!("fig2.6-bounded-{id}"),
+                study,
+                "the loop stays bounded with the 50 ms input delay and the velocity noise",
+                &outcome(&m),
+                m.completed,
+                format!("{}; {detail}", delayed.scope()),
+            ));
+            text.push_str(&format!("{detail}. "));
+            if v.adaptive() && v.reading == Reading::InertiaWeighted {
+                at_rad = Some((m.completed, outcome(&m)));
+            }
+            if ctx.quick {
+                continue;
+            }
             let worst = if !m.completed {
                 f64::NAN
             } else {
                 max_of(&m.rmsd_pct).unwrap_or(f64::NAN)
             };
-            let id = ctrl.id();
-            let detail = format!("{id}: RMSD% {}, {}", fmt_list(&m.rmsd_pct), outcome(&m));
-            if ctrl == Ctrl::Adaptive {
+            if v.adaptive() {
                 out.claims.push(Claim::numeric(
-                    "fig2.6-max-rmsd",
+                    &format!("fig2.6-max-rmsd{}", v.reading.suffix()),
                     study,
                     "%",
                     Criterion::Within {
@@ -583,14 +732,22 @@ impl Study for Fig2_6 {
                         tol: RMSD_TOL_PCT,
                     },
                     worst,
-                    format!("{detail}; see fig2.6-critical-delay-* for why"),
+                    format!(
+                        "{}; {detail}; see fig2.6-critical-delay-* for the delay bound",
+                        v.reading.label()
+                    ),
                 ));
-                out.figures.push(figure(
-                    &sc,
-                    &res,
-                    "fig2_6.svg",
-                    "Fig 2.6: joint angles (solid) and q_d (dashed) with 50 ms input delay and held velocity noise, adaptive controller.",
-                ));
+                let (file, caption) = match v.reading {
+                    Reading::Torque => (
+                        "fig2_6.svg",
+                        "Fig 2.6: joint angles (solid) and q_d (dashed) with 50 ms input delay and held velocity noise, adaptive controller, u as joint torque.",
+                    ),
+                    Reading::InertiaWeighted => (
+                        "fig2_6_inertia_weighted.svg",
+                        "Fig 2.6: joint angles (solid) and q_d (dashed) with 50 ms input delay and held velocity noise, adaptive controller, torque u_T = M_a(q)(A_m r + u) (3.3).",
+                    ),
+                };
+                out.figures.push(figure(&sc, &res, file, caption));
             }
             out.claims.push(Claim::numeric(
                 &format!("fig2.6-rmsd-objective-{id}"),
@@ -600,9 +757,21 @@ impl Study for Fig2_6 {
                 worst,
                 format!("design objective; {detail}"),
             ));
-            text.push_str(&format!("{detail}. "));
         }
-        // Why: the critical delay of the noise-free sinusoid against k, beside the bound.
+        if ctx.quick {
+            for sfx in ["", "-inertia-weighted"] {
+                out.claims.push(Claim::not_run(
+                    &format!("fig2.6-max-rmsd{sfx}"),
+                    study,
+                    serde_json::json!(4.21),
+                    "%",
+                    "the paper's RMSD% is over 20 s; quick mode runs 3 s (see the fig2.6-bounded-* rows)",
+                ));
+            }
+            out.text = text;
+            return out;
+        }
+        // Why the torque reading cannot hold 50 ms: the reference-system delay bound against k.
         let gain = load("ship-sine", &[])
             .and_then(|sc| run(&sc))
             .and_then(|(res, _)| ship_input_gain_max(&res));
@@ -621,13 +790,91 @@ impl Study for Fig2_6 {
                 serde_json::Value::String("> 0.05 (the paper's 50 ms run is stable)".into()),
                 "s",
                 format!(
-                    "reference-system bound π/(2 k λ_max(M_a⁻¹)) = {bound:.4} s at k = {k} rad/s with λ_max = {lmax:.2}; the bisection is not run: near the critical delay the loop's fast oscillation drives the explicit integrator past 1e7 steps and 5 GB of dense history on a 2 s horizon"
+                    "u as torque: reference-system bound π/(2 k λ_max(M_a⁻¹)) = {bound:.4} s at k = {k} rad/s with λ_max = {lmax:.2}; under (3.3) the bound is π/(2k) = {:.4} s; the bisection is not run: near the critical delay the loop's fast oscillation drives the explicit integrator past 1e7 steps and 5 GB of dense history on a 2 s horizon",
+                    std::f64::consts::PI / (2.0 * k)
                 ),
             ));
             text.push_str(&format!("k = {k} rad/s: bound {bound:.4} s. "));
         }
+        // The k-units question under (3.3): the 50 ms run at k = 10 rad/s and at 2π·10 rad/s.
+        let k_hz = 2.0 * std::f64::consts::PI * 10.0;
+        let at_hz = Variant {
+            ctrl: Ctrl::Adaptive,
+            reading: Reading::InertiaWeighted,
+        }
+        .scenario(
+            "ship-sine-delay-noise",
+            &[format!("controller.bandwidth={k_hz}")],
+        )
+        .and_then(|sc| delayed.run(&sc));
+        match (at_hz, at_rad) {
+            (Ok((_, m_hz, _)), Some((bounded_rad, rad))) => {
+                out.claims.push(Claim::qualitative(
+                    "fig2.6-k-units-inertia-weighted",
+                    study,
+                    "the 50 ms run stays bounded (Fig 2.6), which under (3.3) needs k·0.05 s < π/2: k = 10 is in rad/s",
+                    &format!("k = 10 rad/s: {rad}; k = 2π·10 rad/s: {}", outcome(&m_hz)),
+                    bounded_rad && !m_hz.completed,
+                    "under (3.3) the filter loop with fast adaptation is u̇ ≈ −k u(t − ε) + …, stable for k ε < π/2: k ε = 0.5 at k = 10 rad/s, π at 2π·10 rad/s",
+                ));
+            }
+            (Err(e), _) => return StudyOutput::failed(study, "fig2.6-setup", &e),
+            (_, None) => {
+                return StudyOutput::failed(study, "fig2.6-setup", "no (3.3) 50 ms run");
+            }
+        }
         out.text = text;
         out
+    }
+}
+
+/// The 50 ms runs of Figs 2.6 and 2.9: 3 s within 5e4 explicit steps in quick mode (a bounded
+/// run takes about 1e4; computed torque on the ship diverges at t ≈ 2.8 s), the paper's 20 s
+/// within 5e5 steps and a Rodas4 rerun in full mode.
+struct DelayedRuns {
+    horizon: f64,
+    budget: usize,
+    stiff_fallback: bool,
+}
+
+impl DelayedRuns {
+    fn new(ctx: &StudyContext) -> Self {
+        if ctx.quick {
+            Self {
+                horizon: 3.0,
+                budget: 50_000,
+                stiff_fallback: false,
+            }
+        } else {
+            Self {
+                horizon: 20.0,
+                budget: 500_000,
+                stiff_fallback: true,
+            }
+        }
+    }
+
+    fn overrides(&self) -> Vec<String> {
+        vec![format!("simulation.horizon={}", self.horizon)]
+    }
+
+    fn run(&self, sc: &Scenario) -> Result<(SimResult, RunMetrics, bool), String> {
+        run_delayed(sc, self.budget, self.stiff_fallback)
+    }
+
+    /// What "bounded" was judged on, for notes.
+    fn scope(&self) -> String {
+        if self.stiff_fallback {
+            format!(
+                "bounded read as ‖q_a‖∞ below the divergence bound over [0, {}] s",
+                self.horizon
+            )
+        } else {
+            format!(
+                "quick mode: bounded read as reaching t = {} s within {} explicit steps below the divergence bound (the paper's run is 20 s; full mode reruns a stalled run with Rodas4)",
+                self.horizon, self.budget
+            )
+        }
     }
 }
 
@@ -648,48 +895,61 @@ impl Study for Fig2_9 {
         let mut out = StudyOutput::default();
         let names = ["q1", "q2", "phi_h", "s"];
         let paper = [4.47, 4.87, 3.02, 2.08];
-        if ctx.quick {
-            for (i, n) in names.iter().enumerate() {
-                out.claims.push(Claim::not_run(
-                    &format!("fig2.9-rmsd-{n}"),
-                    study,
-                    serde_json::json!(paper[i]),
-                    "%",
-                    "20 s rover runs with delay (the adaptive one is stiff): full mode only",
-                ));
-            }
-            return out;
-        }
+        let delayed = DelayedRuns::new(ctx);
         let mut text = String::new();
-        for ctrl in Ctrl::ALL {
-            let r = load("rover", &[])
-                .and_then(|sc| with_controller(&sc, ctrl))
-                .and_then(|sc| run(&sc).map(|r| (sc, r)));
-            let (sc, (res, m)) = match r {
+        for v in Variant::ALL {
+            let r = v
+                .scenario("rover", &delayed.overrides())
+                .and_then(|sc| delayed.run(&sc).map(|r| (sc, r)));
+            let (sc, (res, m, rerun)) = match r {
                 Ok(r) => r,
                 Err(e) => return StudyOutput::failed(study, "fig2.9-setup", &e),
             };
-            let id = ctrl.id();
-            let status = match (&res.outcome, m.diverged_at_s) {
-                (_, Some(t)) => format!("diverged at t = {t:.3} s"),
-                (lacs_sim::Outcome::Completed, None) => "completed".into(),
-                (o, None) => format!("stopped early: {o:?}"),
-            };
-            let completed = matches!(res.outcome, lacs_sim::Outcome::Completed);
+            let id = v.id();
             let detail = format!(
-                "{id}: RMSD% {}, {status}, {} accepted steps",
+                "{id}, {} s: RMSD% {}, {}, {} accepted steps{}",
+                delayed.horizon,
                 fmt_list(&m.rmsd_pct),
-                res.stats.accepted
+                outcome(&m),
+                res.stats.accepted,
+                if rerun {
+                    " (rerun with Rodas4 after the explicit solver exhausted its step budget)"
+                } else {
+                    ""
+                }
             );
+            text.push_str(&format!("{detail}. "));
+            out.claims.push(Claim::qualitative(
+                &format!("fig2.9-bounded-{id}"),
+                study,
+                "the rover loop stays bounded with the 50 ms input delay and the velocity noise",
+                &outcome(&m),
+                m.completed,
+                format!("{}; {detail}", delayed.scope()),
+            ));
+            if ctx.quick {
+                if v.adaptive() {
+                    for (i, n) in names.iter().enumerate() {
+                        out.claims.push(Claim::not_run(
+                            &format!("fig2.9-rmsd-{n}{}", v.reading.suffix()),
+                            study,
+                            serde_json::json!(paper[i]),
+                            "%",
+                            "the paper's RMSD% is over 20 s; quick mode runs 3 s (see the fig2.9-bounded-* rows)",
+                        ));
+                    }
+                }
+                continue;
+            }
             for (i, n) in names.iter().enumerate() {
-                let v = if completed {
+                let val = if m.completed {
                     m.rmsd_pct[i].unwrap_or(f64::NAN)
                 } else {
                     f64::NAN
                 };
-                let (cid, crit) = if ctrl == Ctrl::Adaptive {
+                let (cid, crit) = if v.adaptive() {
                     (
-                        format!("fig2.9-rmsd-{n}"),
+                        format!("fig2.9-rmsd-{n}{}", v.reading.suffix()),
                         Criterion::Within {
                             paper: paper[i],
                             tol: RMSD_TOL_PCT,
@@ -701,18 +961,28 @@ impl Study for Fig2_9 {
                         Criterion::Below { limit: 5.0 },
                     )
                 };
-                out.claims
-                    .push(Claim::numeric(&cid, study, "%", crit, v, detail.clone()));
-            }
-            if ctrl == Ctrl::Adaptive {
-                out.figures.push(figure(
-                    &sc,
-                    &res,
-                    "fig2_9.svg",
-                    "Figs 2.9–2.10: q1, q2, φ_h and the speed s (solid) against their references (dashed), adaptive controller, 50 ms input delay and velocity noise.",
+                out.claims.push(Claim::numeric(
+                    &cid,
+                    study,
+                    "%",
+                    crit,
+                    val,
+                    format!("{}; {detail}", v.reading.label()),
                 ));
             }
-            text.push_str(&format!("{detail}. "));
+            if v.adaptive() {
+                let (file, caption) = match v.reading {
+                    Reading::Torque => (
+                        "fig2_9.svg",
+                        "Figs 2.9–2.10: q1, q2, φ_h and the speed s (solid) against their references (dashed), adaptive controller, u as joint torque, 50 ms input delay and velocity noise.",
+                    ),
+                    Reading::InertiaWeighted => (
+                        "fig2_9_inertia_weighted.svg",
+                        "Figs 2.9–2.10: q1, q2, φ_h and the speed s (solid) against their references (dashed), adaptive controller, torque u_T = M_a(q)(A_m r + u) (3.3), 50 ms input delay and velocity noise.",
+                    ),
+                };
+                out.figures.push(figure(&sc, &res, file, caption));
+            }
         }
         out.text = text;
         out

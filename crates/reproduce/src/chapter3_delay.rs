@@ -20,7 +20,7 @@ use lacs_analysis::lti_margin::{
 };
 use lacs_report::{Figure, LineStyle, Panel, Series};
 use lacs_scenario::{FilterSpec, Scenario};
-use lacs_sim::{Outcome, SimResult, simulate};
+use lacs_sim::{Outcome, SimResult, Solver, simulate};
 
 fn db(x: f64) -> f64 {
     20.0 * x.max(1e-300).log10()
@@ -112,40 +112,120 @@ fn run_figure(sc: &Scenario, res: &SimResult) -> Figure {
     }
 }
 
-/// Critical input delay by simulation with the predictor delay tied to the input delay
-/// (Sec 3.1, Fig 3.3): scan, then bisection.
-fn critical_with_predictor(base: &Scenario, opts: &CriticalDelayOptions) -> Result<f64, String> {
-    let stable = |d: f64| -> Result<bool, String> {
-        let mut sc = base.clone();
-        sc.input_delay_s = d;
-        sc.predictor_delay_s = d;
-        sc.simulation.t_end = opts.horizon;
-        sc.simulation.divergence_bound = opts.bound;
-        sc.simulation.dt_out = opts.horizon;
-        Ok(matches!(run(&sc)?.outcome, Outcome::Completed))
-    };
-    let n = opts.scan_intervals;
-    let mut lo = 0.0;
-    if !stable(0.0)? {
-        return Ok(0.0);
+/// Step budget of one run of the predictor-delay scan: a bounded 20 s run takes about 3e4 steps.
+const PREDICTOR_MAX_STEPS: usize = 200_000;
+/// Peak-to-peak error (rad) below which a run counts as settled rather than oscillating.
+const SETTLED_PTP: f64 = 1e-6;
+
+/// The predictor-delay variant of Sec 3.1 (Fig 3.3) over a delay grid: where the bound
+/// ‖q_a‖∞ < 10 is first lost, where the error oscillation stops decaying, and where the bound
+/// holds again above the first loss.
+struct PredictorScan {
+    /// Largest delay below the first loss of ‖q_a‖∞ < 10 on [0, 20] s (bisected); `None` when
+    /// the bound holds on the whole grid.
+    critical: Option<f64>,
+    /// Smallest delay at which the error peak-to-peak on [15, 20] s is no smaller than on
+    /// [5, 10) s (bisected); `None` when every grid delay decays.
+    growth_onset: Option<f64>,
+    /// Grid delays above the first loss at which the bound holds again.
+    bounded_again: Vec<f64>,
+    /// Grid delays whose explicit run exhausted its step budget and were rerun with Rodas4.
+    stiff_reruns: Vec<f64>,
+}
+
+/// Outcome of one predictor-delay run: (bounded on [0, horizon], error oscillation decays).
+fn predictor_run(
+    base: &Scenario,
+    d: f64,
+    opts: &CriticalDelayOptions,
+    stiff: &mut Vec<f64>,
+) -> Result<(bool, bool), String> {
+    let mut sc = base.clone();
+    sc.input_delay_s = d;
+    sc.predictor_delay_s = d;
+    sc.simulation.t_end = opts.horizon;
+    sc.simulation.divergence_bound = opts.bound;
+    sc.simulation.max_steps = PREDICTOR_MAX_STEPS;
+    let mut res = run(&sc)?;
+    if matches!(res.outcome, Outcome::MaxStepsReached { .. }) {
+        // A runaway that makes the explicit steps stability-limited: settle it implicitly.
+        stiff.push(d);
+        sc.simulation.solver = Solver::Rodas4;
+        res = run(&sc)?;
     }
-    for k in 1..=n {
-        let d = opts.d_max * k as f64 / n as f64;
-        if !stable(d)? {
-            let mut hi = d;
-            while hi - lo > opts.tol {
-                let mid = 0.5 * (lo + hi);
-                if stable(mid)? {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            return Ok(lo);
+    let bounded = matches!(res.outcome, Outcome::Completed);
+    let late = tracking_error_peak_to_peak(&res, 15.0, 20.0);
+    let decays =
+        bounded && (late < SETTLED_PTP || late < tracking_error_peak_to_peak(&res, 5.0, 10.0));
+    Ok((bounded, decays))
+}
+
+/// Bisection between a delay `lo` where `good` holds and `hi` where it fails, to `tol`: the
+/// final bracket (lo, hi).
+fn bisect(
+    mut lo: f64,
+    mut hi: f64,
+    tol: f64,
+    mut good: impl FnMut(f64) -> Result<bool, String>,
+) -> Result<(f64, f64), String> {
+    while hi - lo > tol {
+        let mid = 0.5 * (lo + hi);
+        if good(mid)? {
+            lo = mid;
+        } else {
+            hi = mid;
         }
-        lo = d;
     }
-    Ok(opts.d_max)
+    Ok((lo, hi))
+}
+
+/// Critical input delay by simulation with the predictor delay tied to the input delay
+/// (Sec 3.1, Fig 3.3): a scan of the whole grid [0, d_max], then bisections of the first loss of
+/// the bound and of the first non-decaying delay.
+fn predictor_scan(base: &Scenario, opts: &CriticalDelayOptions) -> Result<PredictorScan, String> {
+    let n = opts.scan_intervals;
+    let mut stiff = Vec::new();
+    let grid: Vec<f64> = (0..=n).map(|k| opts.d_max * k as f64 / n as f64).collect();
+    let mut runs = Vec::with_capacity(grid.len());
+    for &d in &grid {
+        runs.push(predictor_run(base, d, opts, &mut stiff)?);
+    }
+    let first = |pick: fn(&(bool, bool)) -> bool| runs.iter().position(|r| !pick(r));
+    let critical = match first(|r| r.0) {
+        None => None,
+        Some(0) => Some(0.0),
+        Some(k) => Some(
+            bisect(grid[k - 1], grid[k], opts.tol, |d| {
+                predictor_run(base, d, opts, &mut stiff).map(|r| r.0)
+            })?
+            .0,
+        ),
+    };
+    let growth_onset = match first(|r| r.1) {
+        None => None,
+        Some(0) => Some(0.0),
+        Some(k) => Some(
+            bisect(grid[k - 1], grid[k], opts.tol, |d| {
+                predictor_run(base, d, opts, &mut stiff).map(|r| r.1)
+            })?
+            .1,
+        ),
+    };
+    let bounded_again = match first(|r| r.0) {
+        Some(k) => (k..grid.len())
+            .filter(|&j| runs[j].0)
+            .map(|j| grid[j])
+            .collect(),
+        None => Vec::new(),
+    };
+    stiff.sort_by(f64::total_cmp);
+    stiff.dedup();
+    Ok(PredictorScan {
+        critical,
+        growth_onset,
+        bounded_again,
+        stiff_reruns: stiff,
+    })
 }
 
 /// The exact delay margin of the large-Γ linear loop (3.3 torque decomposition), for notes.
@@ -238,14 +318,12 @@ impl Study for Sec3_1 {
                 figure: run_figure(&sc, &res),
             });
         }
-        let variants: [(&str, f64, Vec<String>, bool); 4] = [
-            ("sec3.1-critical-delay-bw20", 0.07, vec![], false),
-            ("sec3.1-critical-delay-predictor", 0.43, vec![], true),
+        let variants: [(&str, f64, Vec<String>); 3] = [
+            ("sec3.1-critical-delay-bw20", 0.07, vec![]),
             (
                 "sec3.1-critical-delay-bw10",
                 0.119,
                 vec!["controller.bandwidth=10.0".into()],
-                false,
             ),
             (
                 "sec3.1-critical-delay-second-order",
@@ -254,23 +332,18 @@ impl Study for Sec3_1 {
                     "controller.filter.num=[13.0, 2.0]".into(),
                     "controller.filter.den=[1.0, 13.0, 2.0]".into(),
                 ],
-                false,
             ),
         ];
-        for (id, paper, sets, predictor) in variants {
+        for (id, paper, sets) in variants {
             let sc = match fixed_arm(&sets) {
                 Ok(s) => s,
                 Err(e) => return StudyOutput::failed(study, id, &e),
             };
-            let lti_note = if predictor {
-                String::new()
-            } else {
-                format!(
-                    "; exact delay margin of the large-Γ linear loop: {} with the torque decomposition (3.3), {} with u as torque",
-                    lti_exact(&sc, InputForm::ComputedTorque),
-                    lti_exact(&sc, InputForm::Torque)
-                )
-            };
+            let lti_note = format!(
+                "; exact delay margin of the large-Γ linear loop: {} with the torque decomposition (3.3), {} with u as torque",
+                lti_exact(&sc, InputForm::ComputedTorque),
+                lti_exact(&sc, InputForm::Torque)
+            );
             if ctx.quick {
                 out.claims.push(Claim::not_run(
                     id,
@@ -281,32 +354,137 @@ impl Study for Sec3_1 {
                 ));
                 continue;
             }
-            let measured = if predictor {
-                critical_with_predictor(&sc, &SIM_OPTS)
-            } else {
-                critical_delay(&sc, &SIM_OPTS)
-                    .map(|c| c.critical_delay_s)
-                    .map_err(|e| e.to_string())
-            };
-            match measured {
-                Ok(d) => out.claims.push(Claim::numeric(
+            match critical_delay(&sc, &SIM_OPTS) {
+                Ok(c) => out.claims.push(Claim::numeric(
                     id,
                     study,
                     "s",
                     Criterion::Within { paper, tol: 0.005 },
-                    d,
+                    c.critical_delay_s,
                     format!(
-                        "largest input delay with ‖q_a‖∞ < 10 on [0, 20] s, scan of [0, 0.5] in 20 steps then bisection to 5e-4 s{}{lti_note}",
-                        if predictor { ", predictor delay = input delay" } else { "" }
+                        "largest input delay with ‖q_a‖∞ < 10 on [0, 20] s, scan of [0, 0.5] in 20 steps then bisection to 5e-4 s{lti_note}"
                     ),
                 )),
-                Err(e) => out.claims.push(Claim::qualitative(id, study, "measured", "error", false, e)),
+                Err(e) => out.claims.push(Claim::qualitative(
+                    id,
+                    study,
+                    "measured",
+                    "error",
+                    false,
+                    e.to_string(),
+                )),
             }
         }
-        out.text = "The fixed-base arm of Sec 3.1 (geometry of crates/plants/src/fixed_arm.rs) with q_d = (1, 1, 1), Λ = diag(3, 3, 1), Γ = 1e6, A_m = diag(−3, −4, −3), A_sp = −100 I, bandwidth 20 rad/s, u applied as joint torque. The notes give the exact delay margin of the same loop linearised for large Γ, once with the paper's torque decomposition u_T = M(q)(A_m r + u) (3.3) and once with u as torque.".into();
+        self.predictor_claims(ctx, &mut out);
+        out.text = "The fixed-base arm of Sec 3.1 (geometry of crates/plants/src/fixed_arm.rs) with q_d = (1, 1, 1), Λ = diag(3, 3, 1), Γ = 1e6, A_m = diag(−3, −4, −3), A_sp = −100 I, bandwidth 20 rad/s, the torque decomposed as u_T = M(q)(A_m r + u) (3.3). The notes give the exact delay margin of the same loop linearised for large Γ, once with the paper's torque decomposition u_T = M(q)(A_m r + u) (3.3) and once with u as torque.".into();
         out
     }
 }
+
+impl Sec3_1 {
+    /// The predictor-delay variant (Fig 3.3: predictor delay = input delay), paper 0.43 s,
+    /// under two readings of "critical": the first loss of ‖q_a‖∞ < 10 on [0, 20] s (the
+    /// criterion of the other rows) and the onset of non-decaying oscillation ("unbounded local
+    /// growth and sustained finite-amplitude oscillations", Sec 3.1).
+    fn predictor_claims(&self, ctx: &StudyContext, out: &mut StudyOutput) {
+        let study = self.id();
+        let ids = [
+            "sec3.1-critical-delay-predictor",
+            "sec3.1-growth-onset-predictor",
+        ];
+        if ctx.quick {
+            for id in ids {
+                out.claims.push(Claim::not_run(
+                    id,
+                    study,
+                    serde_json::json!(0.43),
+                    "s",
+                    format!(
+                        "a scan of [0, {}] s in {} steps with bisections (≈ 70 runs of 20 s): full mode only",
+                        PREDICTOR_OPTS.d_max, PREDICTOR_OPTS.scan_intervals
+                    ),
+                ));
+            }
+            return;
+        }
+        let scan = match fixed_arm(&[]).and_then(|sc| predictor_scan(&sc, &PREDICTOR_OPTS)) {
+            Ok(s) => s,
+            Err(e) => {
+                for id in ids {
+                    out.claims.push(Claim::qualitative(
+                        id,
+                        study,
+                        "measured",
+                        "error",
+                        false,
+                        e.clone(),
+                    ));
+                }
+                return;
+            }
+        };
+        let fmt = |v: &[f64]| {
+            let items: Vec<String> = v.iter().map(|d| format!("{d:.2}")).collect();
+            format!("[{}]", items.join(", "))
+        };
+        let grid = format!(
+            "predictor delay = input delay; scan of [0, {}] s in {} steps, bisection to {} s",
+            PREDICTOR_OPTS.d_max, PREDICTOR_OPTS.scan_intervals, PREDICTOR_OPTS.tol
+        );
+        let stiff = if scan.stiff_reruns.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; grid delays rerun with Rodas4 after the explicit run exhausted {PREDICTOR_MAX_STEPS} steps: {}",
+                fmt(&scan.stiff_reruns)
+            )
+        };
+        let onset = scan
+            .growth_onset
+            .map_or("none on the grid".into(), |d| format!("{d:.4} s"));
+        let critical = scan
+            .critical
+            .map_or(format!("above {} s", PREDICTOR_OPTS.d_max), |d| {
+                format!("{d:.4} s")
+            });
+        out.claims.push(Claim::numeric(
+            ids[0],
+            study,
+            "s",
+            Criterion::Within {
+                paper: 0.43,
+                tol: 0.005,
+            },
+            scan.critical.unwrap_or(f64::INFINITY),
+            format!(
+                "largest input delay below the first loss of ‖q_a‖∞ < 10 on [0, 20] s, {grid}; the error oscillation already stops decaying at {onset} (sec3.1-growth-onset-predictor); above the first loss the arm swings by several rad and the bound holds again, by chance of the swing, at grid delays {}{stiff}",
+                fmt(&scan.bounded_again)
+            ),
+        ));
+        out.claims.push(Claim::numeric(
+            ids[1],
+            study,
+            "s",
+            Criterion::Within {
+                paper: 0.43,
+                tol: 0.005,
+            },
+            scan.growth_onset.unwrap_or(f64::INFINITY),
+            format!(
+                "smallest input delay at which the error peak-to-peak on [15, 20] s is not below that on [5, 10) s (the decay test of the fig3.x rows; a run settled below {SETTLED_PTP} rad counts as decaying), {grid}; the 10 rad bound is first lost above {critical}{stiff}"
+            ),
+        ));
+    }
+}
+
+/// Scan of the predictor-delay variant: [0, 1] s, twice the scan range of the other variants.
+const PREDICTOR_OPTS: CriticalDelayOptions = CriticalDelayOptions {
+    d_max: 1.0,
+    scan_intervals: 50,
+    tol: 5e-4,
+    bound: 10.0,
+    horizon: 20.0,
+};
 
 const BANDWIDTHS: [f64; 7] = [10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0];
 
@@ -666,5 +844,30 @@ impl Study for Fig2_7 {
             },
         });
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Sec 3.1, Fig 3.3: with the predictor delayed by the input delay the fixed arm tolerates
+    /// far more than 0.07 s (paper: up to 0.43 s). Three points of the scan: at 0.40 s the
+    /// oscillation decays, at 0.52 s it no longer decays but stays below 10 rad, at 0.56 s the
+    /// 10 rad bound is lost.
+    #[test]
+    fn predictor_delay_scan_points() {
+        let base = fixed_arm(&[]).unwrap();
+        let mut stiff = Vec::new();
+        let at = |d: f64, stiff: &mut Vec<f64>| predictor_run(&base, d, &PREDICTOR_OPTS, stiff);
+        assert_eq!(at(0.40, &mut stiff).unwrap(), (true, true));
+        assert_eq!(at(0.52, &mut stiff).unwrap(), (true, false));
+        assert!(!at(0.56, &mut stiff).unwrap().0);
+    }
+
+    #[test]
+    fn bisection_brackets_the_switch() {
+        let (lo, hi) = bisect(0.0, 1.0, 1e-3, |d| Ok(d < 0.3141)).unwrap();
+        assert!(lo < 0.3141 && 0.3141 <= hi && hi - lo <= 1e-3, "{lo} {hi}");
     }
 }
