@@ -23,7 +23,7 @@ use nalgebra::DMatrix;
 use crate::ControlError;
 use crate::filter::LowPassFilter;
 use crate::lyapunov::{MAX_DIM, checked_lu, is_hurwitz, solve_lyapunov};
-use crate::projection::proj_in_place;
+use crate::projection::{proj_in_place, proj_jacobian};
 
 /// Which control law turns the adaptive estimates into the plant input.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -558,6 +558,51 @@ impl AdaptiveController {
                 );
             }
         }
+    }
+
+    /// The stiff part of ∂(controller state)'/∂(controller state): the blocks
+    /// ∂θ̂'/∂θ̂ = Γ ∂Proj(θ̂, y_θ)/∂θ̂ and ∂σ̂'/∂σ̂ = Γ ∂Proj(σ̂, y_σ)/∂σ̂ of the adaptive laws
+    /// (2.74)–(2.75)/(4.70)–(4.71) at fixed y_θ = −BᵀP r̃ ‖r_t‖∞ and y_σ = −BᵀP r̃, each m × m
+    /// row-major. They vanish unless an estimate is inside its projection band with its update
+    /// pointing outwards; there their eigenvalue −2Γ yᵀx / (2εx_b − ε²) along the estimate makes
+    /// the loop stiff (see [`crate::projection::proj_jacobian`]). A stiff integrator can treat
+    /// these blocks implicitly and the rest explicitly.
+    ///
+    /// # Panics
+    /// If a slice has the wrong length (a programming error of the caller).
+    pub fn estimate_jacobian(
+        &self,
+        xc: &[f64],
+        r: &[f64],
+        r_max: f64,
+        d_theta: &mut [f64],
+        d_sigma: &mut [f64],
+    ) {
+        let (n, m) = (self.n, self.m);
+        assert_eq!(xc.len(), self.state_dim, "estimate_jacobian: state length");
+        assert_eq!(r.len(), n, "estimate_jacobian: r length");
+        assert!(m <= MAX_DIM, "estimate_jacobian: m above MAX_DIM");
+        let r_hat = &xc[..n];
+        let theta = &xc[n..n + m];
+        let sigma = &xc[n + m..n + 2 * m];
+        let mut y_theta = [0.0; MAX_DIM];
+        let mut y_sigma = [0.0; MAX_DIM];
+        for j in 0..m {
+            let row = &self.btp_rm[j * n..(j + 1) * n];
+            let g: f64 = row
+                .iter()
+                .zip(r_hat)
+                .zip(r)
+                .map(|((p, rh), rk)| p * (rh - rk))
+                .sum();
+            y_theta[j] = -g * r_max;
+            y_sigma[j] = -g;
+        }
+        let (gamma, eps) = (self.params.gamma, self.params.eps);
+        proj_jacobian(theta, &y_theta[..m], self.params.theta_b, eps, d_theta);
+        proj_jacobian(sigma, &y_sigma[..m], self.params.sigma_b, eps, d_sigma);
+        d_theta.iter_mut().for_each(|v| *v *= gamma);
+        d_sigma.iter_mut().for_each(|v| *v *= gamma);
     }
 
     /// Prediction error r̃ = r̂ − r, into `out` (len n).

@@ -59,4 +59,4 @@ pub use adaptive::{AdaptiveController, AdaptiveParams, Variant, reference_gain};
 pub use error::ControlError;
 pub use filter::LowPassFilter;
 pub use lyapunov::{is_hurwitz, solve_lyapunov};
-pub use projection::{convex_bound, proj, proj_in_place};
+pub use projection::{convex_bound, proj, proj_in_place, proj_jacobian};

@@ -55,3 +55,42 @@ pub fn proj_in_place(x: &[f64], y: &mut [f64], x_b: f64, eps: f64) {
         }
     }
 }
+
+/// ∂Proj(x, y; x_b, ε)/∂x of (2.33) at fixed y, written row-major (n × n) into `out`.
+///
+/// Where the operator is active (f(x) > 0 and yᵀx > 0), with s = ‖x‖², p = yᵀx and
+/// D = 2εx_b − ε², Proj = y − f p/s · x, so
+/// ∂Proj/∂x = −[(2p/(sD) − 2fp/s²) x xᵀ + (f/s) x yᵀ + (fp/s) I]; elsewhere it is 0. Its
+/// dominant eigenvalue is −2p/D along x: scaled by Γ, it is the fast radial mode that pulls the
+/// estimate back into the ball inside the band, and the reason a closed loop riding its bound is
+/// stiff.
+///
+/// # Panics
+/// If `y` does not have the length of `x` or `out` is not n × n (a programming error of the
+/// caller).
+pub fn proj_jacobian(x: &[f64], y: &[f64], x_b: f64, eps: f64, out: &mut [f64]) {
+    let n = x.len();
+    assert_eq!(y.len(), n, "proj_jacobian: x and y lengths differ");
+    assert_eq!(out.len(), n * n, "proj_jacobian: out must be n × n");
+    out.fill(0.0);
+    let s: f64 = x.iter().map(|v| v * v).sum();
+    let p: f64 = x.iter().zip(y).map(|(a, b)| a * b).sum();
+    let inner = x_b - eps;
+    let d = 2.0 * eps * x_b - eps * eps;
+    let f = (s - inner * inner) / d;
+    if !(f > 0.0 && p > 0.0) {
+        return;
+    }
+    let c_xx = 2.0 * p / (s * d) - 2.0 * f * p / (s * s);
+    let c_xy = f / s;
+    let c_i = f * p / s;
+    for i in 0..n {
+        for j in 0..n {
+            let mut v = c_xx * x[i] * x[j] + c_xy * x[i] * y[j];
+            if i == j {
+                v += c_i;
+            }
+            out[i * n + j] = -v;
+        }
+    }
+}

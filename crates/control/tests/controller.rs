@@ -132,6 +132,51 @@ fn chapter2_derivative_applies_projection_in_the_shell_2_74() {
     assert!((dxc[0] - (4.6 + 49.975)).abs() < 1e-12);
 }
 
+/// The estimate Jacobian blocks equal central differences of the θ̂ and σ̂ laws (2.74)–(2.75) in
+/// the projection shell (θ̂ inside its band with an outward update, σ̂ in the interior, where its
+/// block is 0), and the radial eigenvalue is −2Γ yᵀθ̂ / (2εθ_b − ε²).
+#[test]
+fn estimate_jacobian_matches_central_differences_in_the_shell_2_74() {
+    let c = AdaptiveController::new(chapter2_params()).unwrap();
+    let xc = [
+        0.1, -0.2, 0.3, 80.0, 59.9, 0.5, 0.5, -0.5, 2.0, 0.01, -0.02, 0.03,
+    ];
+    let (r, r_max) = ([0.2, -0.1, 0.1], 0.5);
+    let (mut jt, mut js) = ([0.0; 9], [0.0; 9]);
+    c.estimate_jacobian(&xc, &r, r_max, &mut jt, &mut js);
+    assert!(js.iter().all(|v| *v == 0.0), "σ̂ is inside its ball: {js:?}");
+    let h = 1e-6;
+    let (mut dp, mut dm) = ([0.0; 12], [0.0; 12]);
+    for j in 0..3 {
+        let (mut xp, mut xm) = (xc, xc);
+        xp[3 + j] += h;
+        xm[3 + j] -= h;
+        let u = [0.1, -0.2, 0.3];
+        c.derivative(&xp, &r, r_max, &u, &[], &mut dp);
+        c.derivative(&xm, &r, r_max, &u, &[], &mut dm);
+        for i in 0..3 {
+            let fd = (dp[3 + i] - dm[3 + i]) / (2.0 * h);
+            assert!(
+                (fd - jt[i * 3 + j]).abs() <= 1e-6 * (1.0 + jt[i * 3 + j].abs()),
+                "({i}, {j}): {} vs {fd}",
+                jt[i * 3 + j]
+            );
+        }
+    }
+    // y_θ = −BᵀP r̃ m with P = I/(0.2√Γ) = I/200: (2.5e-4, 2.5e-4, −5e-4).
+    let y = [2.5e-4, 2.5e-4, -5e-4];
+    let p: f64 = y.iter().zip(&xc[3..6]).map(|(a, b)| a * b).sum();
+    let expected = -2.0 * 1e6 * p / (2.0 * 0.1 * 100.0 - 0.01);
+    let theta = &xc[3..6];
+    let mut jx = [0.0; 3];
+    for i in 0..3 {
+        jx[i] = (0..3).map(|k| jt[i * 3 + k] * theta[k]).sum();
+    }
+    for i in 0..3 {
+        assert!((jx[i] - expected * theta[i]).abs() < 1e-9 * expected.abs() * 100.0);
+    }
+}
+
 /// One evaluation of (4.69)–(4.72) for the example (4.104), r = r0 = (0.5, −1) of Fig 4.4.
 #[test]
 fn chapter4_derivative_matches_hand_computation_4_69_to_4_72() {

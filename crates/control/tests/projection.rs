@@ -1,7 +1,7 @@
 //! Properties (2.34) and (2.35) of the projection operator (2.32)–(2.33), its identity in the
 //! interior, and its continuity across the surfaces f = 0 and yᵀ∇f = 0.
 
-use lacs_control::projection::{convex_bound, proj, proj_in_place};
+use lacs_control::projection::{convex_bound, proj, proj_in_place, proj_jacobian};
 use proptest::prelude::*;
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -227,4 +227,63 @@ fn constant_outward_push_settles_on_the_bound_2_34() {
     // The direction is that of y.
     let cos = dot(&x, &y) / (norm(&x) * y_norm);
     assert!((cos - 1.0).abs() < 1e-12);
+}
+
+proptest! {
+    /// ∂Proj/∂x equals central differences of (2.33) wherever the operator is smooth (inside the
+    /// band with y pointing outwards, and in the interior, where it is 0), and its dominant
+    /// eigenvalue along x is −2 yᵀx / (2εx_b − ε²).
+    #[test]
+    fn proj_jacobian_matches_central_differences(
+        (n, x_b, eps) in bounds(),
+        dir in vec_of(6),
+        ydir in vec_of(6),
+        depth in 0.05f64..0.95,
+        inside in any::<bool>(),
+    ) {
+        let radius = if inside { 0.5 * (x_b - eps) } else { x_b - eps + depth * eps };
+        let x = scaled(&dir[..n], radius);
+        let mut y = ydir[..n].to_vec();
+        let outward = dot(&y, &x) / norm(&x);
+        if outward < 0.1 {
+            // Point y outwards (yᵀx/‖x‖ = 0.1) so the operator is active and smooth nearby.
+            for (yi, xi) in y.iter_mut().zip(&x) {
+                *yi += (0.1 - outward) * xi / norm(&x);
+            }
+        }
+        let mut jac = vec![0.0; n * n];
+        proj_jacobian(&x, &y, x_b, eps, &mut jac);
+        let h = 1e-6 * x_b;
+        let (mut plus, mut minus) = (vec![0.0; n], vec![0.0; n]);
+        for j in 0..n {
+            let mut xp = x.clone();
+            xp[j] += h;
+            let mut xm = x.clone();
+            xm[j] -= h;
+            proj(&xp, &y, x_b, eps, &mut plus);
+            proj(&xm, &y, x_b, eps, &mut minus);
+            for i in 0..n {
+                let fd = (plus[i] - minus[i]) / (2.0 * h);
+                let scale = 1.0 + jac[i * n + j].abs() + norm(&y) / x_b;
+                prop_assert!((fd - jac[i * n + j]).abs() <= 1e-5 * scale,
+                    "entry ({i}, {j}): analytic {} vs central difference {fd}", jac[i * n + j]);
+            }
+        }
+        if !inside {
+            let d = 2.0 * eps * x_b - eps * eps;
+            let p = dot(&y, &x);
+            let s = dot(&x, &x);
+            // Rayleigh quotient along x: xᵀJx / xᵀx.
+            let mut q = 0.0;
+            for i in 0..n {
+                for j in 0..n {
+                    q += x[i] * jac[i * n + j] * x[j];
+                }
+            }
+            // The f-terms cancel along x: xᵀJx / xᵀx = −2p/D exactly.
+            let expected = -2.0 * p / d;
+            prop_assert!((q / s - expected).abs() <= 1e-9 * expected.abs(),
+                "radial eigenvalue {} vs {expected}", q / s);
+        }
+    }
 }

@@ -36,7 +36,25 @@
 //!   from the history. It pays when the steps of the explicit method are limited by stability
 //!   (Van der Pol at μ = 1000, Robertson, x' = −10⁵ x + …); when fast but undamped dynamics
 //!   limit the steps by accuracy, its Jacobian costs more than the steps it saves.
-//!
+//! * [`Method::RosenbrockW`]: ROS34PW2 of Rang & Angermann (2005), a stiffly accurate,
+//!   L-stable Rosenbrock–W method of order 3(2), 4 stages and 4 right-hand-side evaluations per
+//!   step, with its 3rd-order continuous extension in the same dense history. A W-method keeps
+//!   its order with *any* Jacobian approximation W (tested with the exact Jacobian, W = 0 and an
+//!   unrelated matrix), so it takes the problem's [`DdeProblem::jacobian_estimate`]: a closed
+//!   loop hands over only its stiff block (the projection Jacobians of the adaptive laws) and
+//!   everything else is integrated explicitly. Only the rows and columns of W with a nonzero
+//!   entry are factorised (6 × 6 for a 3-input controller), so a step costs little more than its
+//!   four evaluations. Without an estimate, W is formed by forward differences.
+//! * [`Method::Auto`]: DOPRI5 with a stiffness test in the spirit of LSODA and of Hairer's
+//!   DOPRI5 stiffness detection, here on the problem's own estimate: after every accepted DOPRI5
+//!   step it evaluates ‖W‖∞; once h‖W‖∞ > 2 on two consecutive steps (DOPRI5's stability interval
+//!   on the negative real axis ends near −3.3, so its steps are held by stability) ROS34PW2 takes
+//!   over, and it hands back once h‖W‖∞ < 1 on five consecutive steps. Both methods share the
+//!   dense history, so delays, breakpoints and discrete updates are unaffected by a switch.
+//!   `Stats::switches` counts the hand-overs. On the ship sinusoid of Fig 2.5 (Γ = 10⁶, whose
+//!   estimate rides its projection bound half the time) it needs 750 k evaluations where DOPRI5
+//!   needs 2.86 M and RODAS, with its finite-difference Jacobians, 4.06 M, with the same metrics
+//!   to 4 digits.//!
 //! ## Delays shorter than the step
 //!
 //! When a stage asks for x(s) with s beyond the last accepted time t_n (a delay shorter than the

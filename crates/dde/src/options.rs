@@ -20,6 +20,18 @@ pub enum Method {
     /// extension as dense history. For loops whose fast modes are strongly damped (a stiff
     /// right-hand side), where an explicit method's steps are limited by stability.
     Rodas4,
+    /// Adaptive ROS34PW2 of Rang & Angermann (2005): a stiffly accurate, L-stable
+    /// Rosenbrock–W method of order 3(2) with 4 stages (4 right-hand-side evaluations per step)
+    /// and a 3rd-order continuous extension. As a W-method it keeps its order with any Jacobian
+    /// approximation, so it uses the problem's [`crate::DdeProblem::jacobian_estimate`] (a cheap,
+    /// possibly sparse stiff block) when there is one, and forward differences otherwise. Only
+    /// the rows and columns of the estimate that carry a nonzero entry are factorised.
+    RosenbrockW,
+    /// Dormand–Prince 5(4) while the loop is non-stiff, switching to [`Method::RosenbrockW`]
+    /// while the steps of the explicit method are limited by stability, with the stiffness read
+    /// from the problem's [`crate::DdeProblem::jacobian_estimate`] (plain DOPRI5 when the problem
+    /// offers none). See the crate docs for the switching rule.
+    Auto,
 }
 
 /// Solver settings. `rtol`, `atol`, `h_max` and `h_init` steer the adaptive methods

@@ -49,6 +49,24 @@ pub trait DdeProblem {
     /// Right-hand side. Called for trial stages of rejected steps too, so it must not change
     /// persistent state (scratch buffers are fine).
     fn rhs(&mut self, t: f64, x: &[f64], history: &dyn History, dx: &mut [f64]);
+    /// An estimate of the Jacobian ∂f/∂x(t, x) (row-major dim × dim, into `jac`, which arrives
+    /// zeroed) that captures the stiff part of the right-hand side; delayed arguments are held
+    /// fixed. Return false (the default) when the problem offers none.
+    ///
+    /// Any matrix is admissible: [`crate::Method::RosenbrockW`] keeps its order whatever the
+    /// estimate, which only decides which modes are treated implicitly (and so the stability).
+    /// Entries that are structurally zero should be left at 0: the solver factorises only the
+    /// rows and columns that carry a nonzero entry, so a sparse stiff block costs little.
+    /// [`crate::Method::Auto`] also reads the estimate's size to detect stiffness.
+    fn jacobian_estimate(
+        &mut self,
+        _t: f64,
+        _x: &[f64],
+        _history: &dyn History,
+        _jac: &mut [f64],
+    ) -> bool {
+        false
+    }
     /// Called after each accepted step at time t with the new state; may apply a discrete update
     /// to x (e.g. a running maximum stored as a state component). Return true if x was changed
     /// (the solver then re-evaluates the first stage instead of reusing FSAL, and the dense

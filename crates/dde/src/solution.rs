@@ -59,13 +59,17 @@ pub struct Stats {
     /// Rejected steps.
     pub rejected: usize,
     /// Right-hand-side evaluations (including the starting-step estimate and, for
-    /// [`crate::Method::Rodas4`], the finite-difference Jacobians).
+    /// [`crate::Method::Rodas4`] and a [`crate::Method::RosenbrockW`] without the problem's
+    /// estimate, the finite-difference Jacobians).
     pub rhs_evals: usize,
-    /// Jacobians formed ([`crate::Method::Rodas4`]: one per accepted step, kept across its
-    /// rejected attempts; 0 for the explicit methods).
+    /// Jacobians formed ([`crate::Method::Rodas4`] and [`crate::Method::RosenbrockW`]: one per
+    /// accepted step, kept across its rejected attempts; under [`crate::Method::Auto`] those of
+    /// its W steps; 0 for the explicit methods).
     pub jacobians: usize,
-    /// LU factorisations of I/(hγ) − J ([`crate::Method::Rodas4`]: one per attempted step).
+    /// LU factorisations of I/(hγ) − J (one per attempted linearly implicit step).
     pub decompositions: usize,
+    /// Hand-overs between DOPRI5 and the W-method under [`crate::Method::Auto`] (0 otherwise).
+    pub switches: usize,
     /// Largest number of steps held in the dense history at once (bounded by the largest delay,
     /// not by the horizon).
     pub peak_history_steps: usize,

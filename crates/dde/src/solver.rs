@@ -9,6 +9,16 @@ use crate::solution::{DivergenceCause, Outcome, Solution, Stats};
 use crate::tableau::*;
 
 mod rodas;
+mod rosw;
+
+use rosw::Stiffness;
+
+/// How a run of steps of one method ended: the solve is over, or (under [`Method::Auto`]) the
+/// other method should take over from the present with the proposed step `h`.
+enum Leg {
+    Done(Outcome),
+    Switch { h: f64 },
+}
 
 fn all_finite(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
@@ -94,6 +104,8 @@ struct Run<'a> {
     schedule: Vec<f64>,
     next_landing: usize,
     min_delay: f64,
+    /// Attempted (accepted + rejected) steps so far, across methods, for `max_steps`.
+    attempts: usize,
     t: f64,
     x: Vec<f64>,
 }
@@ -233,40 +245,64 @@ impl Run<'_> {
     /// changes by less than [`FIXED_POINT_TOL`] in error-norm units; a step whose iteration does
     /// not settle within [`FIXED_POINT_ITERS`] passes is rejected and halved.
     fn dormand_prince<P: DdeProblem + ?Sized>(&mut self, problem: &mut P) -> Outcome {
-        let dim = self.x.len();
-        let mut w = Work::new(dim);
+        let mut w = Work::new(self.x.len());
+        match self.first_stage_and_step(problem, &mut w) {
+            Ok(h) => match self.dormand_prince_leg(problem, &mut w, h, None) {
+                Leg::Done(outcome) => outcome,
+                Leg::Switch { .. } => unreachable!("no stiffness monitor, no switch"),
+            },
+            Err(outcome) => outcome,
+        }
+    }
+
+    /// f(t0, x0) into `w.k[0]` and the first step (the user's, or Hairer's automatic one).
+    fn first_stage_and_step<P: DdeProblem + ?Sized>(
+        &mut self,
+        problem: &mut P,
+        w: &mut Work,
+    ) -> Result<f64, Outcome> {
         let mut k1 = std::mem::take(&mut w.k[0]);
         let x = std::mem::take(&mut self.x);
         self.eval(problem, self.t, &x, &mut k1);
         self.x = x;
         w.k[0] = k1;
         if !all_finite(&w.k[0]) {
-            return non_finite(self.t);
+            return Err(non_finite(self.t));
         }
-        let opts = self.opts;
-        let mut h = match opts.h_init {
+        Ok(match self.opts.h_init {
             Some(h) => h,
-            None => self.initial_step(problem, &mut w),
-        };
+            None => self.initial_step(problem, w),
+        })
+    }
+
+    /// DOPRI5 steps from the present with `w.k[0]` = f(t, x) and proposed step `h`, until the
+    /// run ends or, with a stiffness monitor, until the steps become stability-limited.
+    fn dormand_prince_leg<P: DdeProblem + ?Sized>(
+        &mut self,
+        problem: &mut P,
+        w: &mut Work,
+        mut h: f64,
+        mut monitor: Option<&mut Stiffness>,
+    ) -> Leg {
+        let opts = self.opts;
         let mut facold: f64 = 1e-4;
         let mut last_rejected = false;
-        let mut attempts = 0usize;
         loop {
             if self.t >= self.t_end {
-                return Outcome::Completed;
+                return Leg::Done(Outcome::Completed);
             }
-            if attempts >= opts.max_steps {
-                return Outcome::MaxStepsReached { t: self.t };
+            if self.attempts >= opts.max_steps {
+                return Leg::Done(Outcome::MaxStepsReached { t: self.t });
             }
             let (t_new, landing) = self.plan(h, opts.h_max);
             let t = self.t;
             let hh = t_new - t;
             if hh.is_nan() || hh <= 0.0 {
-                return Outcome::StepSizeUnderflow { t, h: hh };
+                return Leg::Done(Outcome::StepSizeUnderflow { t, h: hh });
             }
-            attempts += 1;
+            self.attempts += 1;
             self.history.begin_attempt();
-            self.dp5_stages(problem, t_new, &mut w);
+            self.dp5_stages(problem, t_new, w);
             let mut settled = true;
             if self.history.overlapped() {
                 settled = false;
@@ -275,25 +311,25 @@ impl Run<'_> {
                         break;
                     }
                     let slot = self.history.set_trial(t_new);
-                    dp5_dense(slot, &self.x, &w, hh);
+                    dp5_dense(slot, &self.x, w, hh);
                     w.yprev.copy_from_slice(&w.ynew);
-                    self.dp5_stages(problem, t_new, &mut w);
+                    self.dp5_stages(problem, t_new, w);
                     if self.scaled_rms(&w.yprev, &w.ynew) <= FIXED_POINT_TOL {
                         settled = true;
                         break;
                     }
                 }
             }
-            let err = self.dp5_error(&w, hh);
+            let err = self.dp5_error(w, hh);
             if !err.is_finite() || !all_finite(&w.ynew) {
-                return non_finite(t);
+                return Leg::Done(non_finite(t));
             }
             if !settled {
                 last_rejected = true;
                 self.stats.rejected += 1;
                 h = 0.5 * hh;
                 if h < opts.h_min * t.abs().max(1.0) {
-                    return Outcome::StepSizeUnderflow { t, h };
+                    return Leg::Done(Outcome::StepSizeUnderflow { t, h });
                 }
                 continue;
             }
@@ -311,17 +347,24 @@ impl Run<'_> {
                 h = h_next.min(opts.h_max);
                 last_rejected = false;
                 let slot = self.history.push_step(t, t_new);
-                dp5_dense(slot, &self.x, &w, hh);
+                dp5_dense(slot, &self.x, w, hh);
                 std::mem::swap(&mut self.x, &mut w.ynew);
-                if let Err(outcome) = self.accept(problem, t_new, landing, Some((&mut w, 6))) {
-                    return outcome;
+                if let Err(outcome) = self.accept(problem, t_new, landing, Some((&mut *w, 6))) {
+                    return Leg::Done(outcome);
+                }
+                if let Some(m) = monitor.as_deref_mut() {
+                    match m.stiff_for_explicit(problem, &self.history, t_new, &self.x, h) {
+                        Some(true) => return Leg::Switch { h },
+                        Some(false) => {}
+                        None => monitor = None,
+                    }
                 }
             } else {
                 let h_next = hh / FACC1.min(fac11 / SAFE);
                 last_rejected = true;
                 self.stats.rejected += 1;
                 if h_next < opts.h_min * t.abs().max(1.0) {
-                    return Outcome::StepSizeUnderflow { t, h: h_next };
+                    return Leg::Done(Outcome::StepSizeUnderflow { t, h: h_next });
                 }
                 h = h_next;
             }
@@ -575,6 +618,7 @@ pub fn solve<P: DdeProblem + ?Sized>(
         schedule,
         next_landing: 0,
         min_delay,
+        attempts: 0,
         t: t0,
         x: x0,
     };
@@ -594,6 +638,8 @@ pub fn solve<P: DdeProblem + ?Sized>(
             Method::DormandPrince45 => run.dormand_prince(problem),
             Method::Rk4 { h } => run.rk4(problem, h),
             Method::Rodas4 => run.rodas(problem),
+            Method::RosenbrockW => run.rosenbrock_w(problem),
+            Method::Auto => run.auto(problem),
         }
     };
     run.stats.peak_history_steps = run.history.peak();

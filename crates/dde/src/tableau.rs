@@ -113,3 +113,50 @@ pub(crate) mod rodas {
     /// h_new ≤ h / FAC2 = 6 h.
     pub(crate) const FAC2: f64 = 1.0 / 6.0;
 }
+
+/// Coefficients of ROS34PW2, the stiffly accurate, L-stable Rosenbrock–W method of order 3(2)
+/// of Rang & Angermann, *BIT* 45 (2005) 761–787, in the standard form (HNW II, Sec. IV.7): with
+/// W ≈ ∂f/∂x any approximation, stage i solves
+/// (I − hγW) k_i = h f(t + c_i h, x + Σ_j a_ij k_j) + hW Σ_j γ_ij k_j, the new state is
+/// x + Σ b_i k_i and the embedded 2nd-order one x + Σ b̂_i k_i. As a W-method it needs no ∂f/∂t:
+/// time enters as an autonomous state whose Jacobian column may be taken as 0.
+pub(crate) mod ros34pw2 {
+    /// γ_ii = γ, the diagonal of the stage matrix.
+    pub(crate) const GAMMA: f64 = 0.435866521508459;
+    pub(crate) const A21: f64 = 0.871733043016918;
+    pub(crate) const A31: f64 = 0.8445706001536942;
+    pub(crate) const A32: f64 = -0.11299064236484185;
+    /// a_41 = a_42 = 0, a_43 = 1: the last stage is evaluated at x + k_3, at the step end.
+    pub(crate) const A43: f64 = 1.0;
+    pub(crate) const G21: f64 = -0.871733043016918;
+    pub(crate) const G31: f64 = -0.9033805701304408;
+    pub(crate) const G32: f64 = 0.054180672388095326;
+    pub(crate) const G41: f64 = 0.24212380706095346;
+    pub(crate) const G42: f64 = -1.2232505839045147;
+    pub(crate) const G43: f64 = 0.5452602553351021;
+    /// Stage times c_i = Σ_j a_ij.
+    pub(crate) const C2: f64 = A21;
+    pub(crate) const C3: f64 = A31 + A32;
+    /// 3rd-order weights (= the last row of a + γ: stiffly accurate).
+    pub(crate) const B: [f64; 4] = [
+        0.24212380706095346,
+        -1.2232505839045147,
+        1.545260255335102,
+        0.435866521508459,
+    ];
+    /// Embedded 2nd-order weights.
+    pub(crate) const B_HAT: [f64; 4] = [
+        0.3781090314581937,
+        -0.09604229221242318,
+        0.5,
+        0.2179332607542295,
+    ];
+    /// Continuous extension of order 3: x(t + θh) = x + Σ_i (P_i1 θ + P_i2 θ² + P_i3 θ³) k_i,
+    /// which equals the new state at θ = 1 (row sums are B).
+    pub(crate) const DENSE: [[f64; 3]; 4] = [
+        [1.0564298455794094, -1.3864882699759573, 0.5721822314575016],
+        [2.296429974281067, -8.262611700275677, 4.742931142090097],
+        [-1.307599564525376, 7.250979895056055, -4.398120075195578],
+        [-1.045260255335102, 2.398120075195581, -0.9169932983520199],
+    ];
+}

@@ -823,15 +823,19 @@ pub(crate) fn validate(
             Some(v) => return Err(cx.err(v.span(), "simulation.max_steps", "must be > 0")),
         },
         solver: match &s.solver {
-            None => Solver::DormandPrince45,
+            None => Solver::Auto,
             Some(v) => match v.get_ref().as_str() {
                 "dormand-prince" => Solver::DormandPrince45,
                 "rodas4" => Solver::Rodas4,
+                "rosenbrock-w" => Solver::RosenbrockW,
+                "auto" => Solver::Auto,
                 other => {
                     return Err(cx.err(
                         v.span(),
                         "simulation.solver",
-                        format!("must be `dormand-prince` or `rodas4`, got `{other}`"),
+                        format!(
+                            "must be `auto`, `dormand-prince`, `rosenbrock-w` or `rodas4`, got `{other}`"
+                        ),
                     ));
                 }
             },

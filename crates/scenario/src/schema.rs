@@ -200,7 +200,7 @@ pub struct RawSimulation {
     pub divergence_bound: Option<Spanned<f64>>,
     /// Fixed RK4 step (s) instead of adaptive Dormand–Prince.
     pub fixed_step: Option<Spanned<f64>>,
-    /// Adaptive solver: `dormand-prince` or `rodas4`.
+    /// Adaptive solver: `auto`, `dormand-prince`, `rosenbrock-w` or `rodas4`.
     pub solver: Option<Spanned<String>>,
     /// Step budget.
     pub max_steps: Option<Spanned<i64>>,

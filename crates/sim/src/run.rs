@@ -31,12 +31,19 @@ pub struct SimOptions {
 /// The adaptive integration method of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Solver {
-    /// Explicit Dormand–Prince 5(4): the default, cheapest per step.
-    #[default]
+    /// Explicit Dormand–Prince 5(4), cheapest per step while nothing is stiff.
     DormandPrince45,
-    /// Linearly implicit, L-stable Rodas 4(3): for loops whose projection band or platform
-    /// damping make explicit steps stability-limited.
+    /// Linearly implicit, L-stable Rodas 4(3) with finite-difference Jacobians: for loops whose
+    /// projection band or platform damping make explicit steps stability-limited.
     Rodas4,
+    /// The Rosenbrock–W method ROS34PW2 on the loop's stiff block (the projection Jacobians of
+    /// the adaptive laws), explicit elsewhere.
+    RosenbrockW,
+    /// The default: Dormand–Prince 5(4), handing over to ROS34PW2 while an estimate rides its
+    /// projection band and the explicit steps are held by its stiffness (plain Dormand–Prince
+    /// for a baseline controller, which offers no stiff block).
+    #[default]
+    Auto,
 }
 
 impl Default for SimOptions {
@@ -49,7 +56,7 @@ impl Default for SimOptions {
             h_max: 0.01,
             divergence_bound: 1e3,
             fixed_step: None,
-            solver: Solver::DormandPrince45,
+            solver: Solver::Auto,
             max_steps: 2_000_000,
         }
     }
@@ -108,6 +115,8 @@ pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
         (Some(h), _) => Method::Rk4 { h },
         (None, Solver::DormandPrince45) => Method::DormandPrince45,
         (None, Solver::Rodas4) => Method::Rodas4,
+        (None, Solver::RosenbrockW) => Method::RosenbrockW,
+        (None, Solver::Auto) => Method::Auto,
     };
     let opts = Options {
         method,

@@ -1,0 +1,522 @@
+//! The Rosenbrock–W loop (ROS34PW2) and the DOPRI5 ↔ ROS34PW2 switching of [`Method::Auto`],
+//! sharing the landing schedule, the dense history, the delayed-argument iteration, output
+//! sampling and the stop conditions with the other methods.
+//!
+//! [`Method::Auto`]: crate::Method::Auto
+
+use super::{FIXED_POINT_ITERS, FIXED_POINT_TOL, Leg, Run, Work, all_finite, non_finite};
+use crate::history::{DenseHistory, NCOEF};
+use crate::lu::Lu;
+use crate::problem::DdeProblem;
+use crate::solution::Outcome;
+use crate::tableau::rodas::{FAC1, FAC2, SAFE};
+use crate::tableau::ros34pw2::*;
+
+/// DOPRI5 hands over to the W-method once h‖W‖∞ has exceeded this on [`ENTER_STEPS`]
+/// consecutive accepted steps: DOPRI5's stability interval on the negative real axis ends near
+/// −3.3, so its steps are then held by stability, not accuracy.
+const ENTER_RATIO: f64 = 2.0;
+/// See [`ENTER_RATIO`].
+const ENTER_STEPS: usize = 2;
+/// The W-method hands back once h‖W‖∞ has stayed below this on [`EXIT_STEPS`] consecutive
+/// accepted steps (the stiff modes have gone, or are slow enough for DOPRI5 at that step). The
+/// W-method is only of order 3, so it should not linger: on the ship loop, staying 50 steps
+/// instead of 5 costs 40 % more evaluations, while the thresholds themselves (1–3 in, 0.5–1.5 out)
+/// change the cost by under 5 %.
+const EXIT_RATIO: f64 = 1.0;
+/// See [`EXIT_RATIO`].
+const EXIT_STEPS: usize = 5;
+
+/// ‖m‖∞ (largest absolute row sum) of a row-major dim × dim matrix.
+fn inf_norm(m: &[f64], dim: usize) -> f64 {
+    if dim == 0 {
+        return 0.0;
+    }
+    m.chunks_exact(dim)
+        .map(|row| row.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// The stiffness test of [`crate::Method::Auto`], on the size of the problem's Jacobian
+/// estimate times the step, with hysteresis between the two directions.
+pub(super) struct Stiffness {
+    jac: Vec<f64>,
+    count: usize,
+}
+
+impl Stiffness {
+    pub(super) fn new(dim: usize) -> Self {
+        Self {
+            jac: vec![0.0; dim * dim],
+            count: 0,
+        }
+    }
+
+    /// After an accepted DOPRI5 step to (t, x) with next step `h`: `Some(true)` once the steps
+    /// have been stability-limited for [`ENTER_STEPS`] steps, `None` if the problem offers no
+    /// Jacobian estimate (the test is then off for the rest of the run).
+    pub(super) fn stiff_for_explicit<P: DdeProblem + ?Sized>(
+        &mut self,
+        problem: &mut P,
+        history: &DenseHistory,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Option<bool> {
+        self.jac.fill(0.0);
+        if !problem.jacobian_estimate(t, x, history, &mut self.jac) {
+            return None;
+        }
+        let rho = inf_norm(&self.jac, x.len());
+        self.count = if h * rho > ENTER_RATIO {
+            self.count + 1
+        } else {
+            0
+        };
+        let stiff = self.count >= ENTER_STEPS;
+        if stiff {
+            self.count = 0;
+        }
+        Some(stiff)
+    }
+
+    /// After an accepted W step whose Jacobian estimate had ‖W‖∞ = `rho`, with next step `h`:
+    /// true once the stiffness has been gone for [`EXIT_STEPS`] steps.
+    fn nonstiff(&mut self, rho: f64, h: f64) -> bool {
+        self.count = if h * rho < EXIT_RATIO {
+            self.count + 1
+        } else {
+            0
+        };
+        let gone = self.count >= EXIT_STEPS;
+        if gone {
+            self.count = 0;
+        }
+        gone
+    }
+}
+
+/// Buffers of the W-method, allocated once per solve.
+struct WWork {
+    /// f(t_n, x_n).
+    f0: Vec<f64>,
+    /// The Jacobian estimate W at (t_n, x_n), row-major dim × dim.
+    jac: Vec<f64>,
+    /// ‖W‖∞.
+    rho: f64,
+    /// Indices whose row or column of W carries a nonzero entry; the others are explicit.
+    active: Vec<usize>,
+    /// Scratch of [`WWork::compress`]: whether an index is active.
+    marks: Vec<bool>,
+    /// W restricted to `active` × `active`, row-major.
+    sub_jac: Vec<f64>,
+    /// A right-hand side restricted to `active`.
+    sub: Vec<f64>,
+    lu: Lu,
+    k: [Vec<f64>; 4],
+    /// Stage argument.
+    ys: Vec<f64>,
+    /// Stage derivative.
+    dy: Vec<f64>,
+    /// Σ_j γ_ij k_j of the stage.
+    g: Vec<f64>,
+    ynew: Vec<f64>,
+    yprev: Vec<f64>,
+}
+
+impl WWork {
+    fn new(dim: usize) -> Self {
+        Self {
+            f0: vec![0.0; dim],
+            jac: vec![0.0; dim * dim],
+            rho: 0.0,
+            active: Vec::with_capacity(dim),
+            marks: vec![false; dim],
+            sub_jac: vec![0.0; dim * dim],
+            sub: vec![0.0; dim],
+            lu: Lu::new(dim),
+            k: std::array::from_fn(|_| vec![0.0; dim]),
+            ys: vec![0.0; dim],
+            dy: vec![0.0; dim],
+            g: vec![0.0; dim],
+            ynew: vec![0.0; dim],
+            yprev: vec![0.0; dim],
+        }
+    }
+
+    /// The active set of `jac`, the restricted matrix and ‖W‖∞, in one branch-free pass over the
+    /// entries. False if an entry is not finite.
+    fn compress(&mut self) -> bool {
+        let dim = self.f0.len();
+        self.marks.fill(false);
+        self.rho = 0.0;
+        let mut total = 0.0;
+        for (i, row) in self.jac.chunks_exact(dim).enumerate() {
+            let mut sum = 0.0;
+            let mut any = false;
+            for (mark, v) in self.marks.iter_mut().zip(row) {
+                let nonzero = *v != 0.0;
+                *mark |= nonzero;
+                any |= nonzero;
+                sum += v.abs();
+            }
+            self.marks[i] |= any;
+            self.rho = self.rho.max(sum);
+            total += sum;
+        }
+        self.active.clear();
+        self.active.extend((0..dim).filter(|&i| self.marks[i]));
+        let s = self.active.len();
+        for (a, &i) in self.active.iter().enumerate() {
+            for (b, &j) in self.active.iter().enumerate() {
+                self.sub_jac[a * s + b] = self.jac[i * dim + j];
+            }
+        }
+        // A NaN or infinite entry makes the sum of absolute values non-finite.
+        total.is_finite()
+    }
+
+    /// Factorises I/(hγ) − W on the active set. False if it is singular.
+    fn factor(&mut self, hh: f64) -> bool {
+        let s = self.active.len();
+        self.lu.resize(s);
+        s == 0
+            || self
+                .lu
+                .factor_shifted(1.0 / (hh * GAMMA), &self.sub_jac[..s * s])
+    }
+}
+
+/// Stage `i` of ROS34PW2: k_i = (I − hγW)⁻¹ h (f + W g) with `f` = `r.dy` (or `r.f0` for the
+/// first stage, which has g = 0). Off the active set W's rows and columns vanish, so there
+/// k_i = h f; on it (I/(hγ) − W) k = (f + W g)/γ is solved with the factors in `r.lu`.
+fn stage(r: &mut WWork, i: usize, hh: f64) {
+    let WWork {
+        f0,
+        active,
+        sub_jac,
+        sub,
+        lu,
+        k,
+        dy,
+        g,
+        ..
+    } = r;
+    let f: &[f64] = if i == 0 { f0 } else { dy };
+    let ki = &mut k[i];
+    for (kc, fc) in ki.iter_mut().zip(f) {
+        *kc = hh * fc;
+    }
+    let s = active.len();
+    if s == 0 {
+        return;
+    }
+    for (a, &c) in active.iter().enumerate() {
+        let mut v = f[c];
+        if i > 0 {
+            let row = &sub_jac[a * s..(a + 1) * s];
+            v += row
+                .iter()
+                .zip(active.iter())
+                .map(|(w, &j)| w * g[j])
+                .sum::<f64>();
+        }
+        sub[a] = v / GAMMA;
+    }
+    lu.solve(&mut sub[..s]);
+    for (a, &c) in active.iter().enumerate() {
+        ki[c] = sub[a];
+    }
+}
+
+/// Writes the continuous extension x + Σ_i (P_i1 θ + P_i2 θ² + P_i3 θ³) k_i of the step from `x`
+/// in `r` into a coefficient slot. With a, b, c the θ, θ², θ³ coefficients, the quartic form
+/// r1 + θ(r2 + (1 − θ)(r3 + θ r4)) has r1 = x, r2 = x_new − x = a + b + c, r3 = a − r2, r4 = −c.
+fn w_dense(slot: &mut [f64], x: &[f64], r: &WWork) {
+    let [k1, k2, k3, k4] = &r.k;
+    for (i, c) in slot.chunks_exact_mut(NCOEF).enumerate() {
+        let ks = [k1[i], k2[i], k3[i], k4[i]];
+        let a: f64 = DENSE.iter().zip(&ks).map(|(p, k)| p[0] * k).sum();
+        let cubic: f64 = DENSE.iter().zip(&ks).map(|(p, k)| p[2] * k).sum();
+        c[0] = x[i];
+        c[1] = r.ynew[i] - x[i];
+        c[2] = a - c[1];
+        c[3] = -cubic;
+        c[4] = 0.0;
+    }
+}
+
+/// Finite-difference increment for a value `v`: √(u · max(10⁻⁵, |v|)).
+fn increment(v: f64) -> f64 {
+    (f64::EPSILON * v.abs().max(1e-5)).sqrt()
+}
+
+impl Run<'_> {
+    /// W at the present: the problem's estimate, or forward differences of f (one evaluation
+    /// per column) when it offers none; then its active set. False if an entry is not finite.
+    fn w_jacobian<P: DdeProblem + ?Sized>(&mut self, problem: &mut P, r: &mut WWork) -> bool {
+        let dim = self.x.len();
+        let t = self.t;
+        r.jac.fill(0.0);
+        if !problem.jacobian_estimate(t, &self.x, &self.history, &mut r.jac) {
+            r.ys.copy_from_slice(&self.x);
+            for j in 0..dim {
+                let saved = r.ys[j];
+                r.ys[j] = saved + increment(saved);
+                let delta = r.ys[j] - saved;
+                problem.rhs(t, &r.ys, &self.history, &mut r.dy);
+                r.ys[j] = saved;
+                for i in 0..dim {
+                    r.jac[i * dim + j] = (r.dy[i] - r.f0[i]) / delta;
+                }
+            }
+            self.stats.rhs_evals += dim;
+        }
+        self.stats.jacobians += 1;
+        r.compress()
+    }
+
+    /// The four stages of a ROS34PW2 step from the present to `t_new` with I/(hγ) − W factorised;
+    /// the new state goes to `r.ynew`. The last stage, at `t_new`, reads the left limits of
+    /// delayed terms, as for DOPRI5.
+    fn w_stages<P: DdeProblem + ?Sized>(&mut self, problem: &mut P, t_new: f64, r: &mut WWork) {
+        let t = self.t;
+        let hh = t_new - t;
+        let x = &self.x;
+        let history = &self.history;
+        stage(r, 0, hh);
+        {
+            let [k1, ..] = &r.k;
+            for (((y, g), xi), a) in r.ys.iter_mut().zip(&mut r.g).zip(x).zip(k1) {
+                *y = xi + A21 * a;
+                *g = G21 * a;
+            }
+        }
+        problem.rhs(t + C2 * hh, &r.ys, history, &mut r.dy);
+        stage(r, 1, hh);
+        {
+            let [k1, k2, ..] = &r.k;
+            let stages = k1.iter().zip(k2);
+            for (((y, g), xi), (a, b)) in r.ys.iter_mut().zip(&mut r.g).zip(x).zip(stages) {
+                *y = xi + A31 * a + A32 * b;
+                *g = G31 * a + G32 * b;
+            }
+        }
+        problem.rhs(t + C3 * hh, &r.ys, history, &mut r.dy);
+        stage(r, 2, hh);
+        {
+            let [k1, k2, k3, _] = &r.k;
+            let stages = k1.iter().zip(k2).zip(k3);
+            for (((y, g), xi), ((a, b), c)) in r.ys.iter_mut().zip(&mut r.g).zip(x).zip(stages) {
+                *y = xi + A43 * c;
+                *g = G41 * a + G42 * b + G43 * c;
+            }
+        }
+        history.set_left_limit(true);
+        problem.rhs(t_new, &r.ys, history, &mut r.dy);
+        history.set_left_limit(false);
+        stage(r, 3, hh);
+        let [k1, k2, k3, k4] = &r.k;
+        let stages = k1.iter().zip(k2).zip(k3).zip(k4);
+        for ((y, xi), (((a, b), c), d)) in r.ynew.iter_mut().zip(x).zip(stages) {
+            *y = xi + B[0] * a + B[1] * b + B[2] * c + B[3] * d;
+        }
+        self.stats.rhs_evals += 3;
+    }
+
+    /// RMS of the embedded error Σ (b_i − b̂_i) k_i over atol + rtol · max(|x_n|, |x_{n+1}|).
+    fn w_error(&self, r: &WWork) -> f64 {
+        let dim = self.x.len();
+        if dim == 0 {
+            return 0.0;
+        }
+        let mut sum = 0.0;
+        for i in 0..dim {
+            let e: f64 = (0..4).map(|j| (B[j] - B_HAT[j]) * r.k[j][i]).sum();
+            let sk = self.opts.atol + self.opts.rtol * self.x[i].abs().max(r.ynew[i].abs());
+            sum += (e / sk).powi(2);
+        }
+        (sum / dim as f64).sqrt()
+    }
+
+    /// [`crate::Method::RosenbrockW`] for the whole run.
+    pub(super) fn rosenbrock_w<P: DdeProblem + ?Sized>(&mut self, problem: &mut P) -> Outcome {
+        let dim = self.x.len();
+        let mut w = Work::new(dim);
+        let h = match self.first_stage_and_step(problem, &mut w) {
+            Ok(h) => h,
+            Err(outcome) => return outcome,
+        };
+        let mut r = WWork::new(dim);
+        r.f0.copy_from_slice(&w.k[0]);
+        match self.rosenbrock_w_leg(problem, &mut r, h, None) {
+            Leg::Done(outcome) => outcome,
+            Leg::Switch { .. } => unreachable!("no stiffness monitor, no switch"),
+        }
+    }
+
+    /// [`crate::Method::Auto`]: DOPRI5 legs and ROS34PW2 legs, alternating at the switches of
+    /// the stiffness test.
+    pub(super) fn auto<P: DdeProblem + ?Sized>(&mut self, problem: &mut P) -> Outcome {
+        let dim = self.x.len();
+        let mut w = Work::new(dim);
+        let mut r = WWork::new(dim);
+        let mut monitor = Stiffness::new(dim);
+        let mut h = match self.first_stage_and_step(problem, &mut w) {
+            Ok(h) => h,
+            Err(outcome) => return outcome,
+        };
+        loop {
+            match self.dormand_prince_leg(problem, &mut w, h, Some(&mut monitor)) {
+                Leg::Done(outcome) => return outcome,
+                Leg::Switch { h: next } => h = next,
+            }
+            self.stats.switches += 1;
+            // The explicit leg ends with f(t, x) in its first-stage slot.
+            r.f0.copy_from_slice(&w.k[0]);
+            match self.rosenbrock_w_leg(problem, &mut r, h, Some(&mut monitor)) {
+                Leg::Done(outcome) => return outcome,
+                Leg::Switch { h: next } => h = next,
+            }
+            self.stats.switches += 1;
+            let mut k1 = std::mem::take(&mut w.k[0]);
+            let x = std::mem::take(&mut self.x);
+            self.eval(problem, self.t, &x, &mut k1);
+            self.x = x;
+            w.k[0] = k1;
+            if !all_finite(&w.k[0]) {
+                return non_finite(self.t);
+            }
+        }
+    }
+
+    /// ROS34PW2 steps from the present with `r.f0` = f(t, x) and proposed step `h`, until the run
+    /// ends or, with a stiffness monitor, until the stiffness has gone. W and f(t_n, x_n) are
+    /// formed once per step and kept across its rejected attempts; step control as for RODAS
+    /// with the exponent 1/3 of the embedded 2nd-order solution. A singular I/(hγ) − W halves the
+    /// step; a step whose stages read the history after the present is iterated with its own
+    /// continuous extension exactly as for DOPRI5.
+    fn rosenbrock_w_leg<P: DdeProblem + ?Sized>(
+        &mut self,
+        problem: &mut P,
+        r: &mut WWork,
+        mut h: f64,
+        mut monitor: Option<&mut Stiffness>,
+    ) -> Leg {
+        let opts = self.opts;
+        let mut f0_current = true;
+        let mut jac_current = false;
+        let mut last_rejected = false;
+        let mut previous: Option<(f64, f64)> = None;
+        loop {
+            if self.t >= self.t_end {
+                return Leg::Done(Outcome::Completed);
+            }
+            if self.attempts >= opts.max_steps {
+                return Leg::Done(Outcome::MaxStepsReached { t: self.t });
+            }
+            let t = self.t;
+            if !jac_current {
+                if !f0_current {
+                    let x = std::mem::take(&mut self.x);
+                    self.eval(problem, t, &x, &mut r.f0);
+                    self.x = x;
+                    if !all_finite(&r.f0) {
+                        return Leg::Done(non_finite(t));
+                    }
+                    f0_current = true;
+                }
+                if !self.w_jacobian(problem, r) {
+                    return Leg::Done(non_finite(t));
+                }
+                jac_current = true;
+            }
+            let (t_new, landing) = self.plan(h, opts.h_max);
+            let hh = t_new - t;
+            if hh.is_nan() || hh <= 0.0 {
+                return Leg::Done(Outcome::StepSizeUnderflow { t, h: hh });
+            }
+            self.attempts += 1;
+            self.stats.decompositions += 1;
+            if !r.factor(hh) {
+                last_rejected = true;
+                self.stats.rejected += 1;
+                h = 0.5 * hh;
+                if h < opts.h_min * t.abs().max(1.0) {
+                    return Leg::Done(Outcome::StepSizeUnderflow { t, h });
+                }
+                continue;
+            }
+            self.history.begin_attempt();
+            self.w_stages(problem, t_new, r);
+            let mut settled = true;
+            if self.history.overlapped() {
+                settled = false;
+                for _ in 0..FIXED_POINT_ITERS {
+                    if !all_finite(&r.ynew) {
+                        break;
+                    }
+                    let slot = self.history.set_trial(t_new);
+                    w_dense(slot, &self.x, r);
+                    r.yprev.copy_from_slice(&r.ynew);
+                    self.w_stages(problem, t_new, r);
+                    if self.scaled_rms(&r.yprev, &r.ynew) <= FIXED_POINT_TOL {
+                        settled = true;
+                        break;
+                    }
+                }
+            }
+            let err = self.w_error(r);
+            if !err.is_finite() || !all_finite(&r.ynew) {
+                return Leg::Done(non_finite(t));
+            }
+            if !settled {
+                last_rejected = true;
+                self.stats.rejected += 1;
+                h = 0.5 * hh;
+                if h < opts.h_min * t.abs().max(1.0) {
+                    return Leg::Done(Outcome::StepSizeUnderflow { t, h });
+                }
+                continue;
+            }
+            let mut fac = (err.cbrt() / SAFE).clamp(FAC2, FAC1);
+            if err <= 1.0 {
+                if let Some((h_acc, err_acc)) = previous {
+                    let gus = (h_acc / hh * (err * err / err_acc).cbrt() / SAFE).clamp(FAC2, FAC1);
+                    fac = fac.max(gus);
+                }
+                previous = Some((hh, err.max(1e-2)));
+                let mut h_next = hh / fac;
+                if last_rejected {
+                    h_next = h_next.min(hh);
+                }
+                if landing && hh < h {
+                    h_next = h_next.max(h);
+                }
+                h = h_next.min(opts.h_max);
+                last_rejected = false;
+                let slot = self.history.push_step(t, t_new);
+                w_dense(slot, &self.x, r);
+                std::mem::swap(&mut self.x, &mut r.ynew);
+                if let Err(outcome) = self.accept(problem, t_new, landing, None) {
+                    return Leg::Done(outcome);
+                }
+                f0_current = false;
+                jac_current = false;
+                if let Some(m) = monitor.as_deref_mut()
+                    && m.nonstiff(r.rho, h)
+                {
+                    return Leg::Switch { h };
+                }
+            } else {
+                last_rejected = true;
+                self.stats.rejected += 1;
+                let h_next = hh / fac;
+                if h_next < opts.h_min * t.abs().max(1.0) {
+                    return Leg::Done(Outcome::StepSizeUnderflow { t, h: h_next });
+                }
+                h = h_next;
+            }
+        }
+    }
+}

@@ -1,0 +1,45 @@
+//! The ship sinusoid of Fig 2.5 (Γ = 10⁶) rides its projection bound from the start: the
+//! default `auto` integrator must give the same trajectory as DOPRI5 alone, with a fraction of
+//! its work, by handing the band phases to the Rosenbrock–W method.
+
+use lacs_sim::simulate;
+
+fn run(solver: &str) -> lacs_sim::SimResult {
+    let scenario = lacs_scenario::load(
+        "ship-sine",
+        &[
+            format!("simulation.solver={solver}"),
+            "simulation.horizon=2.0".into(),
+        ],
+    )
+    .unwrap();
+    let mut cl = scenario.build_loop().unwrap();
+    simulate(&mut cl, &scenario.simulation)
+}
+
+/// Over the first 2 s (θ̂ inside its band for most of them) `auto` switches at least once each
+/// way, needs under a third of DOPRI5's right-hand-side evaluations, and the joint angles agree
+/// with DOPRI5's to 1e-4 rad on the whole output grid (the tolerance is rtol 1e-6 on states of
+/// size ~100, the estimates).
+#[test]
+fn auto_matches_dormand_prince_on_the_projection_band_with_less_work() {
+    let auto = run("auto");
+    let dp5 = run("dormand-prince");
+    assert!(auto.outcome.is_completed(), "{:?}", auto.outcome);
+    assert!(dp5.outcome.is_completed(), "{:?}", dp5.outcome);
+    assert!(auto.stats.switches >= 2, "{:?}", auto.stats);
+    assert!(
+        3 * auto.stats.rhs_evals < dp5.stats.rhs_evals,
+        "auto {:?} vs DOPRI5 {:?}",
+        auto.stats,
+        dp5.stats
+    );
+    assert_eq!(auto.trajectory.t, dp5.trajectory.t);
+    let mut worst: f64 = 0.0;
+    for (a, b) in auto.trajectory.y.iter().zip(&dp5.trajectory.y) {
+        for (x, y) in a.iter().zip(b) {
+            worst = worst.max((x - y).abs());
+        }
+    }
+    assert!(worst < 1e-4, "largest joint-angle difference {worst:e} rad");
+}
