@@ -91,8 +91,7 @@ pub struct NetworkResult {
 /// [`NetworkError::Control`] for a tuning the controller refuses, [`NetworkError::Dimension`]
 /// for sizes that disagree.
 pub fn build_network_loop(scenario: &NetworkScenario) -> Result<NetworkLoop, NetworkError> {
-    let robots = scenario.graph.nodes();
-    let (plant, mut x0): (Box<dyn Plant>, Vec<f64>) = match scenario.plant {
+    let (plant, x0): (Box<dyn Plant>, Vec<f64>) = match scenario.plant {
         PlantModel::ShipArms => {
             let mut params = ShipArmsParams::table_6_1();
             params.q0 = scenario.q0.iter().map(|q| [q[0], q[1], q[2]]).collect();
@@ -107,7 +106,41 @@ pub fn build_network_loop(scenario: &NetworkScenario) -> Result<NetworkLoop, Net
             (Box::new(p), x0)
         }
     };
+    build_network_loop_on(scenario, plant, x0)
+}
+
+/// Builds the networked loop of a scenario around any plant whose position channels split
+/// evenly into the scenario's robots (for example a ship with other sea forcing or gravity, or
+/// a [`crate::testbed::ArmsOnPlatform`] bank): the scenario's initial angles are written into
+/// `x0`, then controllers and links as in [`build_network_loop`].
+///
+/// # Errors
+/// As [`build_network_loop`]; [`NetworkError::Dimension`] when `x0` does not fit the plant or
+/// the scenario's initial angles do not fit the robots.
+pub fn build_network_loop_on(
+    scenario: &NetworkScenario,
+    plant: Box<dyn Plant>,
+    mut x0: Vec<f64>,
+) -> Result<NetworkLoop, NetworkError> {
+    let robots = scenario.graph.nodes();
+    if x0.len() != plant.state_dim() {
+        return Err(NetworkError::Dimension(format!(
+            "initial state has {} entries, the plant {}",
+            x0.len(),
+            plant.state_dim()
+        )));
+    }
     let maps = RobotMap::split(plant.as_ref(), robots)?;
+    if scenario.q0.len() != robots
+        || maps
+            .iter()
+            .zip(&scenario.q0)
+            .any(|(m, q)| q.len() != m.q.len())
+    {
+        return Err(NetworkError::Dimension(format!(
+            "the scenario's initial angles do not give every one of the {robots} robots its joints"
+        )));
+    }
     for (map, q) in maps.iter().zip(&scenario.q0) {
         for (&k, &v) in map.q.iter().zip(q) {
             x0[k] = v;
@@ -148,7 +181,12 @@ pub fn build_network_loop(scenario: &NetworkScenario) -> Result<NetworkLoop, Net
 /// As [`build_network_loop`]. A run that diverges is not an error: see
 /// [`NetworkResult::completed`].
 pub fn run_network(scenario: &NetworkScenario) -> Result<NetworkResult, NetworkError> {
-    let mut lp = build_network_loop(scenario)?;
+    Ok(run_network_loop(scenario, build_network_loop(scenario)?))
+}
+
+/// Runs a loop built for a scenario (by [`build_network_loop`] or [`build_network_loop_on`])
+/// with the scenario's integration settings, and computes its metrics.
+pub fn run_network_loop(scenario: &NetworkScenario, mut lp: NetworkLoop) -> NetworkResult {
     let plant = lp.plant().name().to_string();
     let start = Instant::now();
     let run = simulate(&mut lp, &scenario.simulation);
@@ -163,7 +201,7 @@ pub fn run_network(scenario: &NetworkScenario) -> Result<NetworkResult, NetworkE
         &lp.config().links,
         &p2p,
     );
-    Ok(NetworkResult {
+    NetworkResult {
         name: scenario.name.clone(),
         plant,
         completed: run.outcome.is_completed(),
@@ -174,5 +212,5 @@ pub fn run_network(scenario: &NetworkScenario) -> Result<NetworkResult, NetworkE
         wall_time_s,
         metrics,
         run,
-    })
+    }
 }

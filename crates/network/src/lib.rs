@@ -3,7 +3,8 @@
 //! per-edge constant and bounded time-varying link delays, the networked adaptive controllers
 //! (synchronisation (6.2), (6.13), (6.19)–(6.24); the alternate design (6.123); consensus
 //! (7.1); leader–follower (7.35)), their stability conditions (Razumikhin (6.55),
-//! Lyapunov–Krasovskii (6.67)–(6.70)), metrics, and network scenario files with presets.
+//! Lyapunov–Krasovskii (6.67)–(6.70); the filter-bandwidth condition of the consensus reference
+//! loop (7.3)–(7.5), [`bandwidth`]), metrics, and network scenario files with presets.
 //!
 //! Each robot runs its own `lacs_control::AdaptiveController` (predictor, projection laws,
 //! filter); the whole team and its platform form one DDE integrated by `lacs_dde`, whose dense
@@ -17,6 +18,7 @@
 #![warn(missing_docs)]
 
 pub mod api;
+pub mod bandwidth;
 pub mod conditions;
 pub mod error;
 pub mod graph;
@@ -29,7 +31,10 @@ pub mod run;
 pub mod scenario;
 pub mod testbed;
 
-pub use api::{NetworkResult, build_network_loop, graph_info, network_conditions, run_network};
+pub use api::{
+    NetworkResult, build_network_loop, build_network_loop_on, graph_info, network_conditions,
+    run_network, run_network_loop,
+};
 pub use conditions::Conditions;
 pub use error::NetworkError;
 pub use graph::{Digraph, Edge, GraphInfo};

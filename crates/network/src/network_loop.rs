@@ -17,10 +17,12 @@
 //! The predictor of robot i is driven by u_i^ad + u_i^sync (6.24) — in the alternate design
 //! without the A_m,i r_i term, which the predictor's own A_m r already models.
 //!
-//! A consensus r_i(t) needs delayed neighbour angles, which the after-step hook cannot read;
-//! the loop keeps the ‖r_i‖∞ of its most recent right-hand-side call, which for an accepted
-//! step is the call at the accepted point (the last stage of Dormand–Prince, FSAL), and raises
-//! m_i from it when its time matches the accepted time.
+//! A consensus r_i(t) needs delayed neighbour angles, which the after-step hook cannot read:
+//! the loop keeps the delayed angles q_j(t − T_ij(t)) its most recent right-hand-side call read
+//! from the history, and when that call was at the accepted time (every method evaluates at the
+//! end of its step) the hook recomputes r_i from the accepted state with them and raises m_i.
+//! The last call itself may be at another state — RODAS evaluates the end of the step at its
+//! embedded solution — so its own ‖r_i‖∞ is not used.
 
 use lacs_control::AdaptiveController;
 use lacs_dde::{DdeProblem, History};
@@ -154,9 +156,12 @@ pub struct NetworkLoop {
     u_plant: Vec<f64>,
     yd: Vec<f64>,
     yd_dot: Vec<f64>,
-    /// (time, ‖r_i‖∞ per robot) of the most recent right-hand-side call.
-    last_norms_t: f64,
+    /// ‖r_i‖∞ per robot of the current right-hand-side call.
     last_norms: Vec<f64>,
+    /// Time of the most recent right-hand-side call and the delayed neighbour angles it read,
+    /// link by link in [`Links::incoming`] order, n per link (consensus modes).
+    delayed_t: f64,
+    delayed_q: Vec<f64>,
 }
 
 fn inf_norm(v: &[f64]) -> f64 {
@@ -259,9 +264,14 @@ impl NetworkLoop {
             u_pred: vec![0.0; big_n * n],
             yd: vec![0.0; n],
             yd_dot: vec![0.0; n],
-            last_norms_t: f64::NAN,
             last_norms: vec![0.0; big_n],
+            delayed_t: f64::NAN,
+            delayed_q: Vec::new(),
         };
+        let links = (0..big_n)
+            .map(|i| lp.config.links.incoming(i).len())
+            .sum::<usize>();
+        lp.delayed_q = vec![0.0; links * n];
         let x0 = lp.x0.clone();
         let mut r0 = vec![0.0; big_n * n];
         lp.tracking_initial(&x0, &mut r0);
@@ -378,6 +388,7 @@ impl NetworkLoop {
                 if matches!(self.config.mode, Mode::Leader { .. }) {
                     self.config.reference.value(t, &mut self.yd);
                 }
+                let mut slot = 0;
                 for (i, map) in self.robots.iter().enumerate() {
                     let ri = &mut self.r[i * n..(i + 1) * n];
                     for k in 0..n {
@@ -392,6 +403,8 @@ impl NetworkLoop {
                             } else {
                                 x[from.q[k]]
                             };
+                            self.delayed_q[slot] = qj;
+                            slot += 1;
                             ri[k] -= qj - x[map.q[k]];
                         }
                     }
@@ -442,7 +455,7 @@ impl DdeProblem for NetworkLoop {
             let r_max = x[self.m_index + i].max(norm);
             c.control(xc, r_max, &[], &mut self.u_ad[i * n..(i + 1) * n]);
         }
-        self.last_norms_t = t;
+        self.delayed_t = t;
         self.u_pred.copy_from_slice(&self.u_ad);
         // Synchronisation term (6.13) from delayed neighbour r_j.
         if self.config.mode.is_sync() {
@@ -524,8 +537,33 @@ impl DdeProblem for NetworkLoop {
                     changed = true;
                 }
             }
-        } else if self.last_norms_t == t {
-            for (i, &norm) in self.last_norms.iter().enumerate() {
+        } else if self.delayed_t == t {
+            if matches!(self.config.mode, Mode::Leader { .. }) {
+                self.config.reference.value(t, &mut self.yd);
+            }
+            let mut slot = 0;
+            for (i, map) in self.robots.iter().enumerate() {
+                let mut norm: f64 = 0.0;
+                let links = self.config.links.incoming(i);
+                for k in 0..n {
+                    let qi = x[map.q[k]];
+                    let mut rk = x[map.qd[k]];
+                    for (li, l) in links.iter().enumerate() {
+                        let qj = if l.delay.at(t) > 0.0 {
+                            self.delayed_q[slot + li * n + k]
+                        } else {
+                            x[self.robots[l.from].q[k]]
+                        };
+                        rk -= qj - qi;
+                    }
+                    if let Mode::Leader { leader, gain } = self.config.mode
+                        && leader == i
+                    {
+                        rk -= gain * (self.yd[k] - qi);
+                    }
+                    norm = norm.max(rk.abs());
+                }
+                slot += links.len() * n;
                 if norm > x[self.m_index + i] {
                     x[self.m_index + i] = norm;
                     changed = true;
