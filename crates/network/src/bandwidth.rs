@@ -211,3 +211,31 @@ pub fn table_6_1_inverse_inertia(q: &[Vec<f64>]) -> Result<DMatrix<f64>, Network
         .ok_or_else(|| NetworkError::Numerics("singular mass matrix".into()))?;
     Ok(inv.view((0, 0), (12, 12)).clone_owned())
 }
+
+/// The reference loop of a ship-arm consensus or leader–follower scenario at bandwidth `k`:
+/// its graph's L (plus c e_N e_Nᵀ for the leader, (7.35)), its A_m and W of the Table 6.1 arms
+/// at the scenario's initial angles ([`table_6_1_inverse_inertia`]).
+///
+/// # Errors
+/// [`NetworkError::Dimension`] for a scenario that is not a four-arm consensus or leader run;
+/// as [`ConsensusReference::new`] otherwise.
+pub fn scenario_reference(
+    scenario: &crate::NetworkScenario,
+    k: f64,
+) -> Result<ConsensusReference, NetworkError> {
+    use crate::network_loop::Mode;
+    let mut l = scenario.graph.laplacian();
+    match scenario.mode {
+        Mode::Consensus => {}
+        Mode::Leader { leader, gain } => l[(leader, leader)] += gain,
+        _ => {
+            return Err(NetworkError::Dimension(
+                "the bandwidth condition is for the consensus modes (7.1), (7.35)".into(),
+            ));
+        }
+    }
+    let w = table_6_1_inverse_inertia(&scenario.q0)?;
+    let n = scenario.tuning.a_m.len();
+    let a_m = DMatrix::from_fn(n, n, |i, j| scenario.tuning.a_m[i][j]);
+    ConsensusReference::new(&l, &w, &a_m, k)
+}

@@ -165,3 +165,28 @@ fn ship_arms_need_more_than_20_rad_s() {
         .unwrap();
     assert!(k_star > 30.0 && k_star < 40.0, "k* = {k_star}");
 }
+
+/// The scenario form gives the same loop as building it by hand, and the leader's extra
+/// c(q_d − q_N) term (7.35) removes the consensus modes.
+#[test]
+fn scenario_reference_matches_the_hand_built_loop() {
+    use lacs_network::bandwidth::scenario_reference;
+    let sc = load_network_scenario("net-consensus", &[]).unwrap();
+    let w = table_6_1_inverse_inertia(&sc.q0).unwrap();
+    let a_m = DMatrix::from_fn(3, 3, |i, j| sc.tuning.a_m[i][j]);
+    let by_hand = ConsensusReference::new(&fig7_1a(), &w, &a_m, 20.0)
+        .unwrap()
+        .abscissa()
+        .unwrap();
+    let from_scenario = scenario_reference(&sc, 20.0).unwrap().abscissa().unwrap();
+    assert_eq!(by_hand, from_scenario);
+    let leader = load_network_scenario("net-leader-const", &[]).unwrap();
+    let spectrum = scenario_reference(&leader, 125.0)
+        .unwrap()
+        .spectrum()
+        .unwrap();
+    assert_eq!(spectrum.len(), 36);
+    assert!(spectrum.iter().all(|z| z[0].hypot(z[1]) > 1e-6));
+    let sync = load_network_scenario("net-sync", &[]).unwrap();
+    assert!(scenario_reference(&sync, 20.0).is_err());
+}

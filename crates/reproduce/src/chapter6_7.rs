@@ -9,10 +9,12 @@
 //!
 //! The text sets the filter bandwidth to "20 (Hz)"; the presets follow SPEC 3 (k = 20 rad/s).
 //! Full runs measure both, since the ship-arm consensus at k = 20 rad/s does not stay
-//! bounded while at k = 2π·20 rad/s it does (see the claim notes).
+//! bounded while at k = 2π·20 rad/s it does: the consensus reference loop (7.3)–(7.5) on these
+//! heavy arms needs k ≈ 34 rad/s (`lacs_network::bandwidth`; see the claim notes).
 
 use crate::claim::{Claim, Criterion};
 use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
+use lacs_network::bandwidth::{critical_bandwidth, scenario_reference};
 use lacs_network::metrics::{PAPER_CONSENSUS, PAPER_PREDICTION};
 use lacs_network::run::NetworkRun;
 use lacs_network::{
@@ -25,8 +27,9 @@ use lacs_report::{Figure, LineStyle, Panel, ReportError, Series};
 /// The text's filter bandwidth, "20 (Hz)", in rad/s.
 pub const BANDWIDTH_20_HZ_RAD_S: f64 = 2.0 * std::f64::consts::PI * 20.0;
 
-/// Step cap for the runs at k = 2π·20 rad/s, whose explicit steps are ~1e-5 s (the adaptation
-/// loop Γ P ‖r_t‖² sets the step size).
+/// Step cap for the runs at k = 2π·20 rad/s, whose explicit steps are ~1e-5 s: θ̂ or σ̂ rides
+/// its projection band (‖·‖ > θ_b − ε) in over 99 % of the accepted steps, where the radial mode
+/// of Proj (2.33), about −Γ·2yᵀθ̂/(2εθ_b − ε²), is stiff.
 const STIFF_MAX_STEPS: usize = 6_000_000;
 
 /// Our reading of "converge to synchronized trajectories" / "consensus": the largest pairwise
@@ -400,6 +403,56 @@ impl Study for Fig6_4 {
     }
 }
 
+/// The frozen-configuration reference loop (7.3)–(7.5) of a consensus or leader preset at
+/// both readings of "20 (Hz)": its spectral abscissa without the consensus modes (negative when
+/// stable) and the critical bandwidth. Milliseconds, so quick mode runs it too.
+fn reference_claims(study: &str, preset: &str, out: &mut StudyOutput) {
+    let sc = match load(preset, &[]) {
+        Ok(s) => s,
+        Err(e) => {
+            out.claims.push(Claim::qualitative(
+                &format!("{study}-reference-loop"),
+                study,
+                "stable at the paper's bandwidth",
+                &e,
+                false,
+                "",
+            ));
+            return;
+        }
+    };
+    let critical = |sc: &NetworkScenario| {
+        critical_bandwidth(1.0, 1000.0, |k| scenario_reference(sc, k))
+            .ok()
+            .flatten()
+            .unwrap_or(f64::NAN)
+    };
+    let k_star = critical(&sc);
+    let k_leader = load("net-leader-const", &[]).map_or(f64::NAN, |s| critical(&s));
+    for (tag, k, label) in [
+        ("k20", 20.0, "k = 20 rad/s (SPEC 3)"),
+        (
+            "20hz",
+            BANDWIDTH_20_HZ_RAD_S,
+            "k = 2π·20 rad/s (the text's \"20 (Hz)\")",
+        ),
+    ] {
+        let abscissa = scenario_reference(&sc, k)
+            .and_then(|r| r.abscissa())
+            .unwrap_or(f64::NAN);
+        out.claims.push(Claim::numeric(
+            &format!("{study}-reference-loop-{tag}"),
+            study,
+            "1/s",
+            Criterion::Below { limit: 0.0 },
+            abscissa,
+            format!(
+                "paper: the consensus controller works at its bandwidth; ours: largest real part of the reference loop (7.3)–(7.5) in the fast-adaptation limit, frozen at the Table 6.1 angles (ω = M_a⁻¹ there, smallest eigenvalue 0.07 on arms 1 and 2), T = 0, without gravity and ship, consensus modes excluded, at {label}; it is stable only for k > {k_star:.1} rad/s (the leader presets' loop, L + c e_4e_4ᵀ (7.35), needs {k_leader:.1} rad/s). The filter must cancel the L q̇ term of ṙ (7.1), which heavy arms and a slow filter do not do in time"
+            ),
+        ));
+    }
+}
+
 fn consensus_claims(
     study: &str,
     tag: &str,
@@ -498,6 +551,7 @@ impl Study for Fig7_2 {
                 "α^k = lᵀq0^k / lᵀ1 with the Table 6.1 q0 (the paper prints joints 3, 1, 2: [0.3222, −0.4222, −0.1778])",
             ));
         }
+        reference_claims(study, "net-consensus", &mut out);
         if ctx.quick {
             for (k, &paper) in PAPER_CONSENSUS.iter().enumerate() {
                 out.claims.push(Claim::not_run(
@@ -508,7 +562,9 @@ impl Study for Fig7_2 {
                     "full mode only: the ship-arm consensus run takes 20 s or more",
                 ));
             }
-            out.text = "Quick mode: graph facts and the unbiased prediction only.".into();
+            out.text =
+                "Quick mode: graph facts, the unbiased prediction and the reference-loop condition only."
+                    .into();
             return out;
         }
         match run(&sc) {
@@ -548,7 +604,7 @@ impl Study for Fig7_2 {
             Err(e) => return StudyOutput::failed(study, "fig7.2-run-20hz", &e),
         }
         out.text = format!(
-            "Unbiased prediction {:?} (joint order 1, 2, 3); the delayed protocol (7.6) from rest predicts {:?}. At k = 20 rad/s the arms do not settle: r grows and the explicit step size collapses (the run stops at its step cap); the same happens with T = 0 and with all arms started at the predicted consensus, so neither the delay nor the graph is the cause.",
+            "Unbiased prediction {:?} (joint order 1, 2, 3); the delayed protocol (7.6) from rest predicts {:?}. At k = 20 rad/s the arms do not settle: r grows and the explicit step size collapses (the run stops at its step cap). This is the continuous loop, not the integrator: Dormand–Prince at rtol 1e-6 and 1e-9 and fixed-step RK4 at h = 2e-6 s give the same joint angles to 1e-6 rad over the first 4 s, r growing from 7 to 18.6 within 1 s with no estimate near its projection bound. The reference loop (7.3)–(7.5) frozen at the initial angles is unstable below k ≈ 34 rad/s (see the reference-loop claims), and the same controller on double integrators I q̈ = u reaches the predicted consensus for I = 6 and grows for I = 8.5, where kω crosses 20·3/23. The consensus bias at k = 2π·20 rad/s is gravity's: measured 20 s runs (mean over arms at t = 20 s) give [−0.96, −0.37, 0.28] with the ship and gravity, [−1.44, −0.43, 0.38] with the sea forcing off, and [−0.453, −0.227, 0.368] with gravity off (sea on or off), which is the delayed-protocol prediction; no switch gives the paper's [−0.21, −0.09, 0.15], which is close to half the unbiased prediction in every joint (ratios 0.51, 0.50, 0.47).",
             predicted,
             sc.graph
                 .delayed_consensus(&sc.q0, 1.0)
@@ -772,7 +828,7 @@ impl Study for BandwidthTradeOff {
             ),
             growing,
             format!(
-                "the sufficient LMI certifies no delay at these k (it fails already at T = 0), so only its trend is compared: it is violated more as k grows. ω bounds [{}, {}] as in the scenario; the ship arms' λ(M_a⁻¹) spans about 0.7–13 over their workspace",
+                "the sufficient LMI certifies no delay at these k (it fails already at T = 0), so only its trend is compared: it is violated more as k grows. ω bounds [{}, {}] as in the scenario; at the Table 6.1 angles the smallest eigenvalue of M_a⁻¹ is 0.072, 0.074, 0.16, 0.23 (arms 1–4) and the largest 3.4",
                 base.omega_l, base.omega_h
             ),
         ));
