@@ -1,11 +1,17 @@
 //! Studies of the critical input delay: Sec 3.1 (fixed-base arm, Figs 3.1–3.3), Sec 3.2 (the LTI
 //! estimate τ_m, Fig 3.5) and Sec 2.5.5 (ship arm, Fig 2.7).
 //!
-//! The fixed-arm loop of this workspace applies the controller output u to the joints as
-//! torque, as (2.50) does. Sec 3.1 instead decomposes the torque as u_T = M(q)(A_m r + u) (3.3).
-//! Both readings are measured: the simulations use our loop, and the LTI numbers are given for
-//! both torque maps ([`InputForm`]), so the table shows which reading the paper's values belong
-//! to.
+//! The fixed-arm loop decomposes the torque as u_T = M(q)(A_m r + u) (3.3), as Sec 3.1 does
+//! (`plant.input_form = "inertia-weighted"`); the LTI numbers are given for both torque maps
+//! ([`InputForm`]), u_T = M(q)(A_m r + u) and u as torque, so the table shows which reading the
+//! paper's values belong to.
+//!
+//! The predictor-delay variant (Fig 3.3, paper: critical delay "boost[ed] … to a maximum of
+//! 0.43") is measured under two readings of "critical": the first loss of ‖q_a‖∞ < 10 on
+//! [0, 20] s (the criterion of the other variants), and the smallest delay at which the error
+//! oscillation no longer decays (Sec 3.1 describes the instability as "unbounded local growth and
+//! sustained finite-amplitude oscillations"). Its scan covers [0, 1] s on a 20 ms grid, since
+//! above the first loss the bound holds again at some delays.
 
 use crate::artifacts::{
     controls_panel, outputs_panel, prediction_error_panel, run_title, tracking_error_peak_to_peak,
@@ -129,7 +135,8 @@ struct PredictorScan {
     growth_onset: Option<f64>,
     /// Grid delays above the first loss at which the bound holds again.
     bounded_again: Vec<f64>,
-    /// Grid delays whose explicit run exhausted its step budget and were rerun with Rodas4.
+    /// Delays (grid or bisection) whose explicit run exhausted its step budget and were rerun
+    /// with Rodas4.
     stiff_reruns: Vec<f64>,
 }
 
@@ -435,7 +442,7 @@ impl Sec3_1 {
             String::new()
         } else {
             format!(
-                "; grid delays rerun with Rodas4 after the explicit run exhausted {PREDICTOR_MAX_STEPS} steps: {}",
+                "; delays rerun with Rodas4 after the explicit run exhausted {PREDICTOR_MAX_STEPS} steps: {}",
                 fmt(&scan.stiff_reruns)
             )
         };
@@ -457,7 +464,7 @@ impl Sec3_1 {
             },
             scan.critical.unwrap_or(f64::INFINITY),
             format!(
-                "largest input delay below the first loss of ‖q_a‖∞ < 10 on [0, 20] s, {grid}; the error oscillation already stops decaying at {onset} (sec3.1-growth-onset-predictor); above the first loss the arm swings by several rad and the bound holds again, by chance of the swing, at grid delays {}{stiff}",
+                "largest input delay below the first loss of ‖q_a‖∞ < 10 on [0, 20] s, {grid}; the error oscillation already stops decaying at {onset} (sec3.1-growth-onset-predictor); above the first loss the arm swings by several rad and the bound holds again at grid delays {}{stiff}",
                 fmt(&scan.bounded_again)
             ),
         ));
