@@ -23,6 +23,12 @@
 //! end of its step) the hook recomputes r_i from the accepted state with them and raises m_i.
 //! The last call itself may be at another state — RODAS evaluates the end of the step at its
 //! embedded solution — so its own ‖r_i‖∞ is not used.
+//!
+//! Stiffness: while an estimate θ̂_i or σ̂_i is inside its projection band with its update
+//! pointing outwards, Proj (2.33) pulls it back with a radial mode of rate about
+//! Γ·2yᵀθ̂/(2εθ_b − ε²), far faster than anything else in the loop. The loop hands exactly
+//! these blocks to the integrator ([`DdeProblem::jacobian_estimate`]), so `lacs_dde`'s
+//! Rosenbrock–W method treats them implicitly and integrates the rest explicitly.
 
 use lacs_control::AdaptiveController;
 use lacs_dde::{DdeProblem, History};
@@ -162,6 +168,8 @@ pub struct NetworkLoop {
     /// link by link in [`Links::incoming`] order, n per link (consensus modes).
     delayed_t: f64,
     delayed_q: Vec<f64>,
+    /// ∂θ̂'/∂θ̂ then ∂σ̂'/∂σ̂ of one robot, n × n each (scratch of the Jacobian estimate).
+    estimate_blocks: Vec<f64>,
 }
 
 fn inf_norm(v: &[f64]) -> f64 {
@@ -267,6 +275,7 @@ impl NetworkLoop {
             last_norms: vec![0.0; big_n],
             delayed_t: f64::NAN,
             delayed_q: Vec::new(),
+            estimate_blocks: vec![0.0; 2 * n * n],
         };
         let links = (0..big_n)
             .map(|i| lp.config.links.incoming(i).len())
@@ -366,8 +375,9 @@ impl NetworkLoop {
         }
     }
 
-    /// Fills `self.r` with every robot's r at (t, x).
-    fn tracking(&mut self, t: f64, x: &[f64], history: &dyn History) {
+    /// Fills `self.r` with every robot's r at (t, x); with `record`, also keeps the delayed
+    /// neighbour angles it read (consensus modes) for [`DdeProblem::after_step`].
+    fn tracking(&mut self, t: f64, x: &[f64], history: &dyn History, record: bool) {
         let n = self.n;
         match self.config.mode {
             Mode::Sync | Mode::SyncAlternate => {
@@ -403,7 +413,9 @@ impl NetworkLoop {
                             } else {
                                 x[from.q[k]]
                             };
-                            self.delayed_q[slot] = qj;
+                            if record {
+                                self.delayed_q[slot] = qj;
+                            }
                             slot += 1;
                             ri[k] -= qj - x[map.q[k]];
                         }
@@ -445,7 +457,7 @@ impl DdeProblem for NetworkLoop {
 
     fn rhs(&mut self, t: f64, x: &[f64], history: &dyn History, dx: &mut [f64]) {
         let n = self.n;
-        self.tracking(t, x, history);
+        self.tracking(t, x, history, true);
         // Adaptive parts u_i^ad from the filters.
         for (i, c) in self.controllers.iter().enumerate() {
             let xc = &x[self.offsets[i]..self.offsets[i] + c.state_dim()];
@@ -513,6 +525,40 @@ impl DdeProblem for NetworkLoop {
             );
         }
         dx[self.m_index..].fill(0.0);
+    }
+
+    /// For every robot i, the blocks ∂θ̂_i'/∂θ̂_i = Γ ∂Proj(θ̂_i, y_θ,i)/∂θ̂_i and
+    /// ∂σ̂_i'/∂σ̂_i = Γ ∂Proj(σ̂_i, y_σ,i)/∂σ̂_i of its laws (6.22)–(6.23) at the prediction error
+    /// r̂_i − r_i(t) and the running maximum max(m_i, ‖r_i(t)‖∞) that [`DdeProblem::rhs`] uses
+    /// (from `lacs_control::AdaptiveController::estimate_jacobian`), on the diagonal at robot
+    /// i's estimate offsets; every other entry stays 0. Nonzero only for an estimate inside its
+    /// band with an outward update. Delayed neighbour values are read as in the right-hand side
+    /// but not kept, so the running-maximum update is unaffected.
+    fn jacobian_estimate(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        history: &dyn History,
+        jac: &mut [f64],
+    ) -> bool {
+        let n = self.n;
+        let dim = self.m_index + self.robots.len();
+        self.tracking(t, x, history, false);
+        let (d_theta, d_sigma) = self.estimate_blocks.split_at_mut(n * n);
+        for (i, c) in self.controllers.iter().enumerate() {
+            let off = self.offsets[i];
+            let ri = &self.r[i * n..(i + 1) * n];
+            let r_max = x[self.m_index + i].max(inf_norm(ri));
+            c.estimate_jacobian(&x[off..off + c.state_dim()], ri, r_max, d_theta, d_sigma);
+            // Controller state [r̂ | θ̂ | σ̂ | filters], with m = n inputs.
+            for (start, block) in [(off + n, &*d_theta), (off + 2 * n, &*d_sigma)] {
+                for row in 0..n {
+                    let at = (start + row) * dim + start;
+                    jac[at..at + n].copy_from_slice(&block[row * n..(row + 1) * n]);
+                }
+            }
+        }
+        true
     }
 
     fn after_step(&mut self, t: f64, x: &mut [f64]) -> bool {

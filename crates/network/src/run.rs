@@ -20,7 +20,9 @@ pub struct SimOptions {
     /// Stop after this many attempted steps (bounds the time of a run whose step size
     /// collapses).
     pub max_steps: usize,
-    /// The adaptive scheme: explicit Dormand–Prince 5(4) (default) or the stiff RODAS 4(3).
+    /// The adaptive scheme (default [`Method::Auto`]: Dormand–Prince 5(4), handing over to the
+    /// Rosenbrock–W method while the loop's Jacobian estimate — the projection blocks of the
+    /// adaptive laws — limits the explicit steps by stability).
     pub method: Method,
 }
 
@@ -33,7 +35,7 @@ impl Default for SimOptions {
             atol: 1e-8,
             divergence_bound: 10.0,
             max_steps: 400_000,
-            method: Method::DormandPrince45,
+            method: Method::Auto,
         }
     }
 }

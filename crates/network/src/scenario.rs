@@ -24,7 +24,8 @@
 //! q_d = [1.0, 1.2, 1.5]         # or joints = [{ amplitude = 1.0, freq_rad_s = 1.2 }, …]
 //! [simulation]
 //! horizon_s = 20.0              # also dt_s, rtol, atol, max_steps (default 400 000),
-//!                               # solver = "dormand-prince" | "rodas4"
+//!                               # solver = "auto" (default) | "dormand-prince"
+//!                               #        | "rosenbrock-w" | "rodas4"
 //! ```
 
 use std::ops::Range;
@@ -195,7 +196,8 @@ pub struct RawSimulation {
     pub atol: Option<Spanned<f64>>,
     /// Cap on attempted integrator steps (default 400 000).
     pub max_steps: Option<Spanned<i64>>,
-    /// Adaptive solver: `dormand-prince` (default) or `rodas4`.
+    /// Adaptive solver: `auto` (default: Dormand–Prince, Rosenbrock–W while the projection
+    /// bands make the loop stiff), `dormand-prince`, `rosenbrock-w` or `rodas4`.
     pub solver: Option<Spanned<String>>,
 }
 
@@ -787,13 +789,17 @@ pub fn parse_network_scenario(
         method: match &s.solver {
             None => defaults.method,
             Some(v) => match v.get_ref().as_str() {
+                "auto" => Method::Auto,
                 "dormand-prince" => Method::DormandPrince45,
+                "rosenbrock-w" => Method::RosenbrockW,
                 "rodas4" => Method::Rodas4,
                 other => {
                     return Err(cx.err(
                         v.span(),
                         "simulation.solver",
-                        format!("must be `dormand-prince` or `rodas4`, got `{other}`"),
+                        format!(
+                            "must be `auto`, `dormand-prince`, `rosenbrock-w` or `rodas4`, got `{other}`"
+                        ),
                     ));
                 }
             },

@@ -95,3 +95,26 @@ fn graph_info_on_presets_and_files() {
     assert!(e.to_string().contains(":2:"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `simulation.solver`: `auto` by default, the four adaptive schemes by name, anything else
+/// refused with its line and key.
+#[test]
+fn solver_defaults_to_auto_and_accepts_the_four_names() {
+    use lacs_dde::Method;
+    let sc = parse_network_scenario("ok.toml", BASE).unwrap();
+    assert_eq!(sc.simulation.method, Method::Auto);
+    for (name, method) in [
+        ("auto", Method::Auto),
+        ("dormand-prince", Method::DormandPrince45),
+        ("rosenbrock-w", Method::RosenbrockW),
+        ("rodas4", Method::Rodas4),
+    ] {
+        let text = format!("{BASE}[simulation]\nsolver = \"{name}\"\n");
+        let sc = parse_network_scenario("ok.toml", &text).unwrap();
+        assert_eq!(sc.simulation.method, method, "{name}");
+    }
+    let text = format!("{BASE}[simulation]\nsolver = \"rk45\"\n");
+    let e = parse_network_scenario("bad.toml", &text).unwrap_err();
+    assert_eq!((e.line, e.key.as_str()), (11, "simulation.solver"), "{e}");
+    assert!(e.message.contains("rosenbrock-w"), "{e}");
+}
