@@ -7,6 +7,7 @@ mod lti_margin_cmd;
 mod network_cmd;
 mod pade_cmd;
 mod sweep_cmd;
+mod sweep_plot;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;

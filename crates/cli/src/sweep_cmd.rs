@@ -112,6 +112,7 @@ pub fn sweep(args: SweepArgs) -> Result<u8> {
 
 fn merge_dirs(out: &Path, dirs: &[PathBuf]) -> Result<u8> {
     let rep = merge(out, dirs)?;
+    crate::sweep_plot::write_sweep_plot(out)?;
     println!(
         "merged {} points from {} directories into {}",
         rep.points,
@@ -206,8 +207,12 @@ fn run(a: SweepRunArgs) -> Result<u8> {
         eprintln!("  dropped a torn last line of points.jsonl (its point was recomputed)");
     }
     if report.complete {
+        let plot = match crate::sweep_plot::write_sweep_plot(&dir)? {
+            Some(p) => format!(" and {}", p.display()),
+            None => String::new(),
+        };
         println!(
-            "{}: {} of {} points{} — wrote {} and {}",
+            "{}: {} of {} points{} — wrote {}, {}{plot}",
             sw.spec().scenario_name,
             report.shard_points,
             report.total_points,

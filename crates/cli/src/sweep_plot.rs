@@ -1,0 +1,157 @@
+//! `sweep.svg`: a finished sweep's first numeric metric against its first swept parameter, one
+//! series per value combination of the other parameters (the layout of Fig 2.7: critical delay
+//! against Γ, one series per filter bandwidth).
+
+use anyhow::{Context, Result};
+use lacs_analysis::sweep::write_atomic;
+use lacs_report::{Figure, LineStyle, Panel, Series, render_svg};
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The file written next to `results.json`.
+pub const SWEEP_SVG: &str = "sweep.svg";
+
+/// Reads `results.json` in `dir` and writes [`SWEEP_SVG`] there. Returns `None` (and writes
+/// nothing) when the sweep has no numeric metric to plot. The x axis is logarithmic when the
+/// first parameter is positive and spans at least two decades.
+pub fn write_sweep_plot(dir: &Path) -> Result<Option<PathBuf>> {
+    let path = dir.join(lacs_analysis::sweep::RESULTS_JSON);
+    let text = std::fs::read_to_string(&path).with_context(|| format!("{}", path.display()))?;
+    let json: Value = serde_json::from_str(&text).with_context(|| format!("{}", path.display()))?;
+    let Some(figure) = sweep_figure(&json) else {
+        return Ok(None);
+    };
+    let svg = render_svg(&figure)?;
+    Ok(Some(write_atomic(dir, SWEEP_SVG, svg.as_bytes())?))
+}
+
+/// The figure of a `results.json` document, or `None` without a swept parameter or a numeric
+/// metric column.
+fn sweep_figure(json: &Value) -> Option<Figure> {
+    let params: Vec<&str> = json["spec"]["params"]
+        .as_array()?
+        .iter()
+        .filter_map(|p| p["key"].as_str())
+        .collect();
+    let x_key = *params.first()?;
+    let rows = json["rows"].as_array()?;
+    let columns: Vec<&str> = json["columns"]
+        .as_array()?
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    let metric = columns
+        .iter()
+        .copied()
+        .filter(|c| *c != "index" && *c != "status" && !params.contains(c))
+        .find(|c| rows.iter().any(|r| r[*c].is_f64()))?;
+    let mut groups: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    for row in rows {
+        let Some(x) = row[x_key].as_f64() else {
+            continue;
+        };
+        let label = params[1..]
+            .iter()
+            .map(|k| format!("{} = {}", short(k), display(&row[*k])))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let (xs, ys) = groups.entry(label).or_default();
+        xs.push(x);
+        ys.push(row[metric].as_f64().unwrap_or(f64::NAN));
+    }
+    let xs: Vec<f64> = groups
+        .values()
+        .flat_map(|(x, _)| x.iter().copied())
+        .collect();
+    let (lo, hi) = xs
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
+    let mut panel = Panel::new(
+        format!("{metric} against {}", short(x_key)),
+        short(x_key),
+        metric,
+    );
+    panel.log_x = lo > 0.0 && hi >= 100.0 * lo;
+    let numeric_label = groups.len() > 1;
+    panel.series = groups
+        .into_iter()
+        .map(|(label, (x, y))| {
+            Series::new(
+                if numeric_label { label } else { String::new() },
+                x,
+                y,
+                LineStyle::Markers,
+            )
+        })
+        .collect();
+    Some(Figure {
+        title: json["spec"]["scenario_name"]
+            .as_str()
+            .unwrap_or("sweep")
+            .to_string(),
+        panels: vec![panel],
+    })
+}
+
+/// The last segment of a scenario key (`controller.gamma` → `gamma`).
+fn short(key: &str) -> &str {
+    key.rsplit('.').next().unwrap_or(key)
+}
+
+/// A cell as legend text.
+fn display(v: &Value) -> String {
+    match v {
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    /// Two parameters give one series per value of the second, x from the first, y from the
+    /// first numeric metric (skipping `status`), a log axis over four decades, and a NaN where
+    /// the metric is missing.
+    #[test]
+    fn one_series_per_second_parameter_value() {
+        let doc = json!({
+            "spec": {"scenario_name": "ship-step",
+                     "params": [{"key": "controller.gamma"}, {"key": "controller.bandwidth"}]},
+            "columns": ["index", "controller.gamma", "controller.bandwidth", "status", "rmsd_pct"],
+            "rows": [
+                {"index": 0, "controller.gamma": 100.0, "controller.bandwidth": 10.0,
+                 "status": "completed", "rmsd_pct": 1.5},
+                {"index": 1, "controller.gamma": 100.0, "controller.bandwidth": 20.0,
+                 "status": "diverged", "rmsd_pct": null},
+                {"index": 2, "controller.gamma": 1e6, "controller.bandwidth": 10.0,
+                 "status": "completed", "rmsd_pct": 2.5},
+                {"index": 3, "controller.gamma": 1e6, "controller.bandwidth": 20.0,
+                 "status": "completed", "rmsd_pct": 3.5},
+            ]
+        });
+        let fig = sweep_figure(&doc).unwrap();
+        let panel = &fig.panels[0];
+        assert!(panel.log_x);
+        assert_eq!(panel.y_label, "rmsd_pct");
+        assert_eq!(panel.series.len(), 2);
+        assert_eq!(panel.series[0].label, "bandwidth = 10.0");
+        assert_eq!(panel.series[0].x, vec![100.0, 1e6]);
+        assert_eq!(panel.series[0].y, vec![1.5, 2.5]);
+        assert!(panel.series[1].y[0].is_nan());
+        assert_eq!(panel.series[1].y[1], 3.5);
+    }
+
+    /// Without a numeric metric (every run diverged) there is nothing to plot.
+    #[test]
+    fn no_numeric_metric_no_plot() {
+        let doc = json!({
+            "spec": {"scenario_name": "x", "params": [{"key": "controller.gamma"}]},
+            "columns": ["index", "controller.gamma", "status", "rmsd_pct"],
+            "rows": [{"index": 0, "controller.gamma": 1.0, "status": "diverged", "rmsd_pct": null}]
+        });
+        assert!(sweep_figure(&doc).is_none());
+    }
+}
