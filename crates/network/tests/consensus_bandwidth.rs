@@ -190,3 +190,30 @@ fn scenario_reference_matches_the_hand_built_loop() {
     let sync = load_network_scenario("net-sync", &[]).unwrap();
     assert!(scenario_reference(&sync, 20.0).is_err());
 }
+
+/// The ω of (6.4) on the Table 6.1 arms at their initial angles: the eigenvalues of each arm's
+/// 3 × 3 block of M_a⁻¹ (symmetric positive definite). The smallest are 0.072, 0.074, 0.16 and
+/// 0.23 for arms 1–4, the largest 3.4, far from the ideal ω = I.
+#[test]
+fn table_6_1_inverse_inertia_eigenvalues_at_the_initial_angles() {
+    let sc = load_network_scenario("net-consensus", &[]).unwrap();
+    let w = table_6_1_inverse_inertia(&sc.q0).unwrap();
+    let mut smallest = Vec::new();
+    let mut largest: f64 = 0.0;
+    for i in 0..4 {
+        let block = w.view((3 * i, 3 * i), (3, 3)).clone_owned();
+        let sym = (&block + block.transpose()) * 0.5;
+        assert!(
+            (&block - &sym).amax() < 1e-9 * block.amax(),
+            "arm {}",
+            i + 1
+        );
+        let eig = sym.symmetric_eigenvalues();
+        smallest.push(eig.min());
+        largest = largest.max(eig.max());
+    }
+    for (got, want) in smallest.iter().zip([0.072, 0.074, 0.16, 0.23]) {
+        assert!((got - want).abs() < 0.005, "smallest {smallest:?}");
+    }
+    assert!((largest - 3.4).abs() < 0.05, "largest {largest}");
+}
