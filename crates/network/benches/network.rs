@@ -3,10 +3,14 @@
 //! decoupled Table 6.1 surrogate (`testbed::ArmsOnPlatform`), whose right-hand side is linear
 //! in the number of arms, so the figure isolates the network loop's own cost. Prints the
 //! accepted steps of each size so that the cost per arm per accepted step follows from the
-//! criterion median.
+//! criterion median. Group `sync_20s` runs the default solver (`auto`), `sync_20s_dopri5` plain
+//! Dormand–Prince: the surrogate never enters a projection band, so the two take the same steps
+//! and the difference is the cost of `auto`'s stiffness test, which forms and measures the
+//! dim × dim Jacobian estimate after every accepted step.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use lacs_control::{AdaptiveController, AdaptiveParams};
+use lacs_dde::Method;
 use lacs_network::graph::{Digraph, Edge};
 use lacs_network::links::{LinkDelay, Links};
 use lacs_network::network_loop::{Mode, NetworkConfig, NetworkLoop, RobotMap};
@@ -93,23 +97,29 @@ fn network(n_arms: usize) -> NetworkLoop {
 }
 
 fn bench(c: &mut Criterion) {
-    let opts = SimOptions {
-        dt_s: 0.05,
-        ..SimOptions::default()
-    };
-    let mut group = c.benchmark_group("sync_20s");
-    group.sample_size(10);
-    for n in [4usize, 16, 64] {
-        let run = simulate(&mut network(n), &opts);
-        println!(
-            "arms {n}: {:?}, accepted steps {}, rhs evaluations {}",
-            run.outcome, run.stats.accepted, run.stats.rhs_evals
-        );
-        group.bench_function(format!("arms_{n}"), |b| {
-            b.iter(|| simulate(&mut network(n), &opts).stats.accepted)
-        });
+    for (name, method) in [
+        ("sync_20s", SimOptions::default().method),
+        ("sync_20s_dopri5", Method::DormandPrince45),
+    ] {
+        let opts = SimOptions {
+            dt_s: 0.05,
+            method,
+            ..SimOptions::default()
+        };
+        let mut group = c.benchmark_group(name);
+        group.sample_size(10);
+        for n in [4usize, 16, 64] {
+            let run = simulate(&mut network(n), &opts);
+            println!(
+                "{name}, arms {n}: {:?}, accepted steps {}, rhs evaluations {}, switches {}",
+                run.outcome, run.stats.accepted, run.stats.rhs_evals, run.stats.switches
+            );
+            group.bench_function(format!("arms_{n}"), |b| {
+                b.iter(|| simulate(&mut network(n), &opts).stats.accepted)
+            });
+        }
+        group.finish();
     }
-    group.finish();
 }
 
 criterion_group!(benches, bench);
