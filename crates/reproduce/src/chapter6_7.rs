@@ -27,9 +27,12 @@ use lacs_report::{Figure, LineStyle, Panel, ReportError, Series};
 /// The text's filter bandwidth, "20 (Hz)", in rad/s.
 pub const BANDWIDTH_20_HZ_RAD_S: f64 = 2.0 * std::f64::consts::PI * 20.0;
 
-/// Step cap for the runs at k = 2π·20 rad/s, whose explicit steps are ~1e-5 s: θ̂ or σ̂ rides
-/// its projection band (‖·‖ > θ_b − ε) in over 99 % of the accepted steps, where the radial mode
-/// of Proj (2.33), about −Γ·2yᵀθ̂/(2εθ_b − ε²), is stiff.
+/// Step cap for the runs at k = 2π·20 rad/s. Some θ̂ or σ̂ rides its projection band
+/// (‖·‖ > θ_b − ε, update outwards) in 98 % of the accepted Dormand–Prince steps of `net-sync`,
+/// where the radial mode of Proj (2.33), about −Γ·2yᵀθ̂/(2εθ_b − ε²), is stiff and holds
+/// explicit steps to ~1.5e-5 s (1.3–5.1 M steps per preset). The default `auto` solver hands
+/// those steps to the Rosenbrock–W method on the loop's projection Jacobians and needs 0.44–1.43 M
+/// attempted steps; the cap still leaves room for `simulation.solver="dormand-prince"`.
 const STIFF_MAX_STEPS: usize = 6_000_000;
 
 /// Our reading of "converge to synchronized trajectories" / "consensus": the largest pairwise
@@ -344,7 +347,7 @@ impl Study for Fig6_4 {
                 study,
                 serde_json::json!(format!("< {SYNC_LIMIT_RAD}")),
                 "rad",
-                "full mode only: k = 2π·20 rad/s needs ~1e-5 s explicit steps (about a minute)",
+                "full mode only: at k = 2π·20 rad/s the estimates ride their projection bands (about 10 s with the auto solver)",
             ));
         } else {
             let r20 = load(
@@ -559,7 +562,7 @@ impl Study for Fig7_2 {
                     study,
                     serde_json::json!(paper),
                     "rad",
-                    "full mode only: the ship-arm consensus run takes 20 s or more",
+                    "full mode only: the ship-arm consensus runs take about 20 s",
                 ));
             }
             out.text =
@@ -604,7 +607,7 @@ impl Study for Fig7_2 {
             Err(e) => return StudyOutput::failed(study, "fig7.2-run-20hz", &e),
         }
         out.text = format!(
-            "Unbiased prediction {:?} (joint order 1, 2, 3); the delayed protocol (7.6) from rest predicts {:?}. At k = 20 rad/s the arms do not settle: r grows and the explicit step size collapses (the run stops at its step cap). This is the continuous loop, not the integrator: Dormand–Prince at rtol 1e-6 and 1e-9 and fixed-step RK4 at h = 2e-6 s give the same joint angles to 1e-6 rad over the first 4 s, r growing from 7 to 18.6 within 1 s with no estimate near its projection bound. The reference loop (7.3)–(7.5) frozen at the initial angles is unstable below k ≈ 34 rad/s (see the reference-loop claims), and the same controller on double integrators I q̈ = u reaches the predicted consensus for I = 6 and grows for I = 8.5, where kω crosses 20·3/23. The consensus bias at k = 2π·20 rad/s is gravity's: measured 20 s runs (mean over arms at t = 20 s) give [−0.96, −0.37, 0.28] with the ship and gravity, [−1.44, −0.43, 0.38] with the sea forcing off, and [−0.453, −0.227, 0.368] with gravity off (sea on or off), which is the delayed-protocol prediction; no switch gives the paper's [−0.21, −0.09, 0.15], which is close to half the unbiased prediction in every joint (ratios 0.51, 0.50, 0.47).",
+            "Unbiased prediction {:?} (joint order 1, 2, 3); the delayed protocol (7.6) from rest predicts {:?}. At k = 20 rad/s the arms do not settle: r grows to about 100 and the run stops with |q| > 10 rad at t = 12.1 s (Dormand–Prince, with its steps held by the projection bands, reaches its step cap at t = 10.5 s first). This is the continuous loop, not the integrator: Dormand–Prince at rtol 1e-6 and 1e-9 and fixed-step RK4 at h = 2e-6 s give the same joint angles to 1e-6 rad over the first 4 s, r growing from 7 to 18.6 within 1 s with no estimate near its projection bound, and the auto solver stays within 6e-4 rad of Dormand–Prince up to t = 10.5 s. The reference loop (7.3)–(7.5) frozen at the initial angles is unstable below k ≈ 34 rad/s (see the reference-loop claims), and the same controller on double integrators I q̈ = u reaches the predicted consensus for I = 6 and grows for I = 8.5, where kω crosses 20·3/23. The consensus bias at k = 2π·20 rad/s is gravity's: measured 20 s runs (mean over arms at t = 20 s) give [−0.96, −0.37, 0.28] with the ship and gravity, [−1.44, −0.43, 0.38] with the sea forcing off, and [−0.453, −0.227, 0.368] with gravity off (sea on or off), which is the delayed-protocol prediction; no switch gives the paper's [−0.21, −0.09, 0.15], which is close to half the unbiased prediction in every joint (ratios 0.51, 0.50, 0.47).",
             predicted,
             sc.graph
                 .delayed_consensus(&sc.q0, 1.0)
