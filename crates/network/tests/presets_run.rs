@@ -4,7 +4,7 @@
 use lacs_network::{load_network_scenario, run_network};
 
 #[test]
-#[ignore = "about a second per preset in release, much longer in debug"]
+#[ignore = "up to 10 s per preset in release (the k = 20 rad/s consensus runs grow until |q| > 10 rad)"]
 fn presets_run_and_report() {
     for name in [
         "net-sync",
