@@ -40,11 +40,12 @@
 //!   L-stable Rosenbrock–W method of order 3(2), 4 stages and 4 right-hand-side evaluations per
 //!   step, with its 3rd-order continuous extension in the same dense history. A W-method keeps
 //!   its order with *any* Jacobian approximation W (tested with the exact Jacobian, W = 0 and an
-//!   unrelated matrix), so it takes the problem's [`DdeProblem::jacobian_estimate`]: a closed
-//!   loop hands over only its stiff block (the projection Jacobians of the adaptive laws) and
-//!   everything else is integrated explicitly. Only the rows and columns of W with a nonzero
-//!   entry are factorised (6 × 6 for a 3-input controller), so a step costs little more than its
-//!   four evaluations. Without an estimate, W is formed by forward differences.
+//!   unrelated matrix), so it takes the problem's [`DdeProblem::jacobian_estimate`] on the
+//!   diagonal blocks it declares in [`DdeProblem::stiff_blocks`]: a closed loop hands over only
+//!   its stiff blocks (the projection Jacobians of the adaptive laws, 3 × 3 each) and
+//!   everything else is integrated explicitly. Each block is factorised on its own, so a step
+//!   costs little more than its four evaluations and the cost grows with the number of blocks,
+//!   not with the square of the state. Without blocks, W is formed by forward differences.
 //! * [`Method::Auto`]: DOPRI5 with a stiffness test in the spirit of LSODA and of Hairer's
 //!   DOPRI5 stiffness detection, here on the problem's own estimate: after every accepted DOPRI5
 //!   step it evaluates ‖W‖∞; once h‖W‖∞ > 2 on two consecutive steps (DOPRI5's stability interval

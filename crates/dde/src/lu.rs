@@ -21,21 +21,11 @@ impl Lu {
         }
     }
 
-    /// Sets the order of the next factorisation to `n` (the storage grows only when `n` exceeds
-    /// every order used before).
-    pub(crate) fn resize(&mut self, n: usize) {
-        self.n = n;
-        if self.a.len() < n * n {
-            self.a.resize(n * n, 0.0);
-            self.piv.resize(n, 0);
-        }
-    }
-
     /// Factorises `diag · I − m` (`m` row-major n × n). False if a pivot is zero or not finite
     /// (the matrix is singular to working precision).
     pub(crate) fn factor_shifted(&mut self, diag: f64, m: &[f64]) -> bool {
         let n = self.n;
-        for (dst, src) in self.a[..n * n].iter_mut().zip(&m[..n * n]) {
+        for (dst, src) in self.a.iter_mut().zip(m) {
             *dst = -src;
         }
         for i in 0..n {

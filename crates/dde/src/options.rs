@@ -23,14 +23,14 @@ pub enum Method {
     /// Adaptive ROS34PW2 of Rang & Angermann (2005): a stiffly accurate, L-stable
     /// Rosenbrock–W method of order 3(2) with 4 stages (4 right-hand-side evaluations per step)
     /// and a 3rd-order continuous extension. As a W-method it keeps its order with any Jacobian
-    /// approximation, so it uses the problem's [`crate::DdeProblem::jacobian_estimate`] (a cheap,
-    /// possibly sparse stiff block) when there is one, and forward differences otherwise. Only
-    /// the rows and columns of the estimate that carry a nonzero entry are factorised.
+    /// approximation, so it uses the problem's [`crate::DdeProblem::jacobian_estimate`] on its
+    /// [`crate::DdeProblem::stiff_blocks`] (each factorised on its own; the rest of the state is
+    /// integrated explicitly) when there are any, and a forward-difference Jacobian otherwise.
     RosenbrockW,
     /// Dormand–Prince 5(4) while the loop is non-stiff, switching to [`Method::RosenbrockW`]
     /// while the steps of the explicit method are limited by stability, with the stiffness read
     /// from the problem's [`crate::DdeProblem::jacobian_estimate`] (plain DOPRI5 when the problem
-    /// offers none). See the crate docs for the switching rule.
+    /// declares no stiff blocks). See the crate docs for the switching rule.
     Auto,
 }
 
@@ -113,6 +113,20 @@ pub enum InputError {
         value: f64,
         /// What it must be.
         requirement: &'static str,
+    },
+    /// The stiff blocks of the problem overlap, are out of order, empty or outside the state.
+    #[error(
+        "stiff block #{index} = {start}..{end} must be non-empty, after the previous one and within the state of dimension {dim}"
+    )]
+    StiffBlock {
+        /// Position in [`crate::DdeProblem::stiff_blocks`].
+        index: usize,
+        /// First component.
+        start: usize,
+        /// One past the last component.
+        end: usize,
+        /// State dimension.
+        dim: usize,
     },
     /// A delay is negative or non-finite.
     #[error("delay #{index} = {value} must be finite and non-negative")]
@@ -214,7 +228,21 @@ pub(crate) fn validate_run(
     t_end: f64,
     delays: &[f64],
     output_times: &[f64],
+    stiff_blocks: &[std::ops::Range<usize>],
+    dim: usize,
 ) -> Result<(), InputError> {
+    let mut next_free = 0;
+    for (index, b) in stiff_blocks.iter().enumerate() {
+        if b.start < next_free || b.end <= b.start || b.end > dim {
+            return Err(InputError::StiffBlock {
+                index,
+                start: b.start,
+                end: b.end,
+                dim,
+            });
+        }
+        next_free = b.end;
+    }
     if !(t0.is_finite() && t_end.is_finite() && t_end >= t0) {
         return Err(InputError::Interval { t0, t_end });
     }

@@ -49,23 +49,29 @@ pub trait DdeProblem {
     /// Right-hand side. Called for trial stages of rejected steps too, so it must not change
     /// persistent state (scratch buffers are fine).
     fn rhs(&mut self, t: f64, x: &[f64], history: &dyn History, dx: &mut [f64]);
-    /// An estimate of the Jacobian ∂f/∂x(t, x) (row-major dim × dim, into `jac`, which arrives
-    /// zeroed) that captures the stiff part of the right-hand side; delayed arguments are held
-    /// fixed. Return false (the default) when the problem offers none.
+    /// The diagonal blocks of the state (disjoint ranges of components, in increasing order) on
+    /// which [`DdeProblem::jacobian_estimate`] writes an estimate of ∂f/∂x; the estimate is 0
+    /// outside them. Empty (the default) when the problem offers no estimate.
     ///
-    /// Any matrix is admissible: [`crate::Method::RosenbrockW`] keeps its order whatever the
+    /// Any estimate is admissible: [`crate::Method::RosenbrockW`] keeps its order whatever the
     /// estimate, which only decides which modes are treated implicitly (and so the stability).
-    /// Entries that are structurally zero should be left at 0: the solver factorises only the
-    /// rows and columns that carry a nonzero entry, so a sparse stiff block costs little.
+    /// The solver factorises each block on its own, so the cost grows with the blocks' sizes, not
+    /// with the state dimension: a closed loop declares the few components that make it stiff.
     /// [`crate::Method::Auto`] also reads the estimate's size to detect stiffness.
+    fn stiff_blocks(&self) -> Vec<std::ops::Range<usize>> {
+        Vec::new()
+    }
+    /// Writes the estimate of ∂f/∂x(t, x) on the [`DdeProblem::stiff_blocks`] into `blocks`:
+    /// block after block, each row-major (length Σ len², zeroed on entry), block b's entry
+    /// (i, j) ≈ ∂f_{s+i}/∂x_{s+j} with s its first component. Delayed arguments are held fixed.
+    /// Only called when the problem declares blocks.
     fn jacobian_estimate(
         &mut self,
         _t: f64,
         _x: &[f64],
         _history: &dyn History,
-        _jac: &mut [f64],
-    ) -> bool {
-        false
+        _blocks: &mut [f64],
+    ) {
     }
     /// Called after each accepted step at time t with the new state; may apply a discrete update
     /// to x (e.g. a running maximum stored as a state component). Return true if x was changed

@@ -352,12 +352,10 @@ impl Run<'_> {
                 if let Err(outcome) = self.accept(problem, t_new, landing, Some((&mut *w, 6))) {
                     return Leg::Done(outcome);
                 }
-                if let Some(m) = monitor.as_deref_mut() {
-                    match m.stiff_for_explicit(problem, &self.history, t_new, &self.x, h) {
-                        Some(true) => return Leg::Switch { h },
-                        Some(false) => {}
-                        None => monitor = None,
-                    }
+                if let Some(m) = monitor.as_deref_mut()
+                    && m.stiff_for_explicit(problem, &self.history, t_new, &self.x, h)
+                {
+                    return Leg::Switch { h };
                 }
             } else {
                 let h_next = hh / FACC1.min(fac11 / SAFE);
@@ -582,9 +580,10 @@ pub fn solve<P: DdeProblem + ?Sized>(
 ) -> Solution {
     let dim = problem.dim();
     let delays = problem.delays();
+    let stiff_blocks = problem.stiff_blocks();
     if let Err(e) = options
         .validate()
-        .and_then(|()| validate_run(t0, t_end, &delays, output_times))
+        .and_then(|()| validate_run(t0, t_end, &delays, output_times, &stiff_blocks, dim))
     {
         return Solution {
             dim,
@@ -638,8 +637,8 @@ pub fn solve<P: DdeProblem + ?Sized>(
             Method::DormandPrince45 => run.dormand_prince(problem),
             Method::Rk4 { h } => run.rk4(problem, h),
             Method::Rodas4 => run.rodas(problem),
-            Method::RosenbrockW => run.rosenbrock_w(problem),
-            Method::Auto => run.auto(problem),
+            Method::RosenbrockW => run.rosenbrock_w(problem, stiff_blocks),
+            Method::Auto => run.auto(problem, stiff_blocks),
         }
     };
     run.stats.peak_history_steps = run.history.peak();

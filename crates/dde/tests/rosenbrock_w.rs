@@ -47,14 +47,15 @@ impl DdeProblem for Smooth {
         dx[1] = -x[0];
         dx[2] = x[2] * (1.0 - x[2]);
     }
-    fn jacobian_estimate(&mut self, _t: f64, _x: &[f64], _h: &dyn History, j: &mut [f64]) -> bool {
+    fn stiff_blocks(&self) -> Vec<std::ops::Range<usize>> {
         match self.0 {
-            Estimate::Absent => false,
-            Estimate::Zero => true,
-            Estimate::Unrelated => {
-                j.copy_from_slice(&[-3.0, 0.5, 0.0, 2.0, -1.0, 0.25, 0.0, 0.7, -2.0]);
-                true
-            }
+            Estimate::Absent => Vec::new(),
+            Estimate::Zero | Estimate::Unrelated => vec![0..3],
+        }
+    }
+    fn jacobian_estimate(&mut self, _t: f64, _x: &[f64], _h: &dyn History, j: &mut [f64]) {
+        if let Estimate::Unrelated = self.0 {
+            j.copy_from_slice(&[-3.0, 0.5, 0.0, 2.0, -1.0, 0.25, 0.0, 0.7, -2.0]);
         }
     }
 }
@@ -183,7 +184,7 @@ fn delayed_problem_matches_method_of_steps() {
 /// A slow oscillator (x1, x2) driving a fast component x3 that is pulled towards x1 only while
 /// x1 > 0.5, as an estimate is pulled back inside its projection band:
 /// x3' = −a(x1)(x3 − x1) with a = 10⁵ for x1 > 0.5, else 0, x(0) = (1, 0, 0). The estimate is
-/// the row of x3' (∂x3'/∂x1 = a, ∂x3'/∂x3 = −a) and 0 elsewhere.
+/// the block of (x1, x2, x3) with the row of x3' (∂x3'/∂x1 = a, ∂x3'/∂x3 = −a), 0 elsewhere.
 struct Intermittent {
     estimates: bool,
 }
@@ -209,13 +210,16 @@ impl DdeProblem for Intermittent {
         dx[1] = -x[0];
         dx[2] = -rate(x[0]) * (x[2] - x[0]);
     }
-    fn jacobian_estimate(&mut self, _t: f64, x: &[f64], _h: &dyn History, j: &mut [f64]) -> bool {
-        if !self.estimates {
-            return false;
+    fn stiff_blocks(&self) -> Vec<std::ops::Range<usize>> {
+        if self.estimates {
+            vec![0..3]
+        } else {
+            Vec::new()
         }
+    }
+    fn jacobian_estimate(&mut self, _t: f64, x: &[f64], _h: &dyn History, j: &mut [f64]) {
         j[6] = rate(x[0]);
         j[8] = -rate(x[0]);
-        true
     }
 }
 
@@ -260,4 +264,35 @@ fn auto_switches_both_ways_and_beats_the_explicit_method() {
         auto.stats,
         dp5.stats
     );
+}
+
+/// Overlapping stiff blocks are refused before the first step, naming the block.
+#[test]
+fn overlapping_stiff_blocks_are_invalid_input() {
+    struct Overlap;
+    impl DdeProblem for Overlap {
+        fn dim(&self) -> usize {
+            4
+        }
+        fn delays(&self) -> Vec<f64> {
+            Vec::new()
+        }
+        fn initial_history(&self, _t: f64, out: &mut [f64]) {
+            out.fill(1.0);
+        }
+        fn rhs(&mut self, _t: f64, x: &[f64], _h: &dyn History, dx: &mut [f64]) {
+            dx.iter_mut().zip(x).for_each(|(d, v)| *d = -v);
+        }
+        fn stiff_blocks(&self) -> Vec<std::ops::Range<usize>> {
+            vec![0..2, 1..3]
+        }
+    }
+    for method in [Method::Auto, Method::RosenbrockW] {
+        let sol = solve(&mut Overlap, 0.0, 1.0, &[1.0], &opts(method, 1e-6, 1e-9));
+        let Outcome::InvalidInput(e) = &sol.outcome else {
+            panic!("{method:?}: {:?}", sol.outcome);
+        };
+        assert!(e.to_string().contains("stiff block #1 = 1..3"), "{e}");
+        assert!(sol.t.is_empty());
+    }
 }

@@ -168,8 +168,6 @@ pub struct NetworkLoop {
     /// link by link in [`Links::incoming`] order, n per link (consensus modes).
     delayed_t: f64,
     delayed_q: Vec<f64>,
-    /// ∂θ̂'/∂θ̂ then ∂σ̂'/∂σ̂ of one robot, n × n each (scratch of the Jacobian estimate).
-    estimate_blocks: Vec<f64>,
 }
 
 fn inf_norm(v: &[f64]) -> f64 {
@@ -275,7 +273,6 @@ impl NetworkLoop {
             last_norms: vec![0.0; big_n],
             delayed_t: f64::NAN,
             delayed_q: Vec::new(),
-            estimate_blocks: vec![0.0; 2 * n * n],
         };
         let links = (0..big_n)
             .map(|i| lp.config.links.incoming(i).len())
@@ -527,38 +524,38 @@ impl DdeProblem for NetworkLoop {
         dx[self.m_index..].fill(0.0);
     }
 
+    /// Two stiff blocks per robot: its θ̂_i and its σ̂_i (see [`DdeProblem::jacobian_estimate`]).
+    fn stiff_blocks(&self) -> Vec<std::ops::Range<usize>> {
+        let n = self.n;
+        self.offsets
+            .iter()
+            .flat_map(|&off| [off + n..off + 2 * n, off + 2 * n..off + 3 * n])
+            .collect()
+    }
+
     /// For every robot i, the blocks ∂θ̂_i'/∂θ̂_i = Γ ∂Proj(θ̂_i, y_θ,i)/∂θ̂_i and
     /// ∂σ̂_i'/∂σ̂_i = Γ ∂Proj(σ̂_i, y_σ,i)/∂σ̂_i of its laws (6.22)–(6.23) at the prediction error
     /// r̂_i − r_i(t) and the running maximum max(m_i, ‖r_i(t)‖∞) that [`DdeProblem::rhs`] uses
-    /// (from `lacs_control::AdaptiveController::estimate_jacobian`), on the diagonal at robot
-    /// i's estimate offsets; every other entry stays 0. Nonzero only for an estimate inside its
-    /// band with an outward update. Delayed neighbour values are read as in the right-hand side
-    /// but not kept, so the running-maximum update is unaffected.
-    fn jacobian_estimate(
-        &mut self,
-        t: f64,
-        x: &[f64],
-        history: &dyn History,
-        jac: &mut [f64],
-    ) -> bool {
+    /// (from `lacs_control::AdaptiveController::estimate_jacobian`). Nonzero only for an
+    /// estimate inside its band with an outward update. Delayed neighbour values are read as in
+    /// the right-hand side but not kept, so the running-maximum update is unaffected.
+    fn jacobian_estimate(&mut self, t: f64, x: &[f64], history: &dyn History, blocks: &mut [f64]) {
         let n = self.n;
-        let dim = self.m_index + self.robots.len();
         self.tracking(t, x, history, false);
-        let (d_theta, d_sigma) = self.estimate_blocks.split_at_mut(n * n);
-        for (i, c) in self.controllers.iter().enumerate() {
+        // Controller state [r̂ | θ̂ | σ̂ | filters] with m = n inputs: robot i's blocks θ̂_i, σ̂_i
+        // are the (2i)-th and (2i+1)-th stiff blocks, n × n each.
+        for ((i, c), pair) in self
+            .controllers
+            .iter()
+            .enumerate()
+            .zip(blocks.chunks_exact_mut(2 * n * n))
+        {
             let off = self.offsets[i];
             let ri = &self.r[i * n..(i + 1) * n];
             let r_max = x[self.m_index + i].max(inf_norm(ri));
+            let (d_theta, d_sigma) = pair.split_at_mut(n * n);
             c.estimate_jacobian(&x[off..off + c.state_dim()], ri, r_max, d_theta, d_sigma);
-            // Controller state [r̂ | θ̂ | σ̂ | filters], with m = n inputs.
-            for (start, block) in [(off + n, &*d_theta), (off + 2 * n, &*d_sigma)] {
-                for row in 0..n {
-                    let at = (start + row) * dim + start;
-                    jac[at..at + n].copy_from_slice(&block[row * n..(row + 1) * n]);
-                }
-            }
         }
-        true
     }
 
     fn after_step(&mut self, t: f64, x: &mut [f64]) -> bool {

@@ -81,13 +81,31 @@ fn banded_state(lp: &NetworkLoop) -> (Vec<f64>, [[Block; 2]; 4]) {
     (x, expected)
 }
 
+/// The loop's block estimate scattered into a dense row-major dim × dim matrix.
+fn dense_estimate(lp: &mut NetworkLoop, t: f64, x: &[f64], history: &dyn History) -> Vec<f64> {
+    let dim = lp.dim();
+    let blocks = lp.stiff_blocks();
+    let mut buf = vec![0.0; blocks.iter().map(|b| b.len() * b.len()).sum()];
+    lp.jacobian_estimate(t, x, history, &mut buf);
+    let mut jac = vec![0.0; dim * dim];
+    let mut at = 0;
+    for b in &blocks {
+        for i in b.clone() {
+            for j in b.clone() {
+                jac[i * dim + j] = buf[at];
+                at += 1;
+            }
+        }
+    }
+    jac
+}
+
 /// Largest |J − J_fd| over rows and columns of the estimates of every arm, the largest |J| there,
 /// and the largest |J| anywhere else (which must be 0).
 fn compare(lp: &mut NetworkLoop, x: &[f64], t: f64) -> (f64, f64, f64, Vec<f64>) {
     let dim = lp.dim();
     let history = Constant(x.to_vec());
-    let mut jac = vec![0.0; dim * dim];
-    assert!(lp.jacobian_estimate(t, x, &history, &mut jac));
+    let jac = dense_estimate(lp, t, x, &history);
     let est: Vec<usize> = (0..lp.robots())
         .flat_map(|i| {
             let (a, b) = estimate_indices(lp, i);
@@ -207,8 +225,7 @@ fn estimate_does_not_disturb_the_consensus_running_max() {
             far[k] += 5.0;
         }
     }
-    let mut jac = vec![0.0; dim * dim];
-    assert!(lp.jacobian_estimate(1.5, &x0, &Constant(far), &mut jac));
+    dense_estimate(&mut lp, 1.5, &x0, &Constant(far));
     let mut accepted = x0.clone();
     lp.after_step(1.5, &mut accepted);
     assert_eq!(accepted[m1], x0[m1], "m_1 must keep r_1(0)'s norm");

@@ -189,15 +189,18 @@ impl DdeProblem for BandCount {
     fn after_step(&mut self, t: f64, x: &mut [f64]) -> bool {
         let changed = self.inner.after_step(t, x);
         // Sync modes only: r_i needs no delayed values, so a frozen history is exact.
-        self.jac.fill(0.0);
         let history = Frozen(x.to_vec());
+        let blocks = self.inner.stiff_blocks();
+        self.jac.fill(0.0);
         self.inner.jacobian_estimate(t, x, &history, &mut self.jac);
-        let dim = self.inner.dim();
-        let rho = self
-            .jac
-            .chunks_exact(dim)
-            .map(|row| row.iter().map(|v| v.abs()).sum::<f64>())
-            .fold(0.0, f64::max);
+        let mut rho: f64 = 0.0;
+        let mut at = 0;
+        for b in &blocks {
+            for _ in b.clone() {
+                rho = rho.max(self.jac[at..at + b.len()].iter().map(|v| v.abs()).sum());
+                at += b.len();
+            }
+        }
         self.steps += 1;
         if rho > 0.0 {
             self.in_band += 1;
@@ -230,10 +233,10 @@ fn band_occupancy_of_the_dormand_prince_steps() {
         s.push("simulation.solver=\"dormand-prince\"".into());
         let sc = load_network_scenario("net-sync", &s).unwrap();
         let inner = build_network_loop(&sc).unwrap();
-        let dim = inner.dim();
+        let entries = inner.stiff_blocks().iter().map(|b| b.len() * b.len()).sum();
         let mut p = BandCount {
             inner,
-            jac: vec![0.0; dim * dim],
+            jac: vec![0.0; entries],
             t_prev: 0.0,
             steps: 0,
             in_band: 0,

@@ -145,8 +145,6 @@ pub struct ClosedLoop {
     u_plant: Vec<f64>,
     u_pred: Vec<f64>,
     d_rows: Vec<f64>,
-    /// Scratch of the Jacobian estimate: ∂θ̂'/∂θ̂ and ∂σ̂'/∂σ̂, m × m each.
-    estimate_blocks: Vec<f64>,
 }
 
 /// A wiring error: dimensions of plant, controller and reference disagree.
@@ -329,7 +327,6 @@ impl ClosedLoop {
             u_plant: vec![0.0; m],
             u_pred: vec![0.0; m],
             d_rows,
-            estimate_blocks: vec![0.0; 2 * m * m],
             plant,
             controller,
             config,
@@ -728,20 +725,25 @@ impl DdeProblem for ClosedLoop {
         }
     }
 
-    /// The stiff block of the loop: ∂θ̂'/∂θ̂ and ∂σ̂'/∂σ̂ of the adaptive laws (2.74)–(2.75) at the
-    /// current r̃ and ‖r_t‖∞ (see [`AdaptiveController::estimate_jacobian`]), 0 elsewhere. Inside
-    /// a projection band their radial eigenvalue −2Γ yᵀx / (2εx_b − ε²) reaches −10⁵…−10⁶ s⁻¹
-    /// at Γ = 10⁶, which is what holds an explicit method's steps; everything else in the loop is
-    /// slow enough for explicit stages. A baseline controller has no such block (none offered).
-    fn jacobian_estimate(
-        &mut self,
-        t: f64,
-        x: &[f64],
-        _history: &dyn History,
-        jac: &mut [f64],
-    ) -> bool {
+    /// The stiff blocks of the loop: θ̂ and σ̂ of the adaptive controller (none for a baseline).
+    /// Inside a projection band their radial eigenvalue −2Γ yᵀx / (2εx_b − ε²) reaches
+    /// −10⁵…−10⁶ s⁻¹ at Γ = 10⁶, which is what holds an explicit method's steps; everything else
+    /// in the loop is slow enough for explicit stages.
+    fn stiff_blocks(&self) -> Vec<std::ops::Range<usize>> {
+        match &self.controller {
+            LoopController::Adaptive(c) => {
+                let (start, m) = (self.np + c.n(), c.m());
+                vec![start..start + m, start + m..start + 2 * m]
+            }
+            LoopController::Baseline(_) => Vec::new(),
+        }
+    }
+
+    /// ∂θ̂'/∂θ̂ and ∂σ̂'/∂σ̂ of the adaptive laws (2.74)–(2.75) at the current r̃ and ‖r_t‖∞ (see
+    /// [`AdaptiveController::estimate_jacobian`]).
+    fn jacobian_estimate(&mut self, t: f64, x: &[f64], _history: &dyn History, blocks: &mut [f64]) {
         let LoopController::Adaptive(c) = &self.controller else {
-            return false;
+            return;
         };
         let (np, nc) = (self.np, self.nc);
         Self::tracking(
@@ -754,17 +756,9 @@ impl DdeProblem for ClosedLoop {
             &mut self.yd_dot,
         );
         let r_max = x[np + nc].max(inf_norm(&self.r));
-        let (n, m) = (c.n(), c.m());
-        let (d_theta, d_sigma) = self.estimate_blocks.split_at_mut(m * m);
+        let m = c.m();
+        let (d_theta, d_sigma) = blocks.split_at_mut(m * m);
         c.estimate_jacobian(&x[np..np + nc], &self.r, r_max, d_theta, d_sigma);
-        let dim = np + nc + 1;
-        for (offset, block) in [(np + n, &*d_theta), (np + n + m, &*d_sigma)] {
-            for i in 0..m {
-                let row = (offset + i) * dim + offset;
-                jac[row..row + m].copy_from_slice(&block[i * m..(i + 1) * m]);
-            }
-        }
-        true
     }
 
     fn monitor_norm(&self, _t: f64, x: &[f64]) -> f64 {

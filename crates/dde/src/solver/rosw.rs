@@ -5,6 +5,8 @@
 //! [`Method::Auto`]: crate::Method::Auto
 
 use super::{FIXED_POINT_ITERS, FIXED_POINT_TOL, Leg, Run, Work, all_finite, non_finite};
+use std::ops::Range;
+
 use crate::history::{DenseHistory, NCOEF};
 use crate::lu::Lu;
 use crate::problem::DdeProblem;
@@ -27,34 +29,66 @@ const EXIT_RATIO: f64 = 1.0;
 /// See [`EXIT_RATIO`].
 const EXIT_STEPS: usize = 5;
 
-/// ‖m‖∞ (largest absolute row sum) of a row-major dim × dim matrix.
-fn inf_norm(m: &[f64], dim: usize) -> f64 {
-    if dim == 0 {
-        return 0.0;
+/// The stiff blocks of an estimate and where each block's entries start in the buffer.
+#[derive(Debug, Clone)]
+struct Blocks {
+    ranges: Vec<Range<usize>>,
+    offsets: Vec<usize>,
+    len: usize,
+}
+
+impl Blocks {
+    fn new(ranges: Vec<Range<usize>>) -> Self {
+        let mut offsets = Vec::with_capacity(ranges.len());
+        let mut len = 0;
+        for r in &ranges {
+            offsets.push(len);
+            len += r.len() * r.len();
+        }
+        Self {
+            ranges,
+            offsets,
+            len,
+        }
     }
-    m.chunks_exact(dim)
-        .map(|row| row.iter().map(|v| v.abs()).sum::<f64>())
-        .fold(0.0, f64::max)
+
+    /// ‖W‖∞ (largest absolute row sum) of the block-diagonal estimate in `buf`; NaN if an entry
+    /// is not finite.
+    fn inf_norm(&self, buf: &[f64]) -> f64 {
+        let mut rho: f64 = 0.0;
+        for (r, &o) in self.ranges.iter().zip(&self.offsets) {
+            let s = r.len();
+            for row in buf[o..o + s * s].chunks_exact(s) {
+                let sum: f64 = row.iter().map(|v| v.abs()).sum();
+                if !sum.is_finite() {
+                    return f64::NAN;
+                }
+                rho = rho.max(sum);
+            }
+        }
+        rho
+    }
 }
 
 /// The stiffness test of [`crate::Method::Auto`], on the size of the problem's Jacobian
 /// estimate times the step, with hysteresis between the two directions.
 pub(super) struct Stiffness {
+    blocks: Blocks,
     jac: Vec<f64>,
     count: usize,
 }
 
 impl Stiffness {
-    pub(super) fn new(dim: usize) -> Self {
+    fn new(blocks: Blocks) -> Self {
         Self {
-            jac: vec![0.0; dim * dim],
+            jac: vec![0.0; blocks.len],
+            blocks,
             count: 0,
         }
     }
 
-    /// After an accepted DOPRI5 step to (t, x) with next step `h`: `Some(true)` once the steps
-    /// have been stability-limited for [`ENTER_STEPS`] steps, `None` if the problem offers no
-    /// Jacobian estimate (the test is then off for the rest of the run).
+    /// After an accepted DOPRI5 step to (t, x) with next step `h`: true once the steps have been
+    /// stability-limited for [`ENTER_STEPS`] steps.
     pub(super) fn stiff_for_explicit<P: DdeProblem + ?Sized>(
         &mut self,
         problem: &mut P,
@@ -62,12 +96,10 @@ impl Stiffness {
         t: f64,
         x: &[f64],
         h: f64,
-    ) -> Option<bool> {
+    ) -> bool {
         self.jac.fill(0.0);
-        if !problem.jacobian_estimate(t, x, history, &mut self.jac) {
-            return None;
-        }
-        let rho = inf_norm(&self.jac, x.len());
+        problem.jacobian_estimate(t, x, history, &mut self.jac);
+        let rho = self.blocks.inf_norm(&self.jac);
         self.count = if h * rho > ENTER_RATIO {
             self.count + 1
         } else {
@@ -77,7 +109,7 @@ impl Stiffness {
         if stiff {
             self.count = 0;
         }
-        Some(stiff)
+        stiff
     }
 
     /// After an accepted W step whose Jacobian estimate had ‖W‖∞ = `rho`, with next step `h`:
@@ -96,23 +128,29 @@ impl Stiffness {
     }
 }
 
+/// Where W comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Source {
+    /// The problem's [`DdeProblem::jacobian_estimate`] on its stiff blocks.
+    Estimate,
+    /// Forward differences of f: one dense block over the whole state.
+    Differences,
+}
+
 /// Buffers of the W-method, allocated once per solve.
 struct WWork {
+    source: Source,
+    blocks: Blocks,
     /// f(t_n, x_n).
     f0: Vec<f64>,
-    /// The Jacobian estimate W at (t_n, x_n), row-major dim × dim.
+    /// W at (t_n, x_n) on the blocks, block after block, row-major.
     jac: Vec<f64>,
     /// ‖W‖∞.
     rho: f64,
-    /// Indices whose row or column of W carries a nonzero entry; the others are explicit.
-    active: Vec<usize>,
-    /// Scratch of [`WWork::compress`]: whether an index is active.
-    marks: Vec<bool>,
-    /// W restricted to `active` × `active`, row-major.
-    sub_jac: Vec<f64>,
-    /// A right-hand side restricted to `active`.
+    /// One factorisation of I/(hγ) − W_b per block.
+    lus: Vec<Lu>,
+    /// A right-hand side restricted to a block.
     sub: Vec<f64>,
-    lu: Lu,
     k: [Vec<f64>; 4],
     /// Stage argument.
     ys: Vec<f64>,
@@ -125,16 +163,24 @@ struct WWork {
 }
 
 impl WWork {
-    fn new(dim: usize) -> Self {
+    /// Buffers for the problem's stiff blocks, or for one dense difference block when it
+    /// declares none.
+    fn new(dim: usize, stiff_blocks: Vec<Range<usize>>) -> Self {
+        let (source, ranges) = if stiff_blocks.is_empty() {
+            (Source::Differences, std::iter::once(0..dim).collect())
+        } else {
+            (Source::Estimate, stiff_blocks)
+        };
+        let blocks = Blocks::new(ranges);
+        let widest = blocks.ranges.iter().map(|r| r.len()).max().unwrap_or(0);
         Self {
+            source,
+            lus: blocks.ranges.iter().map(|r| Lu::new(r.len())).collect(),
+            jac: vec![0.0; blocks.len],
+            blocks,
             f0: vec![0.0; dim],
-            jac: vec![0.0; dim * dim],
             rho: 0.0,
-            active: Vec::with_capacity(dim),
-            marks: vec![false; dim],
-            sub_jac: vec![0.0; dim * dim],
-            sub: vec![0.0; dim],
-            lu: Lu::new(dim),
+            sub: vec![0.0; widest],
             k: std::array::from_fn(|_| vec![0.0; dim]),
             ys: vec![0.0; dim],
             dy: vec![0.0; dim],
@@ -144,59 +190,31 @@ impl WWork {
         }
     }
 
-    /// The active set of `jac`, the restricted matrix and ‖W‖∞, in one branch-free pass over the
-    /// entries. False if an entry is not finite.
-    fn compress(&mut self) -> bool {
-        let dim = self.f0.len();
-        self.marks.fill(false);
-        self.rho = 0.0;
-        let mut total = 0.0;
-        for (i, row) in self.jac.chunks_exact(dim).enumerate() {
-            let mut sum = 0.0;
-            let mut any = false;
-            for (mark, v) in self.marks.iter_mut().zip(row) {
-                let nonzero = *v != 0.0;
-                *mark |= nonzero;
-                any |= nonzero;
-                sum += v.abs();
-            }
-            self.marks[i] |= any;
-            self.rho = self.rho.max(sum);
-            total += sum;
-        }
-        self.active.clear();
-        self.active.extend((0..dim).filter(|&i| self.marks[i]));
-        let s = self.active.len();
-        for (a, &i) in self.active.iter().enumerate() {
-            for (b, &j) in self.active.iter().enumerate() {
-                self.sub_jac[a * s + b] = self.jac[i * dim + j];
-            }
-        }
-        // A NaN or infinite entry makes the sum of absolute values non-finite.
-        total.is_finite()
-    }
-
-    /// Factorises I/(hγ) − W on the active set. False if it is singular.
+    /// Factorises I/(hγ) − W_b for every block. False if one is singular.
     fn factor(&mut self, hh: f64) -> bool {
-        let s = self.active.len();
-        self.lu.resize(s);
-        s == 0
-            || self
-                .lu
-                .factor_shifted(1.0 / (hh * GAMMA), &self.sub_jac[..s * s])
+        let diag = 1.0 / (hh * GAMMA);
+        let Self {
+            blocks, jac, lus, ..
+        } = self;
+        blocks
+            .ranges
+            .iter()
+            .zip(&blocks.offsets)
+            .zip(lus.iter_mut())
+            .all(|((r, &o), lu)| lu.factor_shifted(diag, &jac[o..o + r.len() * r.len()]))
     }
 }
 
 /// Stage `i` of ROS34PW2: k_i = (I − hγW)⁻¹ h (f + W g) with `f` = `r.dy` (or `r.f0` for the
-/// first stage, which has g = 0). Off the active set W's rows and columns vanish, so there
-/// k_i = h f; on it (I/(hγ) − W) k = (f + W g)/γ is solved with the factors in `r.lu`.
+/// first stage, which has g = 0). Outside the blocks W vanishes, so there k_i = h f; on each
+/// block (I/(hγ) − W_b) k = (f + W_b g)/γ is solved with its factors.
 fn stage(r: &mut WWork, i: usize, hh: f64) {
     let WWork {
+        blocks,
         f0,
-        active,
-        sub_jac,
+        jac,
+        lus,
         sub,
-        lu,
         k,
         dy,
         g,
@@ -207,25 +225,23 @@ fn stage(r: &mut WWork, i: usize, hh: f64) {
     for (kc, fc) in ki.iter_mut().zip(f) {
         *kc = hh * fc;
     }
-    let s = active.len();
-    if s == 0 {
-        return;
-    }
-    for (a, &c) in active.iter().enumerate() {
-        let mut v = f[c];
-        if i > 0 {
-            let row = &sub_jac[a * s..(a + 1) * s];
-            v += row
-                .iter()
-                .zip(active.iter())
-                .map(|(w, &j)| w * g[j])
-                .sum::<f64>();
+    for ((range, &o), lu) in blocks.ranges.iter().zip(&blocks.offsets).zip(lus.iter()) {
+        let s = range.len();
+        let w = &jac[o..o + s * s];
+        let (fb, gb) = (&f[range.clone()], &g[range.clone()]);
+        for (a, v) in sub[..s].iter_mut().enumerate() {
+            let mut acc = fb[a];
+            if i > 0 {
+                acc += w[a * s..(a + 1) * s]
+                    .iter()
+                    .zip(gb)
+                    .map(|(wa, gc)| wa * gc)
+                    .sum::<f64>();
+            }
+            *v = acc / GAMMA;
         }
-        sub[a] = v / GAMMA;
-    }
-    lu.solve(&mut sub[..s]);
-    for (a, &c) in active.iter().enumerate() {
-        ki[c] = sub[a];
+        lu.solve(&mut sub[..s]);
+        ki[range.clone()].copy_from_slice(&sub[..s]);
     }
 }
 
@@ -252,28 +268,32 @@ fn increment(v: f64) -> f64 {
 }
 
 impl Run<'_> {
-    /// W at the present: the problem's estimate, or forward differences of f (one evaluation
-    /// per column) when it offers none; then its active set. False if an entry is not finite.
+    /// W at the present: the problem's estimate on its blocks, or forward differences of f (one
+    /// evaluation per column) when it declares none; then ‖W‖∞. False if an entry is not finite.
     fn w_jacobian<P: DdeProblem + ?Sized>(&mut self, problem: &mut P, r: &mut WWork) -> bool {
         let dim = self.x.len();
         let t = self.t;
         r.jac.fill(0.0);
-        if !problem.jacobian_estimate(t, &self.x, &self.history, &mut r.jac) {
-            r.ys.copy_from_slice(&self.x);
-            for j in 0..dim {
-                let saved = r.ys[j];
-                r.ys[j] = saved + increment(saved);
-                let delta = r.ys[j] - saved;
-                problem.rhs(t, &r.ys, &self.history, &mut r.dy);
-                r.ys[j] = saved;
-                for i in 0..dim {
-                    r.jac[i * dim + j] = (r.dy[i] - r.f0[i]) / delta;
+        match r.source {
+            Source::Estimate => problem.jacobian_estimate(t, &self.x, &self.history, &mut r.jac),
+            Source::Differences => {
+                r.ys.copy_from_slice(&self.x);
+                for j in 0..dim {
+                    let saved = r.ys[j];
+                    r.ys[j] = saved + increment(saved);
+                    let delta = r.ys[j] - saved;
+                    problem.rhs(t, &r.ys, &self.history, &mut r.dy);
+                    r.ys[j] = saved;
+                    for i in 0..dim {
+                        r.jac[i * dim + j] = (r.dy[i] - r.f0[i]) / delta;
+                    }
                 }
+                self.stats.rhs_evals += dim;
             }
-            self.stats.rhs_evals += dim;
         }
         self.stats.jacobians += 1;
-        r.compress()
+        r.rho = r.blocks.inf_norm(&r.jac);
+        r.rho.is_finite()
     }
 
     /// The four stages of a ROS34PW2 step from the present to `t_new` with I/(hγ) − W factorised;
@@ -340,14 +360,18 @@ impl Run<'_> {
     }
 
     /// [`crate::Method::RosenbrockW`] for the whole run.
-    pub(super) fn rosenbrock_w<P: DdeProblem + ?Sized>(&mut self, problem: &mut P) -> Outcome {
+    pub(super) fn rosenbrock_w<P: DdeProblem + ?Sized>(
+        &mut self,
+        problem: &mut P,
+        stiff_blocks: Vec<Range<usize>>,
+    ) -> Outcome {
         let dim = self.x.len();
         let mut w = Work::new(dim);
         let h = match self.first_stage_and_step(problem, &mut w) {
             Ok(h) => h,
             Err(outcome) => return outcome,
         };
-        let mut r = WWork::new(dim);
+        let mut r = WWork::new(dim, stiff_blocks);
         r.f0.copy_from_slice(&w.k[0]);
         match self.rosenbrock_w_leg(problem, &mut r, h, None) {
             Leg::Done(outcome) => outcome,
@@ -356,12 +380,19 @@ impl Run<'_> {
     }
 
     /// [`crate::Method::Auto`]: DOPRI5 legs and ROS34PW2 legs, alternating at the switches of
-    /// the stiffness test.
-    pub(super) fn auto<P: DdeProblem + ?Sized>(&mut self, problem: &mut P) -> Outcome {
+    /// the stiffness test; plain DOPRI5 when the problem declares no stiff blocks.
+    pub(super) fn auto<P: DdeProblem + ?Sized>(
+        &mut self,
+        problem: &mut P,
+        stiff_blocks: Vec<Range<usize>>,
+    ) -> Outcome {
+        if stiff_blocks.is_empty() {
+            return self.dormand_prince(problem);
+        }
         let dim = self.x.len();
         let mut w = Work::new(dim);
-        let mut r = WWork::new(dim);
-        let mut monitor = Stiffness::new(dim);
+        let mut monitor = Stiffness::new(Blocks::new(stiff_blocks.clone()));
+        let mut r = WWork::new(dim, stiff_blocks);
         let mut h = match self.first_stage_and_step(problem, &mut w) {
             Ok(h) => h,
             Err(outcome) => return outcome,
