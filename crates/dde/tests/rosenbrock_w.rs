@@ -50,7 +50,7 @@ impl DdeProblem for Smooth {
     fn stiff_blocks(&self) -> Vec<std::ops::Range<usize>> {
         match self.0 {
             Estimate::Absent => Vec::new(),
-            Estimate::Zero | Estimate::Unrelated => vec![0..3],
+            Estimate::Zero | Estimate::Unrelated => std::iter::once(0..3).collect(),
         }
     }
     fn jacobian_estimate(&mut self, _t: f64, _x: &[f64], _h: &dyn History, j: &mut [f64]) {
@@ -212,7 +212,7 @@ impl DdeProblem for Intermittent {
     }
     fn stiff_blocks(&self) -> Vec<std::ops::Range<usize>> {
         if self.estimates {
-            vec![0..3]
+            std::iter::once(0..3).collect()
         } else {
             Vec::new()
         }
