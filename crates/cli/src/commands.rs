@@ -60,9 +60,15 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
         "input_delay_s": sc.input_delay_s,
         "metrics": metrics,
         "integrator": {
+            "solver": match sc.simulation.fixed_step {
+                Some(_) => "rk4",
+                None => sc.simulation.solver.name(),
+            },
             "accepted_steps": res.stats.accepted,
             "rejected_steps": res.stats.rejected,
             "rhs_evaluations": res.stats.rhs_evals,
+            "jacobians": res.stats.jacobians,
+            "switches": res.stats.switches,
         },
     });
     dir.write(

@@ -43,3 +43,15 @@ fn auto_matches_dormand_prince_on_the_projection_band_with_less_work() {
     }
     assert!(worst < 1e-4, "largest joint-angle difference {worst:e} rad");
 }
+
+/// Every accepted `simulation.solver` value maps to the method whose name it is, and the default
+/// is `auto`.
+#[test]
+fn solver_names_round_trip_and_default_is_auto() {
+    for name in ["auto", "dormand-prince", "rosenbrock-w", "rodas4"] {
+        let sc = lacs_scenario::load("ship-sine", &[format!("simulation.solver={name}")]).unwrap();
+        assert_eq!(sc.simulation.solver.name(), name);
+    }
+    let default = lacs_scenario::load("ship-sine", &[]).unwrap();
+    assert_eq!(default.simulation.solver, lacs_sim::Solver::Auto);
+}

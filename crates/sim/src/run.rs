@@ -46,6 +46,18 @@ pub enum Solver {
     Auto,
 }
 
+impl Solver {
+    /// The method's name in scenario files (`simulation.solver`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Solver::DormandPrince45 => "dormand-prince",
+            Solver::Rodas4 => "rodas4",
+            Solver::RosenbrockW => "rosenbrock-w",
+            Solver::Auto => "auto",
+        }
+    }
+}
+
 impl Default for SimOptions {
     fn default() -> Self {
         Self {
