@@ -31,6 +31,39 @@ fn non_finite(t: f64) -> Outcome {
     }
 }
 
+/// Finite-difference increment of RODAS for a value `v`: √(u · max(10⁻⁵, |v|)).
+fn increment(v: f64) -> f64 {
+    (f64::EPSILON * v.abs().max(1e-5)).sqrt()
+}
+
+impl Run<'_> {
+    /// ∂f/∂x at the present by forward differences, one right-hand-side evaluation per column
+    /// against the current history, with `f0` = f(t_n, x_n), into `jac` (row-major); `ys` and
+    /// `dy` are scratch of the state's length.
+    fn difference_jacobian<P: DdeProblem + ?Sized>(
+        &mut self,
+        problem: &mut P,
+        f0: &[f64],
+        ys: &mut [f64],
+        dy: &mut [f64],
+        jac: &mut [f64],
+    ) {
+        let dim = self.x.len();
+        ys.copy_from_slice(&self.x);
+        for j in 0..dim {
+            let saved = ys[j];
+            ys[j] = saved + increment(saved);
+            let delta = ys[j] - saved;
+            problem.rhs(self.t, ys, &self.history, dy);
+            ys[j] = saved;
+            for i in 0..dim {
+                jac[i * dim + j] = (dy[i] - f0[i]) / delta;
+            }
+        }
+        self.stats.rhs_evals += dim;
+    }
+}
+
 /// Samples the user grid as steps are accepted.
 struct Sampler<'a> {
     times: &'a [f64],

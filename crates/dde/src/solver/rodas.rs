@@ -2,7 +2,7 @@
 //! the landing schedule, the dense history, the delayed-argument iteration, output sampling and
 //! the stop conditions with the explicit methods.
 
-use super::{FIXED_POINT_ITERS, FIXED_POINT_TOL, Run, Work, all_finite, non_finite};
+use super::{FIXED_POINT_ITERS, FIXED_POINT_TOL, Run, Work, all_finite, increment, non_finite};
 use crate::history::NCOEF;
 use crate::lu::Lu;
 use crate::problem::DdeProblem;
@@ -43,30 +43,13 @@ impl RosWork {
     }
 }
 
-/// Finite-difference increment of RODAS for a value `v`: √(u · max(10⁻⁵, |v|)).
-fn increment(v: f64) -> f64 {
-    (f64::EPSILON * v.abs().max(1e-5)).sqrt()
-}
-
 impl Run<'_> {
     /// ∂f/∂x by forward differences (one right-hand-side evaluation per column) and ∂f/∂t (one
     /// more), both at the present against the current history, with `r.f0` = f(t_n, x_n).
     /// False if an entry is not finite.
     fn jacobian<P: DdeProblem + ?Sized>(&mut self, problem: &mut P, r: &mut RosWork) -> bool {
-        let dim = self.x.len();
         let t = self.t;
-        r.ys.copy_from_slice(&self.x);
-        for j in 0..dim {
-            let saved = r.ys[j];
-            let delta = increment(saved);
-            r.ys[j] = saved + delta;
-            let delta = r.ys[j] - saved;
-            problem.rhs(t, &r.ys, &self.history, &mut r.dy);
-            r.ys[j] = saved;
-            for i in 0..dim {
-                r.jac[i * dim + j] = (r.dy[i] - r.f0[i]) / delta;
-            }
-        }
+        self.difference_jacobian(problem, &r.f0, &mut r.ys, &mut r.dy, &mut r.jac);
         let delta = increment(t);
         let t_delta = t + delta;
         problem.rhs(t_delta, &self.x, &self.history, &mut r.dy);
@@ -74,7 +57,7 @@ impl Run<'_> {
         for ((ft, dy), f0) in r.ft.iter_mut().zip(&r.dy).zip(&r.f0) {
             *ft = (dy - f0) / delta;
         }
-        self.stats.rhs_evals += dim + 1;
+        self.stats.rhs_evals += 1;
         self.stats.jacobians += 1;
         all_finite(&r.jac) && all_finite(&r.ft)
     }

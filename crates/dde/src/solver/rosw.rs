@@ -262,33 +262,17 @@ fn w_dense(slot: &mut [f64], x: &[f64], r: &WWork) {
     }
 }
 
-/// Finite-difference increment for a value `v`: √(u · max(10⁻⁵, |v|)).
-fn increment(v: f64) -> f64 {
-    (f64::EPSILON * v.abs().max(1e-5)).sqrt()
-}
-
 impl Run<'_> {
     /// W at the present: the problem's estimate on its blocks, or forward differences of f (one
     /// evaluation per column) when it declares none; then ‖W‖∞. False if an entry is not finite.
     fn w_jacobian<P: DdeProblem + ?Sized>(&mut self, problem: &mut P, r: &mut WWork) -> bool {
-        let dim = self.x.len();
-        let t = self.t;
         r.jac.fill(0.0);
         match r.source {
-            Source::Estimate => problem.jacobian_estimate(t, &self.x, &self.history, &mut r.jac),
+            Source::Estimate => {
+                problem.jacobian_estimate(self.t, &self.x, &self.history, &mut r.jac);
+            }
             Source::Differences => {
-                r.ys.copy_from_slice(&self.x);
-                for j in 0..dim {
-                    let saved = r.ys[j];
-                    r.ys[j] = saved + increment(saved);
-                    let delta = r.ys[j] - saved;
-                    problem.rhs(t, &r.ys, &self.history, &mut r.dy);
-                    r.ys[j] = saved;
-                    for i in 0..dim {
-                        r.jac[i * dim + j] = (r.dy[i] - r.f0[i]) / delta;
-                    }
-                }
-                self.stats.rhs_evals += dim;
+                self.difference_jacobian(problem, &r.f0, &mut r.ys, &mut r.dy, &mut r.jac);
             }
         }
         self.stats.jacobians += 1;
