@@ -86,7 +86,7 @@ enum Command {
     Run {
         /// Preset name (see `lacs scenarios`) or path to a scenario TOML file.
         scenario: String,
-        /// Output directory (default: out/<scenario name>).
+        /// Output directory (default: out/SCENARIO_NAME).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Print one JSON object on stdout instead of the summary.

@@ -85,7 +85,7 @@ struct SweepRunArgs {
     /// Critical delay: number of coarse scan intervals before bisection.
     #[arg(long, default_value_t = 50)]
     scan: usize,
-    /// Sweep directory (default: out/sweep/<scenario name>, with a shard suffix).
+    /// Sweep directory (default: out/sweep/SCENARIO_NAME, with a shard suffix).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Continue the sweep in the directory: finished points are not recomputed.

@@ -1,5 +1,5 @@
 //! Directed communication graphs (Sec 6.1): in-neighbour sets S_i, the in-degree matrix D, the
-//! adjacency A_d (A_d[i][j] = 1 when j sends to i), the Laplacian L = D − A_d, its eigenvalues
+//! adjacency A_d (A_d\[i\]\[j\] = 1 when j sends to i), the Laplacian L = D − A_d, its eigenvalues
 //! and left null vector, connectivity checks, and the unbiased consensus prediction
 //! α^k = lᵀ q0^k / lᵀ 1 of Sec 7.4.
 //!
@@ -229,7 +229,7 @@ impl Digraph {
         DMatrix::from_diagonal(&nalgebra::DVector::from_vec(d))
     }
 
-    /// The adjacency A_d: A_d[i][j] = 1 when j ∈ S_i (j sends to i) (Sec 6.1).
+    /// The adjacency A_d: A_d\[i\]\[j\] = 1 when j ∈ S_i (j sends to i) (Sec 6.1).
     pub fn adjacency(&self) -> DMatrix<f64> {
         let mut a = DMatrix::zeros(self.nodes, self.nodes);
         for e in &self.edges {
@@ -421,7 +421,7 @@ pub struct GraphInfo {
     pub leader_is_root: Option<bool>,
     /// In-degree matrix D, rows.
     pub in_degree: Vec<Vec<f64>>,
-    /// Adjacency A_d (A_d[i][j] = 1 when j sends to i), rows.
+    /// Adjacency A_d (A_d\[i\]\[j\] = 1 when j sends to i), rows.
     pub adjacency: Vec<Vec<f64>>,
     /// Laplacian L = D − A_d, rows.
     pub laplacian: Vec<Vec<f64>>,

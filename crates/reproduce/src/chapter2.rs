@@ -10,7 +10,7 @@
 //!
 //! - u is the joint torque (the default, `plant.input_form = "torque"`). Chapter 2 says so
 //!   throughout: u is the actuated block of the generalised forces in (2.1) and (2.92), μ = M_a⁻¹ u
-//!   enters (2.50), and Sec 2.5.5 delays the plant input by "replac[ing] u(t) in Eq. (2.1), and in
+//!   enters (2.50), and Sec 2.5.5 delays the plant input by "replac\[ing\] u(t) in Eq. (2.1), and in
 //!   the definition of μ preceding Eq. (2.50), by u(t − d)".
 //! - u_T = M_a(q)(A_m r + u), the decomposition (3.3) that Sec 3.1 applies to the same controller
 //!   ("designed in Chapter 2") on the fixed-base arm, noting that "the dependence on M(q) may be

@@ -6,7 +6,7 @@
 //! ([`InputForm`]), u_T = M(q)(A_m r + u) and u as torque, so the table shows which reading the
 //! paper's values belong to.
 //!
-//! The predictor-delay variant (Fig 3.3, paper: critical delay "boost[ed] … to a maximum of
+//! The predictor-delay variant (Fig 3.3, paper: critical delay "boost\[ed\] … to a maximum of
 //! 0.43") is measured under two readings of "critical": the first loss of ‖q_a‖∞ < 10 on
 //! [0, 20] s (the criterion of the other variants), and the smallest delay at which the error
 //! oscillation no longer decays (Sec 3.1 describes the instability as "unbounded local growth and

@@ -1,5 +1,5 @@
 //! The closed loop as one DDE: plant, controller (the adaptive controller, or a
-//! [`Baseline`](crate::baseline::Baseline) on a robot plant), reference, input and predictor
+//! [`Baseline`] on a robot plant), reference, input and predictor
 //! delays, measurement noise and the running maximum ‖r_t‖∞, wired into a [`DdeProblem`].
 //!
 //! State layout: `[plant state | controller state | running maximum m]` (a baseline has no
