@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{MinusDelayed, eval_pieces, method_of_steps};
+use common::{Estimate, MinusDelayed, eval_pieces, method_of_steps, smooth_fixed_step_error};
 use lacs_dde::{DdeProblem, History, Method, Options, Outcome, solve, uniform_grid};
 
 fn opts(method: Method, rtol: f64, atol: f64) -> Options {
@@ -17,69 +17,9 @@ fn opts(method: Method, rtol: f64, atol: f64) -> Options {
     }
 }
 
-/// Which Jacobian estimate a test problem hands the W-method.
-#[derive(Clone, Copy, Debug)]
-enum Estimate {
-    /// None: forward differences (the exact Jacobian, up to rounding).
-    Absent,
-    /// All zeros: the method becomes an explicit 3rd-order Runge–Kutta method.
-    Zero,
-    /// A fixed matrix unrelated to ∂f/∂x.
-    Unrelated,
-}
-
-/// A non-autonomous harmonic oscillator and a logistic with exact solution
-/// (cos t, −sin t, 1/(1 + 9e^{−t})).
-struct Smooth(Estimate);
-
-impl DdeProblem for Smooth {
-    fn dim(&self) -> usize {
-        3
-    }
-    fn delays(&self) -> Vec<f64> {
-        Vec::new()
-    }
-    fn initial_history(&self, _t: f64, out: &mut [f64]) {
-        out.copy_from_slice(&[1.0, 0.0, 0.1]);
-    }
-    fn rhs(&mut self, t: f64, x: &[f64], _h: &dyn History, dx: &mut [f64]) {
-        dx[0] = x[1] + (x[0] - t.cos());
-        dx[1] = -x[0];
-        dx[2] = x[2] * (1.0 - x[2]);
-    }
-    fn stiff_blocks(&self) -> Vec<std::ops::Range<usize>> {
-        match self.0 {
-            Estimate::Absent => Vec::new(),
-            Estimate::Zero | Estimate::Unrelated => std::iter::once(0..3).collect(),
-        }
-    }
-    fn jacobian_estimate(&mut self, _t: f64, _x: &[f64], _h: &dyn History, j: &mut [f64]) {
-        if let Estimate::Unrelated = self.0 {
-            j.copy_from_slice(&[-3.0, 0.5, 0.0, 2.0, -1.0, 0.25, 0.0, 0.7, -2.0]);
-        }
-    }
-}
-
-fn exact(t: f64) -> [f64; 3] {
-    [t.cos(), -t.sin(), 1.0 / (1.0 + 9.0 * (-t).exp())]
-}
-
-/// Max error over the output times with fixed steps h (huge tolerances, h_init = h_max = h).
+/// Fixed-step error of [`Smooth`] under ROS34PW2.
 fn fixed_step_error(estimate: Estimate, h: f64, times: &[f64]) -> f64 {
-    let o = Options {
-        h_init: Some(h),
-        h_max: h,
-        ..opts(Method::RosenbrockW, 1.0, 1.0)
-    };
-    let sol = solve(&mut Smooth(estimate), 0.0, 4.0, times, &o);
-    assert_eq!(sol.outcome, Outcome::Completed);
-    let mut worst: f64 = 0.0;
-    for (k, t) in sol.t.iter().enumerate() {
-        for (a, b) in sol.state(k).iter().zip(exact(*t)) {
-            worst = worst.max((a - b).abs());
-        }
-    }
-    worst
+    smooth_fixed_step_error(Method::RosenbrockW, estimate, h, times)
 }
 
 /// ROS34PW2 is of order 3 at the step ends with the exact Jacobian, with none (W = 0) and with a

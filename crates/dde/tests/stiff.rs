@@ -5,7 +5,10 @@
 
 mod common;
 
-use common::{MinusDelayed, eval_pieces, method_of_steps, minus_delayed_series};
+use common::{
+    Estimate, MinusDelayed, eval_pieces, method_of_steps, minus_delayed_series,
+    smooth_fixed_step_error,
+};
 use lacs_dde::{DdeProblem, History, Method, Options, Outcome, solve, uniform_grid};
 
 fn rodas(rtol: f64, atol: f64) -> Options {
@@ -253,48 +256,10 @@ fn rodas_tiny_delay_inside_step_matches_exact() {
     }
 }
 
-/// A harmonic oscillator and a logistic (as in the convergence tests) with exact solution.
-struct Smooth;
-
-impl DdeProblem for Smooth {
-    fn dim(&self) -> usize {
-        3
-    }
-    fn delays(&self) -> Vec<f64> {
-        Vec::new()
-    }
-    fn initial_history(&self, _t: f64, out: &mut [f64]) {
-        out.copy_from_slice(&[1.0, 0.0, 0.1]);
-    }
-    fn rhs(&mut self, t: f64, x: &[f64], _h: &dyn History, dx: &mut [f64]) {
-        // The forcing term is zero on the exact solution but makes f depend on t, so ∂f/∂t
-        // (the d_i terms of the method) is exercised.
-        dx[0] = x[1] + (x[0] - t.cos());
-        dx[1] = -x[0];
-        dx[2] = x[2] * (1.0 - x[2]);
-    }
-}
-
-fn exact(t: f64) -> [f64; 3] {
-    [t.cos(), -t.sin(), 1.0 / (1.0 + 9.0 * (-t).exp())]
-}
-
-/// Max error over the output times with fixed steps h (huge tolerances, h_init = h_max = h).
+/// Fixed-step error of the shared non-autonomous [`common::Smooth`] problem under RODAS (the
+/// forcing makes f depend on t, so ∂f/∂t, the d_i terms of the method, is exercised).
 fn fixed_step_error(h: f64, times: &[f64]) -> f64 {
-    let opts = Options {
-        h_init: Some(h),
-        h_max: h,
-        ..rodas(1.0, 1.0)
-    };
-    let sol = solve(&mut Smooth, 0.0, 4.0, times, &opts);
-    assert_eq!(sol.outcome, Outcome::Completed);
-    let mut worst: f64 = 0.0;
-    for (k, t) in sol.t.iter().enumerate() {
-        for (a, b) in sol.state(k).iter().zip(exact(*t)) {
-            worst = worst.max((a - b).abs());
-        }
-    }
-    worst
+    smooth_fixed_step_error(Method::Rodas4, Estimate::Absent, h, times)
 }
 
 /// RODAS is 4th order at the step ends (HNW II, Sec. IV.7) on a non-autonomous problem, and its

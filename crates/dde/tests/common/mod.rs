@@ -1,7 +1,7 @@
 //! Reference solutions shared by the integration tests.
 #![allow(dead_code)]
 
-use lacs_dde::{DdeProblem, History};
+use lacs_dde::{DdeProblem, History, Method, Options, Outcome, solve};
 
 /// x'(t) = −x(t − τ), x(t) = 1 for t ≤ 0.
 pub struct MinusDelayed {
@@ -111,4 +111,74 @@ pub fn minus_delayed_series(t: f64, tau: f64) -> f64 {
         sum += if k % 2 == 0 { term } else { -term };
     }
     sum
+}
+
+/// Which Jacobian estimate [`Smooth`] hands a Rosenbrock–W method.
+#[derive(Clone, Copy, Debug)]
+pub enum Estimate {
+    /// No stiff blocks: forward differences (the exact Jacobian, up to rounding).
+    Absent,
+    /// One block, all zeros: the W-method becomes an explicit 3rd-order Runge–Kutta method.
+    Zero,
+    /// One block holding a fixed matrix unrelated to ∂f/∂x.
+    Unrelated,
+}
+
+/// A non-autonomous harmonic oscillator and a logistic with exact solution [`smooth_exact`]:
+/// the forcing x1 − cos t vanishes on the solution but makes f depend on t.
+pub struct Smooth(pub Estimate);
+
+impl DdeProblem for Smooth {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn delays(&self) -> Vec<f64> {
+        Vec::new()
+    }
+    fn initial_history(&self, _t: f64, out: &mut [f64]) {
+        out.copy_from_slice(&[1.0, 0.0, 0.1]);
+    }
+    fn rhs(&mut self, t: f64, x: &[f64], _h: &dyn History, dx: &mut [f64]) {
+        dx[0] = x[1] + (x[0] - t.cos());
+        dx[1] = -x[0];
+        dx[2] = x[2] * (1.0 - x[2]);
+    }
+    fn stiff_blocks(&self) -> Vec<std::ops::Range<usize>> {
+        match self.0 {
+            Estimate::Absent => Vec::new(),
+            Estimate::Zero | Estimate::Unrelated => std::iter::once(0..3).collect(),
+        }
+    }
+    fn jacobian_estimate(&mut self, _t: f64, _x: &[f64], _h: &dyn History, j: &mut [f64]) {
+        if let Estimate::Unrelated = self.0 {
+            j.copy_from_slice(&[-3.0, 0.5, 0.0, 2.0, -1.0, 0.25, 0.0, 0.7, -2.0]);
+        }
+    }
+}
+
+/// The solution of [`Smooth`]: (cos t, −sin t, 1/(1 + 9e^{−t})).
+pub fn smooth_exact(t: f64) -> [f64; 3] {
+    [t.cos(), -t.sin(), 1.0 / (1.0 + 9.0 * (-t).exp())]
+}
+
+/// Max error of [`Smooth`] on [0, 4] over the output times, integrated by `method` with fixed
+/// steps h (huge tolerances, h_init = h_max = h).
+pub fn smooth_fixed_step_error(method: Method, estimate: Estimate, h: f64, times: &[f64]) -> f64 {
+    let opts = Options {
+        method,
+        rtol: 1.0,
+        atol: 1.0,
+        h_init: Some(h),
+        h_max: h,
+        ..Options::default()
+    };
+    let sol = solve(&mut Smooth(estimate), 0.0, 4.0, times, &opts);
+    assert_eq!(sol.outcome, Outcome::Completed);
+    let mut worst: f64 = 0.0;
+    for (k, t) in sol.t.iter().enumerate() {
+        for (a, b) in sol.state(k).iter().zip(smooth_exact(*t)) {
+            worst = worst.max((a - b).abs());
+        }
+    }
+    worst
 }
