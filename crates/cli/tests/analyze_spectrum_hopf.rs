@@ -2,15 +2,10 @@
 //! tools rely on, the Sec 3.3 numbers (rightmost pair at (800, 0.4, 10), folds of the ω = 10
 //! curve near Γ ≈ 687 and 879, cuts of Γ = 800), system files, and exit code 2 on bad input.
 mod common;
-use common::lacs;
+use common::{assert_exit, lacs};
 
 fn json(out: &std::process::Output) -> serde_json::Value {
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_exit(out, 0, "");
     common::json(out)
 }
 

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 mod common;
-use common::{json, lacs};
+use common::{assert_exit, json, lacs};
 
 #[test]
 fn fig_4_1_eps_0_04_is_bounded_with_small_final_error() {
@@ -17,12 +17,7 @@ fn fig_4_1_eps_0_04_is_bounded_with_small_final_error() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "");
     let v = json(&o);
     assert_eq!(v["status"], "completed");
     assert!(v["diverged_at_s"].is_null());
@@ -80,12 +75,7 @@ fn every_chapter_4_preset_runs() {
             "--out",
             dir.path().join("r").to_str().unwrap(),
         ]);
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{p}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        assert_exit(&o, 0, p);
         assert_eq!(json(&o)["status"], "completed", "{p}");
     }
 }
@@ -202,12 +192,7 @@ fn same_scenario_and_seed_give_byte_identical_trajectories() {
             "--out",
             out.to_str().unwrap(),
         ]);
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        assert_exit(&o, 0, "");
         std::fs::read(out.join("trajectory.csv")).unwrap()
     };
     let (a, b) = (run("a"), run("b"));
@@ -242,12 +227,7 @@ fn reproduce_quick_writes_summary_and_index() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "");
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let claims = s["claims"].as_array().unwrap();
@@ -276,12 +256,7 @@ fn model_inspect_prints_coordinates_mass_matrix_and_energies() {
         "0,0,0,0,0,0",
         "--json",
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "");
     let v = json(&o);
     let coords: Vec<&str> = v["coordinates"]
         .as_array()
@@ -314,12 +289,7 @@ fn model_inspect_prints_coordinates_mass_matrix_and_energies() {
         };
         let q = vec!["0.1"; n].join(",");
         let o = lacs(&["model", "inspect", model, "--q", &q, "--json"]);
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{model}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        assert_exit(&o, 0, model);
         assert_eq!(
             json(&o)["coordinates"].as_array().unwrap().len(),
             n,

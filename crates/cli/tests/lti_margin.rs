@@ -1,6 +1,6 @@
 //! End-to-end checks of `lacs analyze lti-margin` (Sec 3.2, Fig 3.5).
 mod common;
-use common::{json, lacs};
+use common::{assert_exit, json, lacs};
 
 #[test]
 fn fig_3_5_margins_in_json_and_plots_on_disk() {
@@ -16,12 +16,7 @@ fn fig_3_5_margins_in_json_and_plots_on_disk() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "");
     let v = json(&o);
     let (w, b, phi, tau) = (
         v["omega_gc_rad_s"].as_f64().unwrap(),
@@ -55,12 +50,7 @@ fn torque_input_loop_unstable_without_delay_exits_1() {
         "torque",
         "--json",
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 1, "");
     let v = json(&o);
     assert!(!v["nominally_stable"].as_bool().unwrap());
     assert_eq!(v["lti_delay_margin_s"].as_f64(), Some(0.0));
@@ -79,12 +69,7 @@ fn plants_outside_sec_3_2_are_bad_input() {
 fn default_input_form_follows_the_scenario() {
     // the fixed-arm preset uses the (3.3) decomposition, so the default linearisation does too
     let o = lacs(&["analyze", "lti-margin", "fixed-arm", "--json"]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "");
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["input_form"], "computed-torque");
     let tau = v["tau_m_s"].as_f64().unwrap();

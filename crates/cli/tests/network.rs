@@ -3,7 +3,7 @@
 
 use std::path::Path;
 mod common;
-use common::{json, lacs};
+use common::{assert_exit, json, lacs};
 
 fn floats(v: &serde_json::Value) -> Vec<f64> {
     v.as_array()
@@ -18,12 +18,7 @@ fn floats(v: &serde_json::Value) -> Vec<f64> {
 #[test]
 fn graph_info_fig7_1a_json_has_strong_connectivity_and_the_left_null_vector() {
     let o = lacs(&["graph", "info", "fig7-1a", "--json"]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "");
     let v = json(&o);
     assert_eq!(v["strongly_connected"], true);
     assert_eq!(v["balanced"], false);
@@ -46,12 +41,7 @@ fn graph_info_reads_a_user_graph_file() {
     let p = dir.path().join("chain.toml");
     std::fs::write(&p, "edges = [[1, 2], [2, 3]]\n").unwrap();
     let o = lacs(&["graph", "info", p.to_str().unwrap(), "--json"]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "");
     let v = json(&o);
     assert_eq!(v["strongly_connected"], false);
     assert_eq!(v["has_spanning_tree"], true);
@@ -66,12 +56,7 @@ fn graph_info_reads_a_user_graph_file() {
 #[test]
 fn network_conditions_report_holds_and_margins() {
     let o = lacs(&["network", "conditions", "net-sync", "--json"]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "");
     let v = json(&o);
     let c = &v["conditions"];
     for key in ["razumikhin_ideal", "razumikhin", "krasovskii"] {
@@ -103,12 +88,7 @@ fn run_net_consensus_json_has_one_consensus_value_per_joint_and_writes_artefacts
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "");
     let v = json(&o);
     assert_eq!(v["status"], "completed");
     assert!(v["diverged_at_s"].is_null());
@@ -152,12 +132,7 @@ fn a_network_run_stopped_early_exits_1_with_results() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 1, "");
     let v = json(&o);
     assert_eq!(v["status"], "failed");
     assert_eq!(v["outcome"]["status"], "max-steps");
@@ -216,12 +191,7 @@ fn the_bad_scenario_base_runs() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "");
 }
 
 /// Leader 5 of a 4-node graph: exit 2 naming line 10 and `leader.index`, nothing written.

@@ -1,7 +1,7 @@
 //! End-to-end checks of `lacs analyze pade-bound` (Sec 4.5): the JSON interface, the paper's
 //! critical bandwidth, ε_l < ε_us, and exit code 2 on bad input.
 mod common;
-use common::{json, lacs};
+use common::{assert_exit, json, lacs};
 
 /// Sec 4.5.1: `critical_k` near the paper's ≈ 2.25 and `eps_l` rows `{k, eps_l, eps_us}` with
 /// 0 < ε_l < ε_us = π/(2 · 1.2 k) (4.59).
@@ -15,12 +15,7 @@ fn unbounded_json_has_critical_k_and_eps_l_rows() {
         "5,40",
         "--json",
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "");
     let v = json(&o);
     let ck = v["critical_k"].as_f64().unwrap();
     assert!((ck - 2.25).abs() < 0.1, "critical k {ck}");
@@ -50,12 +45,7 @@ fn finite_example_chooses_rho_by_the_gap_heuristic() {
         "2",
         "--json",
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_exit(&o, 0, "");
     let v = json(&o);
     assert_eq!(v["rho_ref"], "max-gap");
     let rho = v["eps_l"][0]["rho"].as_f64().unwrap();

@@ -19,3 +19,13 @@ pub fn json(out: &Output) -> serde_json::Value {
         )
     })
 }
+
+/// Asserts the exit code, with `context` and the command's stderr in the panic message.
+pub fn assert_exit(out: &Output, code: i32, context: &str) {
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "{context}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
