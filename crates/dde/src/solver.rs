@@ -64,6 +64,59 @@ impl Run<'_> {
     }
 }
 
+/// The step after an accepted step of length `hh` whose controller proposes `h_next`: no growth
+/// right after a rejection, at least the planned `h` after a step shortened to land on a
+/// breakpoint, and at most `h_max`.
+fn step_after_accept(
+    h_next: f64,
+    hh: f64,
+    h: f64,
+    last_rejected: bool,
+    landing: bool,
+    h_max: f64,
+) -> f64 {
+    let mut h_next = h_next;
+    if last_rejected {
+        h_next = h_next.min(hh);
+    }
+    if landing && hh < h {
+        h_next = h_next.max(h);
+    }
+    h_next.min(h_max)
+}
+
+/// The step-size controller of Hairer's Rosenbrock codes: h_new = h / fac with
+/// fac = clamp(root(err) / 0.9, 1/6, 5), where `root` is err^{1/(q+1)} for an embedded method of
+/// order q, and after an accepted step at least Gustafsson's predictive factor.
+struct PredictiveControl {
+    root: fn(f64) -> f64,
+    /// Step and error of the last accepted step.
+    previous: Option<(f64, f64)>,
+}
+
+impl PredictiveControl {
+    fn new(root: fn(f64) -> f64) -> Self {
+        Self {
+            root,
+            previous: None,
+        }
+    }
+
+    /// The factor fac of a step of length `hh` with error `err` (accepted when err ≤ 1).
+    fn factor(&mut self, err: f64, hh: f64) -> f64 {
+        use crate::tableau::rodas::{FAC1, FAC2, SAFE};
+        let mut fac = ((self.root)(err) / SAFE).clamp(FAC2, FAC1);
+        if err <= 1.0 {
+            if let Some((h_acc, err_acc)) = self.previous {
+                let gus = (h_acc / hh * (self.root)(err * err / err_acc) / SAFE).clamp(FAC2, FAC1);
+                fac = fac.max(gus);
+            }
+            self.previous = Some((hh, err.max(1e-2)));
+        }
+        fac
+    }
+}
+
 /// Samples the user grid as steps are accepted.
 struct Sampler<'a> {
     times: &'a [f64],
@@ -144,6 +197,17 @@ struct Run<'a> {
 }
 
 impl Run<'_> {
+    /// Counts a rejected attempt at `t` and returns the retry step `h`, or the step-size
+    /// underflow when `h` is below `h_min · max(1, |t|)`.
+    fn reject(&mut self, t: f64, h: f64) -> Result<f64, Outcome> {
+        self.stats.rejected += 1;
+        if h < self.opts.h_min * t.abs().max(1.0) {
+            Err(Outcome::StepSizeUnderflow { t, h })
+        } else {
+            Ok(h)
+        }
+    }
+
     /// One right-hand-side evaluation against the current history.
     fn eval<P: DdeProblem + ?Sized>(&mut self, problem: &mut P, t: f64, y: &[f64], dy: &mut [f64]) {
         problem.rhs(t, y, &self.history, dy);
@@ -359,25 +423,17 @@ impl Run<'_> {
             }
             if !settled {
                 last_rejected = true;
-                self.stats.rejected += 1;
-                h = 0.5 * hh;
-                if h < opts.h_min * t.abs().max(1.0) {
-                    return Leg::Done(Outcome::StepSizeUnderflow { t, h });
+                match self.reject(t, 0.5 * hh) {
+                    Ok(next) => h = next,
+                    Err(outcome) => return Leg::Done(outcome),
                 }
                 continue;
             }
             let fac11 = err.powf(EXPO1);
             if err <= 1.0 {
                 let fac = (fac11 / facold.powf(BETA) / SAFE).clamp(FACC2, FACC1);
-                let mut h_next = hh / fac;
                 facold = err.max(1e-4);
-                if last_rejected {
-                    h_next = h_next.min(hh);
-                }
-                if landing && hh < h {
-                    h_next = h_next.max(h);
-                }
-                h = h_next.min(opts.h_max);
+                h = step_after_accept(hh / fac, hh, h, last_rejected, landing, opts.h_max);
                 last_rejected = false;
                 let slot = self.history.push_step(t, t_new);
                 dp5_dense(slot, &self.x, w, hh);
@@ -391,13 +447,11 @@ impl Run<'_> {
                     return Leg::Switch { h };
                 }
             } else {
-                let h_next = hh / FACC1.min(fac11 / SAFE);
                 last_rejected = true;
-                self.stats.rejected += 1;
-                if h_next < opts.h_min * t.abs().max(1.0) {
-                    return Leg::Done(Outcome::StepSizeUnderflow { t, h: h_next });
+                match self.reject(t, hh / FACC1.min(fac11 / SAFE)) {
+                    Ok(next) => h = next,
+                    Err(outcome) => return Leg::Done(outcome),
                 }
-                h = h_next;
             }
         }
     }

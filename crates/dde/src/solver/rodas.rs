@@ -2,7 +2,10 @@
 //! the landing schedule, the dense history, the delayed-argument iteration, output sampling and
 //! the stop conditions with the explicit methods.
 
-use super::{FIXED_POINT_ITERS, FIXED_POINT_TOL, Run, Work, all_finite, increment, non_finite};
+use super::{
+    FIXED_POINT_ITERS, FIXED_POINT_TOL, PredictiveControl, Run, Work, all_finite, increment,
+    non_finite, step_after_accept,
+};
 use crate::history::NCOEF;
 use crate::lu::Lu;
 use crate::problem::DdeProblem;
@@ -184,7 +187,7 @@ impl Run<'_> {
         let mut jac_current = false;
         let mut last_rejected = false;
         let mut attempts = 0usize;
-        let mut previous: Option<(f64, f64)> = None;
+        let mut control = PredictiveControl::new(|e| e.powf(0.25));
         loop {
             if self.t >= self.t_end {
                 return Outcome::Completed;
@@ -216,10 +219,9 @@ impl Run<'_> {
             self.stats.decompositions += 1;
             if !r.lu.factor_shifted(1.0 / (hh * GAMMA), &r.jac) {
                 last_rejected = true;
-                self.stats.rejected += 1;
-                h = 0.5 * hh;
-                if h < opts.h_min * t.abs().max(1.0) {
-                    return Outcome::StepSizeUnderflow { t, h };
+                match self.reject(t, 0.5 * hh) {
+                    Ok(next) => h = next,
+                    Err(outcome) => return outcome,
                 }
                 continue;
             }
@@ -248,29 +250,15 @@ impl Run<'_> {
             }
             if !settled {
                 last_rejected = true;
-                self.stats.rejected += 1;
-                h = 0.5 * hh;
-                if h < opts.h_min * t.abs().max(1.0) {
-                    return Outcome::StepSizeUnderflow { t, h };
+                match self.reject(t, 0.5 * hh) {
+                    Ok(next) => h = next,
+                    Err(outcome) => return outcome,
                 }
                 continue;
             }
-            let mut fac = (err.powf(0.25) / SAFE).clamp(FAC2, FAC1);
+            let fac = control.factor(err, hh);
             if err <= 1.0 {
-                if let Some((h_acc, err_acc)) = previous {
-                    let gus =
-                        (h_acc / hh * (err * err / err_acc).powf(0.25) / SAFE).clamp(FAC2, FAC1);
-                    fac = fac.max(gus);
-                }
-                previous = Some((hh, err.max(1e-2)));
-                let mut h_next = hh / fac;
-                if last_rejected {
-                    h_next = h_next.min(hh);
-                }
-                if landing && hh < h {
-                    h_next = h_next.max(h);
-                }
-                h = h_next.min(opts.h_max);
+                h = step_after_accept(hh / fac, hh, h, last_rejected, landing, opts.h_max);
                 last_rejected = false;
                 let slot = self.history.push_step(t, t_new);
                 rodas_dense(slot, &self.x, &r);
@@ -282,12 +270,10 @@ impl Run<'_> {
                 jac_current = false;
             } else {
                 last_rejected = true;
-                self.stats.rejected += 1;
-                let h_next = hh / fac;
-                if h_next < opts.h_min * t.abs().max(1.0) {
-                    return Outcome::StepSizeUnderflow { t, h: h_next };
+                match self.reject(t, hh / fac) {
+                    Ok(next) => h = next,
+                    Err(outcome) => return outcome,
                 }
-                h = h_next;
             }
         }
     }

@@ -4,14 +4,16 @@
 //!
 //! [`Method::Auto`]: crate::Method::Auto
 
-use super::{FIXED_POINT_ITERS, FIXED_POINT_TOL, Leg, Run, Work, all_finite, non_finite};
+use super::{
+    FIXED_POINT_ITERS, FIXED_POINT_TOL, Leg, PredictiveControl, Run, Work, all_finite, non_finite,
+    step_after_accept,
+};
 use std::ops::Range;
 
 use crate::history::{DenseHistory, NCOEF};
 use crate::lu::Lu;
 use crate::problem::DdeProblem;
 use crate::solution::Outcome;
-use crate::tableau::rodas::{FAC1, FAC2, SAFE};
 use crate::tableau::ros34pw2::*;
 
 /// DOPRI5 hands over to the W-method once h‖W‖∞ has exceeded this on [`ENTER_STEPS`]
@@ -422,7 +424,7 @@ impl Run<'_> {
         let mut f0_current = true;
         let mut jac_current = false;
         let mut last_rejected = false;
-        let mut previous: Option<(f64, f64)> = None;
+        let mut control = PredictiveControl::new(f64::cbrt);
         loop {
             if self.t >= self.t_end {
                 return Leg::Done(Outcome::Completed);
@@ -455,10 +457,9 @@ impl Run<'_> {
             self.stats.decompositions += 1;
             if !r.factor(hh) {
                 last_rejected = true;
-                self.stats.rejected += 1;
-                h = 0.5 * hh;
-                if h < opts.h_min * t.abs().max(1.0) {
-                    return Leg::Done(Outcome::StepSizeUnderflow { t, h });
+                match self.reject(t, 0.5 * hh) {
+                    Ok(next) => h = next,
+                    Err(outcome) => return Leg::Done(outcome),
                 }
                 continue;
             }
@@ -487,28 +488,15 @@ impl Run<'_> {
             }
             if !settled {
                 last_rejected = true;
-                self.stats.rejected += 1;
-                h = 0.5 * hh;
-                if h < opts.h_min * t.abs().max(1.0) {
-                    return Leg::Done(Outcome::StepSizeUnderflow { t, h });
+                match self.reject(t, 0.5 * hh) {
+                    Ok(next) => h = next,
+                    Err(outcome) => return Leg::Done(outcome),
                 }
                 continue;
             }
-            let mut fac = (err.cbrt() / SAFE).clamp(FAC2, FAC1);
+            let fac = control.factor(err, hh);
             if err <= 1.0 {
-                if let Some((h_acc, err_acc)) = previous {
-                    let gus = (h_acc / hh * (err * err / err_acc).cbrt() / SAFE).clamp(FAC2, FAC1);
-                    fac = fac.max(gus);
-                }
-                previous = Some((hh, err.max(1e-2)));
-                let mut h_next = hh / fac;
-                if last_rejected {
-                    h_next = h_next.min(hh);
-                }
-                if landing && hh < h {
-                    h_next = h_next.max(h);
-                }
-                h = h_next.min(opts.h_max);
+                h = step_after_accept(hh / fac, hh, h, last_rejected, landing, opts.h_max);
                 last_rejected = false;
                 let slot = self.history.push_step(t, t_new);
                 w_dense(slot, &self.x, r);
@@ -525,12 +513,10 @@ impl Run<'_> {
                 }
             } else {
                 last_rejected = true;
-                self.stats.rejected += 1;
-                let h_next = hh / fac;
-                if h_next < opts.h_min * t.abs().max(1.0) {
-                    return Leg::Done(Outcome::StepSizeUnderflow { t, h: h_next });
+                match self.reject(t, hh / fac) {
+                    Ok(next) => h = next,
+                    Err(outcome) => return Leg::Done(outcome),
                 }
-                h = h_next;
             }
         }
     }
