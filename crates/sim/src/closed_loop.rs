@@ -357,6 +357,19 @@ impl ClosedLoop {
         }
     }
 
+    /// [`ClosedLoop::tracking`] at (t, x) into the loop's own scratch `r`, `yd`, `yd_dot`.
+    fn track(&mut self, t: f64, x: &[f64]) {
+        Self::tracking(
+            &self.measurement,
+            &self.config,
+            t,
+            x,
+            &mut self.r,
+            &mut self.yd,
+            &mut self.yd_dot,
+        );
+    }
+
     /// The plant.
     pub fn plant(&self) -> &dyn Plant {
         self.plant.as_ref()
@@ -466,15 +479,7 @@ impl ClosedLoop {
     /// Signals at time t from a loop state: r, y, y_d and the commanded control u(t) (the
     /// controller output before any input delay), for outputs and metrics.
     pub fn signals(&mut self, t: f64, x: &[f64]) -> Signals {
-        Self::tracking(
-            &self.measurement,
-            &self.config,
-            t,
-            x,
-            &mut self.r,
-            &mut self.yd,
-            &mut self.yd_dot,
-        );
+        self.track(t, x);
         self.output(x);
         let xc = &x[self.controller_range()];
         let r_max = x[self.running_max_index()].max(inf_norm(&self.r));
@@ -633,15 +638,7 @@ impl DdeProblem for ClosedLoop {
 
     fn rhs(&mut self, t: f64, x: &[f64], history: &dyn History, dx: &mut [f64]) {
         let (np, nc) = (self.np, self.nc);
-        Self::tracking(
-            &self.measurement,
-            &self.config,
-            t,
-            x,
-            &mut self.r,
-            &mut self.yd,
-            &mut self.yd_dot,
-        );
+        self.track(t, x);
         let r_max = x[np + nc].max(inf_norm(&self.r));
         let xc = &x[np..np + nc];
         let adaptive = match &self.controller {
@@ -678,15 +675,7 @@ impl DdeProblem for ClosedLoop {
         }
         // `past_control` reuses the scratch for r and y_d: recompute them at t.
         if eps > 0.0 || d_p > 0.0 {
-            Self::tracking(
-                &self.measurement,
-                &self.config,
-                t,
-                x,
-                &mut self.r,
-                &mut self.yd,
-                &mut self.yd_dot,
-            );
+            self.track(t, x);
         }
         if self.config.input_form == InputForm::InertiaWeighted {
             self.inertia_weighted_torque(t, &x[..np]);
@@ -706,15 +695,7 @@ impl DdeProblem for ClosedLoop {
     }
 
     fn after_step(&mut self, t: f64, x: &mut [f64]) -> bool {
-        Self::tracking(
-            &self.measurement,
-            &self.config,
-            t,
-            x,
-            &mut self.r,
-            &mut self.yd,
-            &mut self.yd_dot,
-        );
+        self.track(t, x);
         let idx = self.np + self.nc;
         let norm = inf_norm(&self.r);
         if norm > x[idx] {
@@ -746,6 +727,7 @@ impl DdeProblem for ClosedLoop {
             return;
         };
         let (np, nc) = (self.np, self.nc);
+        // Field-wise borrows: `self.track` would borrow the controller too.
         Self::tracking(
             &self.measurement,
             &self.config,
