@@ -4,7 +4,7 @@
 //! stabilise again — is seen and reported; bisection then refines the first loss of stability.
 
 use lacs_scenario::Scenario;
-use lacs_sim::{Outcome, simulate};
+use lacs_sim::{LoopController, Outcome, simulate};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -48,6 +48,15 @@ pub struct CriticalDelay {
     pub scan: Vec<(f64, bool)>,
     /// Number of simulations run.
     pub simulations: usize,
+    /// Every simulation in the order run: the scan (by delay), then the bisection.
+    pub runs: Vec<DelayRun>,
+}
+
+impl CriticalDelay {
+    /// Right-hand-side evaluations of all the search's simulations (its cost, deterministic).
+    pub fn rhs_evaluations(&self) -> usize {
+        self.runs.iter().map(|r| r.rhs_evaluations).sum()
+    }
 }
 
 /// Error of a critical-delay search.
@@ -61,23 +70,74 @@ pub enum CriticalDelayError {
     Options(String),
 }
 
-/// Whether the scenario stays bounded with input delay `d`.
-pub fn is_stable(
+/// One simulation of a critical-delay search: its verdict and what it cost.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DelayRun {
+    /// Input delay simulated (s).
+    pub delay_s: f64,
+    /// True when the run completed the horizon within the bound.
+    pub stable: bool,
+    /// How it ended: `completed`, `diverged` (the bound was exceeded or the state became
+    /// non-finite), `max-steps`, `step-size-underflow` or `invalid-input`.
+    pub outcome: &'static str,
+    /// Time the integration stopped (s): the horizon, or the divergence time.
+    pub ended_at_s: f64,
+    /// Accepted integrator steps.
+    pub accepted_steps: usize,
+    /// Rejected integrator steps.
+    pub rejected_steps: usize,
+    /// Right-hand-side evaluations: the run's cost.
+    pub rhs_evaluations: usize,
+    /// ‖r_t‖∞ at the last output sample (the horizon split in [`OUTPUT_SAMPLES`] intervals).
+    pub peak_r: f64,
+    /// The predictor–adaptation loop's frequency at that ‖r_t‖∞ (rad/s, see
+    /// [`lacs_control::AdaptiveController::adaptation_loop_frequency`]); `None` for a baseline
+    /// controller. Near-critical runs with large tracking transients ring at this frequency, which
+    /// is what their step size resolves.
+    pub adaptation_loop_rad_s: Option<f64>,
+}
+
+/// Output samples per horizon of a search run: only ‖r_t‖∞ is read from them.
+pub const OUTPUT_SAMPLES: usize = 20;
+
+/// Simulates the scenario with input delay `d` over the search horizon and bound.
+pub fn delay_run(
     base: &Scenario,
     d: f64,
     options: &CriticalDelayOptions,
-) -> Result<bool, CriticalDelayError> {
+) -> Result<DelayRun, CriticalDelayError> {
     let mut sc = base.clone();
     sc.input_delay_s = d;
     sc.simulation.t_end = options.horizon;
     sc.simulation.divergence_bound = options.bound;
-    // outputs are not needed: sample sparsely
-    sc.simulation.dt_out = options.horizon;
+    sc.simulation.dt_out = options.horizon / OUTPUT_SAMPLES as f64;
     let mut cl = sc
         .build_loop()
         .map_err(|e| CriticalDelayError::Build(e.to_string()))?;
     let res = simulate(&mut cl, &sc.simulation);
-    Ok(matches!(res.outcome, Outcome::Completed))
+    let (outcome, ended_at_s) = match res.outcome {
+        Outcome::Completed => ("completed", options.horizon),
+        Outcome::Diverged { t, .. } => ("diverged", t),
+        Outcome::MaxStepsReached { t } => ("max-steps", t),
+        Outcome::StepSizeUnderflow { t, .. } => ("step-size-underflow", t),
+        Outcome::InvalidInput(_) => ("invalid-input", 0.0),
+    };
+    let peak_r = res.trajectory.r_max.last().copied().unwrap_or(0.0);
+    let adaptation_loop_rad_s = match cl.controller() {
+        LoopController::Adaptive(c) => c.adaptation_loop_frequency(peak_r),
+        LoopController::Baseline(_) => None,
+    };
+    Ok(DelayRun {
+        delay_s: d,
+        stable: matches!(res.outcome, Outcome::Completed),
+        outcome,
+        ended_at_s,
+        accepted_steps: res.stats.accepted,
+        rejected_steps: res.stats.rejected,
+        rhs_evaluations: res.stats.rhs_evals,
+        peak_r,
+        adaptation_loop_rad_s,
+    })
 }
 
 /// Searches the critical input delay of a scenario.
@@ -98,11 +158,11 @@ pub fn critical_delay(
     let delays: Vec<f64> = (0..=n)
         .map(|k| options.d_max * k as f64 / n as f64)
         .collect();
-    let stable: Vec<bool> = delays
+    let mut runs: Vec<DelayRun> = delays
         .par_iter()
-        .map(|&d| is_stable(base, d, options))
+        .map(|&d| delay_run(base, d, options))
         .collect::<Result<_, _>>()?;
-    let mut sims = delays.len();
+    let stable: Vec<bool> = runs.iter().map(|r| r.stable).collect();
     let scan: Vec<(f64, bool)> = delays.iter().copied().zip(stable.iter().copied()).collect();
     let Some(k) = stable.iter().position(|s| !s) else {
         return Ok(CriticalDelay {
@@ -110,7 +170,8 @@ pub fn critical_delay(
             first_unstable_s: None,
             non_monotone: false,
             scan,
-            simulations: sims,
+            simulations: runs.len(),
+            runs,
         });
     };
     let non_monotone = stable[k..].iter().any(|&s| s);
@@ -120,14 +181,17 @@ pub fn critical_delay(
             first_unstable_s: Some(0.0),
             non_monotone,
             scan,
-            simulations: sims,
+            simulations: runs.len(),
+            runs,
         });
     }
     let (mut lo, mut hi) = (delays[k - 1], delays[k]);
     while hi - lo > options.tol {
         let mid = 0.5 * (lo + hi);
-        sims += 1;
-        if is_stable(base, mid, options)? {
+        let run = delay_run(base, mid, options)?;
+        let stable = run.stable;
+        runs.push(run);
+        if stable {
             lo = mid;
         } else {
             hi = mid;
@@ -138,6 +202,7 @@ pub fn critical_delay(
         first_unstable_s: Some(hi),
         non_monotone,
         scan,
-        simulations: sims,
+        simulations: runs.len(),
+        runs,
     })
 }

@@ -297,7 +297,7 @@ impl std::str::FromStr for Param {
 #[serde(rename_all = "kebab-case")]
 pub enum Metric {
     /// The critical input delay by simulation (Sec 2.5.5): columns `critical_delay_s`,
-    /// `first_unstable_s`, `non_monotone`, `simulations`.
+    /// `first_unstable_s`, `non_monotone`, `simulations`, `rhs_evaluations` (the search's cost).
     CriticalDelay,
     /// RMSD% (Sec 2.5.2), the largest over the outputs that have one: `rmsd_pct`.
     Rmsd,
@@ -346,6 +346,7 @@ impl Metric {
                 "first_unstable_s",
                 "non_monotone",
                 "simulations",
+                "rhs_evaluations",
             ],
             Metric::Rmsd => &["rmsd_pct"],
             Metric::MaxOvershoot => &["max_overshoot_pct"],
@@ -873,6 +874,7 @@ impl Sweep {
             cells.push(Cell::opt(cd.first_unstable_s));
             cells.push(Cell::Bool(cd.non_monotone));
             cells.push(Cell::Int(cd.simulations as u64));
+            cells.push(Cell::Int(cd.rhs_evaluations() as u64));
         }
         if ms.metrics.iter().any(|m| m.is_run_metric()) {
             let mut sc = sc.clone();

@@ -9,7 +9,7 @@ use lacs_report::render_svg;
 use lacs_reproduce::artifacts::{run_figures, trajectory_csv};
 use lacs_reproduce::{Status, StudyContext};
 use lacs_scenario::presets::PRESETS;
-use lacs_sim::{Outcome, simulate};
+use lacs_sim::{LoopController, Outcome, simulate};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -46,6 +46,16 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
         Outcome::MaxStepsReached { .. } => "step-budget-exhausted",
         _ => "failed",
     };
+    // The predictor–adaptation loop's ringing frequency at the final ‖r_t‖∞: what sets the
+    // explicit steps when that loop is excited.
+    let adaptation_loop_rad_s = match cl.controller() {
+        LoopController::Adaptive(c) => res
+            .trajectory
+            .r_max
+            .last()
+            .and_then(|&m| c.adaptation_loop_frequency(m)),
+        LoopController::Baseline(_) => None,
+    };
     let out_dir = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
     let dir = OutputDir::create(&out_dir)?;
     dir.write(
@@ -69,6 +79,7 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
             "rhs_evaluations": res.stats.rhs_evals,
             "jacobians": res.stats.jacobians,
             "switches": res.stats.switches,
+            "adaptation_loop_rad_s": adaptation_loop_rad_s,
         },
     });
     dir.write(
@@ -222,7 +233,20 @@ pub fn critical(
                 .collect();
             println!("  non-monotone: stable again from {} s", back.join(", "));
         }
-        println!("  {} simulations", cd.simulations);
+        println!(
+            "  {} simulations, {} right-hand-side evaluations",
+            cd.simulations,
+            cd.rhs_evaluations()
+        );
+        if let Some(r) = cd.runs.iter().max_by_key(|r| r.rhs_evaluations) {
+            let ringing = r.adaptation_loop_rad_s.map_or(String::new(), |w| {
+                format!(", adaptation loop at {w:.3e} rad/s")
+            });
+            println!(
+                "  costliest: delay {:.4} s, {} ({} evaluations, ‖r_t‖∞ = {:.3e}{ringing})",
+                r.delay_s, r.outcome, r.rhs_evaluations, r.peak_r
+            );
+        }
     }
     Ok(0)
 }

@@ -299,3 +299,66 @@ fn model_inspect_prints_coordinates_mass_matrix_and_energies() {
     let o = lacs(&["model", "inspect", "ship-arm", "--q", "0.1,0.2"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// `lacs delay critical --json` (Sec 2.5.5): the critical delay, and every simulation with its
+/// verdict and cost.
+#[test]
+fn delay_critical_json_has_the_delay_and_every_run_with_its_cost() {
+    let o = lacs(&[
+        "delay",
+        "critical",
+        "ch4-3d",
+        "--max-delay",
+        "0.1",
+        "--scan",
+        "4",
+        "--tol",
+        "0.005",
+        "--horizon",
+        "2",
+        "--bound",
+        "100",
+        "--json",
+    ]);
+    assert_exit(&o, 0, "");
+    let v = json(&o);
+    let d = v["critical_delay_s"].as_f64().unwrap();
+    assert!(d > 0.0 && d < 0.1, "{d}");
+    let runs = v["result"]["runs"].as_array().unwrap();
+    assert_eq!(
+        runs.len() as u64,
+        v["result"]["simulations"].as_u64().unwrap()
+    );
+    let at_d = runs
+        .iter()
+        .find(|r| r["delay_s"].as_f64() == Some(d))
+        .unwrap();
+    assert_eq!(at_d["stable"], true);
+    assert_eq!(at_d["outcome"], "completed");
+    for r in runs {
+        assert!(r["rhs_evaluations"].as_u64().unwrap() > 0);
+        assert!(r["adaptation_loop_rad_s"].as_f64().unwrap() > 0.0);
+    }
+}
+
+/// `lacs run --json` names the predictor–adaptation loop's frequency next to the step counts.
+#[test]
+fn run_json_reports_the_adaptation_loop_frequency() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = lacs(&[
+        "run",
+        "ch4-3d",
+        "--horizon",
+        "1",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_exit(&o, 0, "");
+    let w = json(&o)["integrator"]["adaptation_loop_rad_s"]
+        .as_f64()
+        .unwrap();
+    // Γ = 1e5, A_sp = −0.1√Γ I: ω ≥ √(Γ p) ‖r_t‖∞ with ‖r_t‖∞ ≥ ‖r0‖∞ = 1 (Fig 4.1)
+    assert!(w > (1e5f64 / (0.2 * 1e5f64.sqrt())).sqrt() * 0.99, "{w}");
+}

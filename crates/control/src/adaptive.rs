@@ -560,6 +560,44 @@ impl AdaptiveController {
         }
     }
 
+    /// The fastest oscillation of the predictor–adaptation loop, in rad/s: the largest |Im λ| of
+    /// the linearisation of (2.72), (2.74) and (2.75) about any state with no projection active,
+    /// at a frozen m = ‖r_t‖∞ (`r_max`) and a frozen tracking vector r,
+    ///
+    /// ```text
+    /// d/dt [r̃; θ̂; σ̂] = [ A_sp      m B   B ] [r̃; θ̂; σ̂]
+    ///                  [ −Γ m BᵀP   0    0 ]
+    ///                  [ −Γ BᵀP     0    0 ]
+    /// ```
+    ///
+    /// With B = I, A_sp = a I and P = −I/(2a) (the Chapter 2 tuning) every channel has
+    /// s² − a s + Γ p (m² + 1) = 0, so ω ≈ m √(Γ p) = √5 Γ^{1/4} m for a = −0.1√Γ: the loop rings
+    /// at a frequency proportional to the largest tracking error seen so far, with damping a/2
+    /// only. An explicit integrator has to resolve that ringing wherever it is excited (the
+    /// projection's kinks excite it), which is what sets the step size of near-critical delay runs.
+    /// `None` when the eigenvalue computation fails to converge.
+    pub fn adaptation_loop_frequency(&self, r_max: f64) -> Option<f64> {
+        let (n, m) = (self.n, self.m);
+        let dim = n + 2 * m;
+        let gamma = self.params.gamma;
+        let mut a = DMatrix::zeros(dim, dim);
+        a.view_mut((0, 0), (n, n)).copy_from(&self.params.a_sp);
+        a.view_mut((0, n), (n, m))
+            .copy_from(&(&self.params.b * r_max));
+        a.view_mut((0, n + m), (n, m)).copy_from(&self.params.b);
+        let btp = DMatrix::from_row_slice(m, n, &self.btp_rm);
+        a.view_mut((n, 0), (m, n))
+            .copy_from(&(&btp * (-gamma * r_max)));
+        a.view_mut((n + m, 0), (m, n)).copy_from(&(&btp * -gamma));
+        let schur = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 10_000)?;
+        Some(
+            schur
+                .complex_eigenvalues()
+                .iter()
+                .fold(0.0, |w: f64, l| w.max(l.im.abs())),
+        )
+    }
+
     /// The stiff part of ∂(controller state)'/∂(controller state): the blocks
     /// ∂θ̂'/∂θ̂ = Γ ∂Proj(θ̂, y_θ)/∂θ̂ and ∂σ̂'/∂σ̂ = Γ ∂Proj(σ̂, y_σ)/∂σ̂ of the adaptive laws
     /// (2.74)–(2.75)/(4.70)–(4.71) at fixed y_θ = −BᵀP r̃ ‖r_t‖∞ and y_σ = −BᵀP r̃, each m × m

@@ -513,3 +513,64 @@ mod dense_reference {
         }
     }
 }
+
+/// Largest |Im λ| of the central-difference Jacobian of (2.72), (2.74), (2.75) with respect to
+/// (r̂, θ̂, σ̂) at fixed r, m and u, at a state with both estimates well inside their balls.
+fn fd_loop_frequency(c: &AdaptiveController, r: &[f64], r_max: f64) -> f64 {
+    let (n, m) = (c.n(), c.m());
+    let dim = n + 2 * m;
+    let mut xc = vec![0.0; c.state_dim()];
+    for (i, v) in xc.iter_mut().enumerate().take(dim) {
+        *v = 0.1 * (i as f64 + 1.0).sin();
+    }
+    let u = vec![0.3; m];
+    let yd = vec![0.0; c.reference_dim()];
+    let mut jac = DMatrix::zeros(dim, dim);
+    let (mut dp, mut dm) = (vec![0.0; c.state_dim()], vec![0.0; c.state_dim()]);
+    for j in 0..dim {
+        let h = 1e-6;
+        let (mut xp, mut xm) = (xc.clone(), xc.clone());
+        xp[j] += h;
+        xm[j] -= h;
+        c.derivative(&xp, r, r_max, &u, &yd, &mut dp);
+        c.derivative(&xm, r, r_max, &u, &yd, &mut dm);
+        for i in 0..dim {
+            jac[(i, j)] = (dp[i] - dm[i]) / (2.0 * h);
+        }
+    }
+    jac.complex_eigenvalues()
+        .iter()
+        .fold(0.0, |w: f64, l| w.max(l.im.abs()))
+}
+
+#[test]
+fn adaptation_loop_frequency_is_m_sqrt_gamma_p_for_the_chapter2_tuning() {
+    let c = AdaptiveController::new(chapter2_params()).unwrap();
+    // a = −0.1√Γ = −100, p = 1/200: s² + 100 s + 5000 (m² + 1) = 0 per channel.
+    for m in [1.0, 10.0, 849.8] {
+        let expected = (5000.0 * (m * m + 1.0) - 2500.0_f64).sqrt();
+        let w = c.adaptation_loop_frequency(m).unwrap();
+        assert!(
+            (w - expected).abs() <= 1e-9 * expected,
+            "m = {m}: {w} vs {expected}"
+        );
+        let fd = fd_loop_frequency(&c, &[0.2, -0.1, 0.1], m);
+        assert!((w - fd).abs() <= 1e-6 * expected, "m = {m}: {w} vs FD {fd}");
+    }
+    // ≈ √5 Γ^{1/4} m for large m: 70.7 m at Γ = 1e6.
+    let w = c.adaptation_loop_frequency(849.8).unwrap();
+    assert!((w / (5f64.sqrt() * 1e6f64.powf(0.25) * 849.8) - 1.0).abs() < 1e-3);
+}
+
+#[test]
+fn adaptation_loop_frequency_matches_the_jacobian_for_a_non_identity_b_4_70_to_4_72() {
+    let c = AdaptiveController::new(chapter4_params()).unwrap();
+    for m in [0.5, 3.0, 40.0] {
+        let w = c.adaptation_loop_frequency(m).unwrap();
+        let fd = fd_loop_frequency(&c, &[0.5, -1.0], m);
+        assert!(
+            w > 0.0 && (w - fd).abs() <= 1e-6 * w,
+            "m = {m}: {w} vs FD {fd}"
+        );
+    }
+}

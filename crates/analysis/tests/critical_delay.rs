@@ -1,0 +1,91 @@
+//! The critical-delay search (Sec 2.5.5) records every simulation it runs, in order, with its
+//! verdict and cost, and sampling the outputs for those records does not change the integration.
+
+use lacs_analysis::critical_delay::{CriticalDelayOptions, OUTPUT_SAMPLES, critical_delay};
+use lacs_sim::{LoopController, simulate};
+
+fn options() -> CriticalDelayOptions {
+    CriticalDelayOptions {
+        d_max: 0.1,
+        scan_intervals: 4,
+        tol: 5e-3,
+        bound: 100.0,
+        horizon: 2.0,
+    }
+}
+
+#[test]
+fn runs_are_the_scan_then_the_bisection_with_their_verdicts_and_costs() {
+    let sc = lacs_scenario::load("ch4-3d", &[]).unwrap();
+    let opts = options();
+    let cd = critical_delay(&sc, &opts).unwrap();
+    assert_eq!(cd.runs.len(), cd.simulations);
+    let n_scan = cd.scan.len();
+    assert_eq!(n_scan, opts.scan_intervals + 1);
+    for (run, &(d, stable)) in cd.runs.iter().zip(&cd.scan) {
+        assert_eq!((run.delay_s, run.stable), (d, stable));
+    }
+    // the bisection runs inside the scan's bracket and ends on two of its own runs
+    let first_unstable = cd
+        .first_unstable_s
+        .expect("ch4-3d loses stability below 0.1 s");
+    let k = cd.scan.iter().position(|s| !s.1).unwrap();
+    let (lo, hi) = (cd.scan[k - 1].0, cd.scan[k].0);
+    assert!(cd.runs.len() > n_scan, "a bisection ran");
+    for run in &cd.runs[n_scan..] {
+        assert!(
+            lo < run.delay_s && run.delay_s < hi,
+            "{run:?} outside ({lo}, {hi})"
+        );
+    }
+    let verdict = |d: f64| cd.runs.iter().find(|r| r.delay_s == d).map(|r| r.stable);
+    assert_eq!(verdict(cd.critical_delay_s), Some(true));
+    assert_eq!(verdict(first_unstable), Some(false));
+    assert!(first_unstable - cd.critical_delay_s <= opts.tol);
+    for run in &cd.runs {
+        assert_eq!(run.stable, run.outcome == "completed", "{run:?}");
+        if run.stable {
+            assert_eq!(run.ended_at_s, opts.horizon);
+        } else {
+            assert!(run.ended_at_s < opts.horizon, "{run:?}");
+        }
+        assert!(
+            run.accepted_steps > 0 && run.rhs_evaluations > run.accepted_steps,
+            "{run:?}"
+        );
+        // the adaptive loop's ringing frequency at the recorded ‖r_t‖∞
+        let cl = sc.build_loop().unwrap();
+        let LoopController::Adaptive(c) = cl.controller() else {
+            panic!("ch4-3d is adaptive")
+        };
+        assert_eq!(
+            run.adaptation_loop_rad_s,
+            c.adaptation_loop_frequency(run.peak_r)
+        );
+        assert!(run.peak_r > 0.0);
+    }
+    assert_eq!(
+        cd.rhs_evaluations(),
+        cd.runs.iter().map(|r| r.rhs_evaluations).sum::<usize>()
+    );
+}
+
+#[test]
+fn the_records_output_grid_leaves_the_integration_unchanged() {
+    let opts = options();
+    let mut sc = lacs_scenario::load("ch4-3d", &[]).unwrap();
+    let cd = critical_delay(&sc, &opts).unwrap();
+    let run = &cd.runs[1];
+    sc.input_delay_s = run.delay_s;
+    sc.simulation.t_end = opts.horizon;
+    sc.simulation.divergence_bound = opts.bound;
+    for dt_out in [opts.horizon, opts.horizon / (3 * OUTPUT_SAMPLES) as f64] {
+        sc.simulation.dt_out = dt_out;
+        let res = simulate(&mut sc.build_loop().unwrap(), &sc.simulation);
+        assert_eq!(res.stats.accepted, run.accepted_steps, "dt_out = {dt_out}");
+        assert_eq!(
+            res.stats.rhs_evals, run.rhs_evaluations,
+            "dt_out = {dt_out}"
+        );
+    }
+}
