@@ -9,7 +9,7 @@ use nalgebra::{DMatrix, Vector3};
 use crate::data::Data;
 use crate::error::{Error, Result, check_len};
 use crate::forces::ForceModel;
-use crate::linalg::{cholesky_in_place, cholesky_solve_in_place};
+use crate::linalg::{Ancestors, ltl_in_place, ltl_solve_in_place};
 use crate::model::{BodyId, Model};
 use crate::spatial::Motion;
 
@@ -247,7 +247,8 @@ pub(crate) fn mass_and_bias(model: &Model, data: &mut Data, q: &[f64], qd: &[f64
     crba_core(model, data);
 }
 
-/// Forward dynamics q̈ = M(q)⁻¹ (τ − h(q, q̇)), solved by an in-place Cholesky factorisation.
+/// Forward dynamics q̈ = M(q)⁻¹ (τ − h(q, q̇)), solved by an in-place Lᵀ L factorisation of M
+/// that follows the tree's branches (Featherstone 2008, §6.5).
 /// The result is also kept in [`Data::qdd`], with M and h in [`Data::mass_matrix`] and
 /// [`Data::bias`].
 pub fn forward_dynamics<'d>(
@@ -293,9 +294,14 @@ fn solve_accelerations(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) ->
     for i in 0..n {
         data.qdd[i] = data.rhs[i] - data.h[i];
     }
-    data.work.copy_from(&data.m);
-    cholesky_in_place(&mut data.work, n, "mass matrix")?;
-    cholesky_solve_in_place(&data.work, n, &mut data.qdd);
+    let work = data.work.as_mut_slice();
+    work.copy_from_slice(data.m.as_slice());
+    let anc = Ancestors {
+        list: &model.coordinate_ancestors,
+        ranges: &model.ancestor_ranges,
+    };
+    ltl_in_place(work, n, anc, "mass matrix")?;
+    ltl_solve_in_place(work, n, anc, &mut data.qdd);
     Ok(())
 }
 

@@ -273,6 +273,13 @@ pub struct Model {
     pub(crate) coordinate_names: Vec<String>,
     /// Body carrying each coordinate.
     pub(crate) coordinate_body: Vec<BodyId>,
+    /// The ancestor coordinates of every coordinate i — λ(i), λ(λ(i)), … down to the root, with
+    /// λ(i) < i the coordinate of the nearest moving ancestor of the body that carries i
+    /// (Featherstone 2008, §6.5) — concatenated; coordinate i's list is
+    /// `coordinate_ancestors[ancestor_ranges[i].clone()]`.
+    pub(crate) coordinate_ancestors: Vec<usize>,
+    /// Where each coordinate's list starts and ends in `coordinate_ancestors`.
+    pub(crate) ancestor_ranges: Vec<std::ops::Range<usize>>,
 }
 
 impl Model {
@@ -366,6 +373,8 @@ impl ModelBuilder {
                 gravity: Vector3::new(0.0, 0.0, -9.81),
                 coordinate_names: Vec::new(),
                 coordinate_body: Vec::new(),
+                coordinate_ancestors: Vec::new(),
+                ancestor_ranges: Vec::new(),
             },
         }
     }
@@ -475,6 +484,18 @@ impl ModelBuilder {
         inertia.validate(body_name)?;
         let id = BodyId(self.model.bodies.len());
         let coordinate = if joint.dof() > 0 {
+            let mut a = parent;
+            while a != WORLD && self.model.bodies[a.0].coordinate.is_none() {
+                a = self.model.bodies[a.0].parent;
+            }
+            let start = self.model.coordinate_ancestors.len();
+            if let Some(lambda) = self.model.bodies[a.0].coordinate {
+                let up = self.model.ancestor_ranges[lambda].clone();
+                self.model.coordinate_ancestors.push(lambda);
+                self.model.coordinate_ancestors.extend_from_within(up);
+            }
+            let end = self.model.coordinate_ancestors.len();
+            self.model.ancestor_ranges.push(start..end);
             self.model.coordinate_names.push(joint_name.to_owned());
             self.model.coordinate_body.push(id);
             Some(self.model.coordinate_names.len() - 1)
