@@ -1,4 +1,5 @@
-//! The integration loops: adaptive Dormand–Prince 5(4) and fixed-step RK4, sharing the landing
+//! The integration loops: adaptive Dormand–Prince 5(4) and fixed-step RK4 here, the Rosenbrock
+//! methods RODAS 4(3) and ROS34PW2 on one shared core (`rosenbrock`), all sharing the landing
 //! schedule, the dense history, output sampling and the stop conditions.
 
 use crate::breakpoints::landing_schedule;
@@ -9,6 +10,7 @@ use crate::solution::{DivergenceCause, Outcome, Solution, Stats};
 use crate::tableau::*;
 
 mod rodas;
+mod rosenbrock;
 mod rosw;
 
 use rosw::Stiffness;
@@ -18,6 +20,14 @@ use rosw::Stiffness;
 enum Leg {
     Done(Outcome),
     Switch { h: f64 },
+}
+
+/// The outcome of a leg run without a stiffness test, which never hands over.
+fn finished(leg: Leg) -> Outcome {
+    match leg {
+        Leg::Done(outcome) => outcome,
+        Leg::Switch { .. } => unreachable!("no stiffness test, no switch"),
+    }
 }
 
 fn all_finite(v: &[f64]) -> bool {
@@ -344,10 +354,7 @@ impl Run<'_> {
     fn dormand_prince<P: DdeProblem + ?Sized>(&mut self, problem: &mut P) -> Outcome {
         let mut w = Work::new(self.x.len());
         match self.first_stage_and_step(problem, &mut w) {
-            Ok(h) => match self.dormand_prince_leg(problem, &mut w, h, None) {
-                Leg::Done(outcome) => outcome,
-                Leg::Switch { .. } => unreachable!("no stiffness monitor, no switch"),
-            },
+            Ok(h) => finished(self.dormand_prince_leg(problem, &mut w, h, None)),
             Err(outcome) => outcome,
         }
     }

@@ -55,57 +55,105 @@ pub(crate) const FACC1: f64 = 5.0;
 /// h_new ≤ h / FACC2 = 10 h.
 pub(crate) const FACC2: f64 = 0.1;
 
+/// The part of a Rosenbrock tableau (HNW II, Sec. IV.7) that the shared stage loop reads: stage
+/// arguments x + Σ_{j<i} a_ij k_j at times t + α_i h, the new state x + Σ b_j k_j and the error
+/// estimate Σ e_j k_j with e = b − b̂.
+pub(crate) struct Rosenbrock {
+    /// Stage-argument rows a_ij (row i has i entries; zero entries are skipped).
+    pub(crate) a: &'static [&'static [f64]],
+    /// Stage times α_i as fractions of the step; 1 means exactly the step end. One per stage.
+    pub(crate) alpha: &'static [f64],
+    /// Weights b_j of the new state.
+    pub(crate) b: &'static [f64],
+    /// Error weights e_j = b_j − b̂_j (zero entries are skipped).
+    pub(crate) e: &'static [f64],
+}
+
 /// Coefficients of RODAS, the L-stable, stiffly accurate Rosenbrock method of order 4(3) of
 /// Hairer & Wanner (HNW II, Sec. IV.7, Table 7.2 and the code `RODAS`, method 1), in the
 /// transformed variables of that code: with E = I/(hγ) − J, stage i solves
-/// E k_i = f(t + c_i h, x + Σ_j a_ij k_j) + d_i h ∂f/∂t + Σ_j (c_ij / h) k_j, the new state is
+/// E k_i = f(t + α_i h, x + Σ_j a_ij k_j) + d_i h ∂f/∂t + Σ_j (c_ij / h) k_j, the new state is
 /// x + k_1·a_51 + … + k_4·a_54 + k_5 + k_6 and k_6 is the error estimate.
 pub(crate) mod rodas {
     pub(crate) const GAMMA: f64 = 0.25;
-    pub(crate) const C2: f64 = 0.386;
-    pub(crate) const C3: f64 = 0.21;
-    pub(crate) const C4: f64 = 0.63;
-    pub(crate) const D1: f64 = 0.25;
-    pub(crate) const D2: f64 = -0.1043;
-    pub(crate) const D3: f64 = 0.1035;
-    pub(crate) const D4: f64 = -0.036_200_000_000_000_23;
-    pub(crate) const A21: f64 = 1.544;
-    pub(crate) const A31: f64 = 0.946_678_528_081_582_6;
-    pub(crate) const A32: f64 = 0.255_701_169_898_328_4;
-    pub(crate) const A41: f64 = 3.314_825_187_068_521;
-    pub(crate) const A42: f64 = 2.896_124_015_972_201;
-    pub(crate) const A43: f64 = 0.998_641_913_997_781_7;
-    pub(crate) const A51: f64 = 1.221_224_509_226_641;
-    pub(crate) const A52: f64 = 6.019_134_481_288_629;
-    pub(crate) const A53: f64 = 12.537_083_329_320_87;
-    pub(crate) const A54: f64 = -0.687_886_036_105_895;
-    pub(crate) const C21: f64 = -5.6688;
-    pub(crate) const C31: f64 = -2.430_093_356_833_875;
-    pub(crate) const C32: f64 = -0.206_359_915_709_191_5;
-    pub(crate) const C41: f64 = -0.107_352_905_815_137_5;
-    pub(crate) const C42: f64 = -9.594_562_251_023_355;
-    pub(crate) const C43: f64 = -20.470_286_148_096_16;
-    pub(crate) const C51: f64 = 7.496_443_313_967_647;
-    pub(crate) const C52: f64 = -10.246_804_314_643_52;
-    pub(crate) const C53: f64 = -33.999_903_528_199_05;
-    pub(crate) const C54: f64 = 11.708_908_932_061_6;
-    pub(crate) const C61: f64 = 8.083_246_795_921_522;
-    pub(crate) const C62: f64 = -7.981_132_988_064_893;
-    pub(crate) const C63: f64 = -31.521_594_328_743_71;
-    pub(crate) const C64: f64 = 16.319_305_431_231_36;
-    pub(crate) const C65: f64 = -6.058_818_238_834_054;
-    /// Dense output: p(θ) = x (1 − θ) + θ (x_new + (1 − θ) (q2 + θ q3)) with
-    /// q2 = Σ D2j k_j and q3 = Σ D3j k_j (order 3).
-    pub(crate) const D21: f64 = 10.126_235_083_445_86;
-    pub(crate) const D22: f64 = -7.487_995_877_610_167;
-    pub(crate) const D23: f64 = -34.800_918_615_557_47;
-    pub(crate) const D24: f64 = -7.992_771_707_568_823;
-    pub(crate) const D25: f64 = 1.025_137_723_295_662;
-    pub(crate) const D31: f64 = -0.676_280_339_280_125_3;
-    pub(crate) const D32: f64 = 6.087_714_651_680_015;
-    pub(crate) const D33: f64 = 16.430_843_208_924_78;
-    pub(crate) const D34: f64 = 24.767_225_114_183_86;
-    pub(crate) const D35: f64 = -6.594_389_125_716_872;
+    /// a_5j, which with a_65 = 1 also make the last stage argument and the new state (stiffly
+    /// accurate).
+    const A5: [f64; 4] = [
+        1.221_224_509_226_641,
+        6.019_134_481_288_629,
+        12.537_083_329_320_87,
+        -0.687_886_036_105_895,
+    ];
+    /// Stage-argument rows a_ij.
+    const A: [&[f64]; 6] = [
+        &[],
+        &[1.544],
+        &[0.946_678_528_081_582_6, 0.255_701_169_898_328_4],
+        &[
+            3.314_825_187_068_521,
+            2.896_124_015_972_201,
+            0.998_641_913_997_781_7,
+        ],
+        &A5,
+        &[A5[0], A5[1], A5[2], A5[3], 1.0],
+    ];
+    /// Stage times α_i (the last two stages sit at the step end).
+    const ALPHA: [f64; 6] = [0.0, 0.386, 0.21, 0.63, 1.0, 1.0];
+    /// Weights d_i of h ∂f/∂t in the stages (d_1 = γ).
+    pub(crate) const D: [f64; 6] = [0.25, -0.1043, 0.1035, -0.036_200_000_000_000_23, 0.0, 0.0];
+    /// Coupling rows c_ij of the earlier stages.
+    pub(crate) const C: [&[f64]; 6] = [
+        &[],
+        &[-5.6688],
+        &[-2.430_093_356_833_875, -0.206_359_915_709_191_5],
+        &[
+            -0.107_352_905_815_137_5,
+            -9.594_562_251_023_355,
+            -20.470_286_148_096_16,
+        ],
+        &[
+            7.496_443_313_967_647,
+            -10.246_804_314_643_52,
+            -33.999_903_528_199_05,
+            11.708_908_932_061_6,
+        ],
+        &[
+            8.083_246_795_921_522,
+            -7.981_132_988_064_893,
+            -31.521_594_328_743_71,
+            16.319_305_431_231_36,
+            -6.058_818_238_834_054,
+        ],
+    ];
+    /// Weights of the new state: x + Σ a_5j k_j + k_5 + k_6.
+    const B: [f64; 6] = [A5[0], A5[1], A5[2], A5[3], 1.0, 1.0];
+    /// The error estimate is k_6.
+    const E: [f64; 6] = [0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+    /// The tableau of the shared stage loop.
+    pub(crate) const TABLEAU: super::Rosenbrock = super::Rosenbrock {
+        a: &A,
+        alpha: &ALPHA,
+        b: &B,
+        e: &E,
+    };
+    /// Dense output: p(θ) = x (1 − θ) + θ (x_new + (1 − θ) (q2 + θ q3)) with q2 and q3 the
+    /// combinations Σ_j d_j k_j of the two rows (order 3).
+    pub(crate) const DENSE: [[f64; 5]; 2] = [
+        [
+            10.126_235_083_445_86,
+            -7.487_995_877_610_167,
+            -34.800_918_615_557_47,
+            -7.992_771_707_568_823,
+            1.025_137_723_295_662,
+        ],
+        [
+            -0.676_280_339_280_125_3,
+            6.087_714_651_680_015,
+            16.430_843_208_924_78,
+            24.767_225_114_183_86,
+            -6.594_389_125_716_872,
+        ],
+    ];
     /// Step-control safety factor of RODAS.
     pub(crate) const SAFE: f64 = 0.9;
     /// h_new ≥ h / FAC1 = h / 5.
@@ -123,34 +171,49 @@ pub(crate) mod rodas {
 pub(crate) mod ros34pw2 {
     /// γ_ii = γ, the diagonal of the stage matrix.
     pub(crate) const GAMMA: f64 = 0.435866521508459;
-    pub(crate) const A21: f64 = 0.871733043016918;
-    pub(crate) const A31: f64 = 0.8445706001536942;
-    pub(crate) const A32: f64 = -0.11299064236484185;
-    /// a_41 = a_42 = 0, a_43 = 1: the last stage is evaluated at x + k_3, at the step end.
-    pub(crate) const A43: f64 = 1.0;
-    pub(crate) const G21: f64 = -0.871733043016918;
-    pub(crate) const G31: f64 = -0.9033805701304408;
-    pub(crate) const G32: f64 = 0.054180672388095326;
-    pub(crate) const G41: f64 = 0.24212380706095346;
-    pub(crate) const G42: f64 = -1.2232505839045147;
-    pub(crate) const G43: f64 = 0.5452602553351021;
-    /// Stage times c_i = Σ_j a_ij.
-    pub(crate) const C2: f64 = A21;
-    pub(crate) const C3: f64 = A31 + A32;
+    const A21: f64 = 0.871733043016918;
+    const A31: f64 = 0.8445706001536942;
+    const A32: f64 = -0.11299064236484185;
+    /// Stage-argument rows a_ij; a_41 = a_42 = 0, a_43 = 1: the last stage is evaluated at
+    /// x + k_3, at the step end.
+    const A: [&[f64]; 4] = [&[], &[A21], &[A31, A32], &[0.0, 0.0, 1.0]];
+    /// Coupling rows γ_ij (i > j) of hW Σ_j γ_ij k_j.
+    pub(crate) const G: [&[f64]; 4] = [
+        &[],
+        &[-0.871733043016918],
+        &[-0.9033805701304408, 0.054180672388095326],
+        &[0.24212380706095346, -1.2232505839045147, 0.5452602553351021],
+    ];
+    /// Stage times α_i = Σ_j a_ij.
+    const ALPHA: [f64; 4] = [0.0, A21, A31 + A32, 1.0];
     /// 3rd-order weights (= the last row of a + γ: stiffly accurate).
-    pub(crate) const B: [f64; 4] = [
+    const B: [f64; 4] = [
         0.24212380706095346,
         -1.2232505839045147,
         1.545260255335102,
         0.435866521508459,
     ];
     /// Embedded 2nd-order weights.
-    pub(crate) const B_HAT: [f64; 4] = [
+    const B_HAT: [f64; 4] = [
         0.3781090314581937,
         -0.09604229221242318,
         0.5,
         0.2179332607542295,
     ];
+    /// Error weights b_i − b̂_i.
+    const E: [f64; 4] = [
+        B[0] - B_HAT[0],
+        B[1] - B_HAT[1],
+        B[2] - B_HAT[2],
+        B[3] - B_HAT[3],
+    ];
+    /// The tableau of the shared stage loop.
+    pub(crate) const TABLEAU: super::Rosenbrock = super::Rosenbrock {
+        a: &A,
+        alpha: &ALPHA,
+        b: &B,
+        e: &E,
+    };
     /// Continuous extension of order 3: x(t + θh) = x + Σ_i (P_i1 θ + P_i2 θ² + P_i3 θ³) k_i,
     /// which equals the new state at θ = 1 (row sums are B).
     pub(crate) const DENSE: [[f64; 3]; 4] = [
