@@ -223,3 +223,62 @@ pub(crate) mod ros34pw2 {
         [-1.045260255335102, 2.398120075195581, -0.9169932983520199],
     ];
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{Rosenbrock, rodas, ros34pw2};
+
+    /// Σ terms = target up to the rounding of the 16-digit coefficients, whose error scales with
+    /// Σ |terms| (the rows cancel: DENSE row 2 has terms near 8 summing to −1.22).
+    fn sums_to(terms: &[f64], target: f64) -> bool {
+        let sum: f64 = terms.iter().sum();
+        let scale: f64 = terms.iter().map(|v| v.abs()).sum::<f64>().max(target.abs());
+        (sum - target).abs() <= 4.0 * f64::EPSILON * scale
+    }
+
+    /// Every tableau has one a-row per stage, row i with i entries, and b, e of the stage count.
+    #[test]
+    fn tableau_shapes() {
+        for t in [rodas::TABLEAU, ros34pw2::TABLEAU] {
+            let Rosenbrock { a, alpha, b, e } = t;
+            assert_eq!(a.len(), alpha.len());
+            assert_eq!(b.len(), alpha.len());
+            assert_eq!(e.len(), alpha.len());
+            for (i, row) in a.iter().enumerate() {
+                assert_eq!(row.len(), i, "row {i}");
+            }
+        }
+    }
+
+    /// RODAS is stiffly accurate (HNW II, Sec. IV.7): the last stage argument plus k_6 is the new
+    /// state, both last stages sit at the step end, and the error estimate is k_6.
+    #[test]
+    fn rodas_stiffly_accurate() {
+        let t = rodas::TABLEAU;
+        let last = t.a[5];
+        assert_eq!(&t.b[..5], last);
+        assert_eq!(t.b[5], 1.0);
+        assert_eq!(&t.alpha[4..], &[1.0, 1.0]);
+        assert_eq!(t.e, &[0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
+    }
+
+    /// ROS34PW2 (Rang & Angermann 2005): α_i = Σ_j a_ij; stiffly accurate, b_j = a_4j + γ_4j and
+    /// b_4 = γ; both solutions consistent (Σ b = Σ b̂ = 1, so Σ e = 0); the continuous
+    /// extension's coefficient rows sum to b.
+    #[test]
+    fn ros34pw2_conditions() {
+        let t = ros34pw2::TABLEAU;
+        for (i, row) in t.a.iter().enumerate() {
+            assert!(sums_to(row, t.alpha[i]), "alpha {i}");
+        }
+        for j in 0..3 {
+            assert!(sums_to(&[t.a[3][j], ros34pw2::G[3][j]], t.b[j]), "b {j}");
+        }
+        assert_eq!(t.b[3], ros34pw2::GAMMA);
+        assert!(sums_to(t.b, 1.0));
+        assert!(sums_to(t.e, 0.0));
+        for (p, b) in ros34pw2::DENSE.iter().zip(t.b) {
+            assert!(sums_to(p, *b));
+        }
+    }
+}

@@ -107,7 +107,7 @@ impl Run<'_> {
     /// longer than a delay iterated with their own continuous extension as for DOPRI5.
     pub(super) fn rodas<P: DdeProblem + ?Sized>(&mut self, problem: &mut P) -> Outcome {
         let dim = self.x.len();
-        let mut w = RosWork::new(dim, TABLEAU.alpha.len());
+        let mut w = RosWork::new::<Rodas>(dim);
         let h = match self.opts.h_init {
             Some(h) => h,
             None => {

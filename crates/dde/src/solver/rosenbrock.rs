@@ -71,13 +71,15 @@ pub(super) struct RosWork {
 }
 
 impl RosWork {
-    /// Buffers for a state of `dim` components and a scheme of `stages` stages, with `f0` not
-    /// yet evaluated.
-    pub(super) fn new(dim: usize, stages: usize) -> Self {
+    /// Buffers for a state of `dim` components and the stages of scheme `S`, with `f0` not yet
+    /// evaluated.
+    pub(super) fn new<S: Scheme>(dim: usize) -> Self {
         Self {
             f0: vec![0.0; dim],
             f0_current: false,
-            k: (0..stages).map(|_| vec![0.0; dim]).collect(),
+            k: (0..S::TABLEAU.alpha.len())
+                .map(|_| vec![0.0; dim])
+                .collect(),
             ys: vec![0.0; dim],
             dy: vec![0.0; dim],
             ynew: vec![0.0; dim],

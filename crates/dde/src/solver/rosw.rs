@@ -293,7 +293,7 @@ impl Run<'_> {
             Err(outcome) => return outcome,
         };
         let mut scheme = Ros34pw2::new(dim, stiff_blocks);
-        let mut w = RosWork::new(dim, TABLEAU.alpha.len());
+        let mut w = RosWork::new::<Ros34pw2>(dim);
         w.f0.copy_from_slice(&first.k[0]);
         w.f0_current = true;
         finished(self.rosenbrock_leg(problem, &mut scheme, &mut w, h, |_, _| false))
@@ -313,7 +313,7 @@ impl Run<'_> {
         let mut explicit = Work::new(dim);
         let mut monitor = Stiffness::new(Blocks::new(stiff_blocks.clone()));
         let mut scheme = Ros34pw2::new(dim, stiff_blocks);
-        let mut w = RosWork::new(dim, TABLEAU.alpha.len());
+        let mut w = RosWork::new::<Ros34pw2>(dim);
         let mut h = match self.first_stage_and_step(problem, &mut explicit) {
             Ok(h) => h,
             Err(outcome) => return outcome,
