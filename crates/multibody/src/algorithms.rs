@@ -11,7 +11,7 @@ use crate::error::{Error, Result, check_len};
 use crate::forces::ForceModel;
 use crate::linalg::{Ancestors, ltl_in_place, ltl_solve_in_place};
 use crate::model::{BodyId, Model};
-use crate::spatial::Motion;
+use crate::spatial::{Force, Motion};
 
 /// Checks that `data` was made for `model`.
 #[inline]
@@ -25,9 +25,9 @@ fn kinematics_positions(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 1..model.bodies.len() {
         let b = &model.bodies[i];
         let qi = b.coordinate.map_or(0.0, |j| q[j]);
-        let li = b.joint_placement(qi);
+        let li = b.joint_xform(qi);
         data.li_m_i[i] = li;
-        data.o_m_i[i] = data.o_m_i[b.parent.0].compose(&li);
+        data.o_m_i[i] = data.o_m_i[b.parent.0].compose(&li.to_se3());
     }
 }
 
@@ -56,14 +56,18 @@ fn rnea_core(
             Some(j) => (q[j], qd[j], qdd.map_or(0.0, |x| x[j])),
             None => (0.0, 0.0, 0.0),
         };
-        let li = b.joint_placement(qi);
+        let li = b.joint_xform(qi);
         data.li_m_i[i] = li;
         let s = b.joint.subspace();
         let vj = s * qdi;
         let v = li.act_inv_motion(&data.v[p]) + vj;
         let a = li.act_inv_motion(&data.a[p]) + s * qddi + v.cross_motion(&vj);
-        let iv = b.inertia.mul_motion(&v);
-        data.f[i] = b.inertia.mul_motion(&a) + v.cross_force(&iv);
+        data.f[i] = if b.massless {
+            Force::zero()
+        } else {
+            let iv = b.inertia.mul_motion(&v);
+            b.inertia.mul_motion(&a) + v.cross_force(&iv)
+        };
         data.v[i] = v;
         data.a[i] = a;
     }
@@ -125,7 +129,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 fn kinematics_local(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 1..model.bodies.len() {
         let b = &model.bodies[i];
-        data.li_m_i[i] = b.joint_placement(b.coordinate.map_or(0.0, |j| q[j]));
+        data.li_m_i[i] = b.joint_xform(b.coordinate.map_or(0.0, |j| q[j]));
     }
 }
 
@@ -166,9 +170,9 @@ fn velocity_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> Resul
         let b = &model.bodies[i];
         let p = b.parent.0;
         let (qi, qdi) = b.coordinate.map_or((0.0, 0.0), |j| (q[j], qd[j]));
-        let li = b.joint_placement(qi);
+        let li = b.joint_xform(qi);
         data.li_m_i[i] = li;
-        data.o_m_i[i] = data.o_m_i[p].compose(&li);
+        data.o_m_i[i] = data.o_m_i[p].compose(&li.to_se3());
         data.v[i] = li.act_inv_motion(&data.v[p]) + b.joint.subspace() * qdi;
     }
     Ok(())

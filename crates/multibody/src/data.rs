@@ -3,7 +3,7 @@
 use nalgebra::DMatrix;
 
 use crate::model::{BodyId, Model};
-use crate::spatial::{Force, Inertia, Motion, Se3};
+use crate::spatial::{Force, Inertia, Motion, Se3, Xform};
 
 /// Scratch space for one [`Model`]: every algorithm writes its results here, so after
 /// `Data::new(&model)` no call allocates. Results are read through the accessor methods.
@@ -11,7 +11,7 @@ use crate::spatial::{Force, Inertia, Motion, Se3};
 pub struct Data {
     pub(crate) nv: usize,
     /// Placement of each body frame in its parent body frame.
-    pub(crate) li_m_i: Vec<Se3>,
+    pub(crate) li_m_i: Vec<Xform>,
     /// Placement of each body frame in the world frame.
     pub(crate) o_m_i: Vec<Se3>,
     /// Body spatial velocities (body frame).
@@ -48,7 +48,7 @@ impl Data {
         let nv = model.nv();
         Self {
             nv,
-            li_m_i: vec![Se3::identity(); nb],
+            li_m_i: vec![Xform::identity(); nb],
             o_m_i: vec![Se3::identity(); nb],
             v: vec![Motion::zero(); nb],
             a: vec![Motion::zero(); nb],

@@ -3,7 +3,7 @@
 use nalgebra::{Matrix3, Unit, Vector3};
 
 use crate::error::{Error, Result};
-use crate::spatial::{Inertia, Se3};
+use crate::spatial::{Inertia, Rot, Se3, Xform};
 
 /// Identifies a body of a [`Model`]; [`WORLD`] is the fixed inertial frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -176,8 +176,44 @@ pub struct Body {
     pub(crate) body_inertia: BodyInertia,
     /// Spatial inertia about the body frame origin.
     pub(crate) inertia: Inertia,
-    /// Cached factors of the parent-to-body placement, see [`Body::joint_placement`].
+    /// Cached factors of the parent-to-body placement, see [`Body::joint_xform`].
     pub(crate) cache: PlacementCache,
+    /// Structure of the parent-to-body placement, see [`Body::joint_xform`].
+    pub(crate) shape: Shape,
+    /// Whether the body has no mass at all (its own inertial forces vanish).
+    pub(crate) massless: bool,
+}
+
+/// Which structured form [`Body::joint_xform`] gives the parent-to-body rotation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Shape {
+    /// Revolute, the fixed placement a pure translation, the axis `sign` times frame axis
+    /// `axis`: the rotation is about that axis by `sign` q.
+    AxisRevolute { axis: usize, sign: f64 },
+    /// Prismatic or fixed, the fixed placement a pure translation: no rotation.
+    Unrotated,
+    /// Anything else: a general rotation matrix.
+    General,
+}
+
+impl Shape {
+    fn new(placement: &Se3, joint: &JointKind) -> Self {
+        if placement.rot != Matrix3::identity() {
+            return Shape::General;
+        }
+        match joint {
+            JointKind::Revolute { axis } => {
+                let k = axis.into_inner();
+                (0..3)
+                    .find(|&i| k[i].abs() == 1.0 && (0..3).all(|j| j == i || k[j] == 0.0))
+                    .map_or(Shape::General, |i| Shape::AxisRevolute {
+                        axis: i,
+                        sign: k[i],
+                    })
+            }
+            JointKind::Prismatic { .. } | JointKind::Fixed => Shape::Unrotated,
+        }
+    }
 }
 
 /// Precomputed factors of X(q) = placement ∘ joint(q). Revolute about k (Rodrigues,
@@ -211,23 +247,48 @@ impl PlacementCache {
 }
 
 impl Body {
-    /// Placement of the body frame in the parent body frame at joint coordinate `q`.
+    /// Placement of the body frame in the parent body frame at joint coordinate `q`, with the
+    /// rotation in the structured form of [`Shape`].
     #[inline]
-    pub(crate) fn joint_placement(&self, q: f64) -> Se3 {
+    pub(crate) fn joint_xform(&self, q: f64) -> Xform {
         let c = &self.cache;
-        match self.joint {
-            JointKind::Revolute { .. } => {
+        match (self.shape, self.joint) {
+            (Shape::AxisRevolute { axis, sign }, _) => {
                 let (sn, cs) = q.sin_cos();
-                Se3 {
-                    rot: self.placement.rot * cs + c.rp_k * sn + c.rp_kk * (1.0 - cs),
+                let s = sign * sn;
+                let rot = match axis {
+                    0 => Rot::X { c: cs, s },
+                    1 => Rot::Y { c: cs, s },
+                    _ => Rot::Z { c: cs, s },
+                };
+                Xform {
+                    rot,
                     trans: self.placement.trans,
                 }
             }
-            JointKind::Prismatic { .. } => Se3 {
-                rot: self.placement.rot,
+            (Shape::Unrotated, JointKind::Prismatic { .. }) => Xform {
+                rot: Rot::Identity,
                 trans: self.placement.trans + c.rp_axis * q,
             },
-            JointKind::Fixed => self.placement,
+            (Shape::Unrotated, _) => Xform {
+                rot: Rot::Identity,
+                trans: self.placement.trans,
+            },
+            (Shape::General, JointKind::Revolute { .. }) => {
+                let (sn, cs) = q.sin_cos();
+                Xform {
+                    rot: Rot::General(self.placement.rot * cs + c.rp_k * sn + c.rp_kk * (1.0 - cs)),
+                    trans: self.placement.trans,
+                }
+            }
+            (Shape::General, JointKind::Prismatic { .. }) => Xform {
+                rot: Rot::General(self.placement.rot),
+                trans: self.placement.trans + c.rp_axis * q,
+            },
+            (Shape::General, JointKind::Fixed) => Xform {
+                rot: Rot::General(self.placement.rot),
+                trans: self.placement.trans,
+            },
         }
     }
 
@@ -366,6 +427,8 @@ impl ModelBuilder {
             body_inertia: BodyInertia::zero(),
             inertia: Inertia::default(),
             cache: PlacementCache::new(&Se3::identity(), &JointKind::Fixed),
+            shape: Shape::Unrotated,
+            massless: true,
         };
         Self {
             model: Model {
@@ -512,6 +575,8 @@ impl ModelBuilder {
             body_inertia: inertia,
             inertia: inertia.to_spatial(),
             cache: PlacementCache::new(&placement, &joint),
+            shape: Shape::new(&placement, &joint),
+            massless: inertia == BodyInertia::zero(),
         });
         Ok(id)
     }

@@ -97,43 +97,6 @@ impl Se3 {
     pub fn act_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
         self.rot * p + self.trans
     }
-
-    /// Maps a motion vector from the parent frame to the child frame.
-    #[inline]
-    pub(crate) fn act_inv_motion(&self, m: &Motion) -> Motion {
-        let rt = self.rot.transpose();
-        Motion {
-            w: rt * m.w,
-            v: rt * (m.v - self.trans.cross(&m.w)),
-        }
-    }
-
-    /// Maps a force vector from the child frame to the parent frame.
-    #[inline]
-    pub(crate) fn act_force(&self, f: &Force) -> Force {
-        let lin = self.rot * f.f;
-        Force {
-            f: lin,
-            n: self.rot * f.n + self.trans.cross(&lin),
-        }
-    }
-
-    /// Maps a spatial inertia from the child frame to the parent frame:
-    /// h' = R h + m p, I_o' = R I_o Rᵀ + m (pᵀp 𝟙 − p pᵀ) + 2 (Rh·p) 𝟙 − p (Rh)ᵀ − (Rh) pᵀ
-    /// (the parallel-axis terms of −m[p]ₓ² − [Rh]ₓ[p]ₓ − [p]ₓ[Rh]ₓ, written as outer products).
-    #[inline]
-    pub(crate) fn act_inertia(&self, i: &Inertia) -> Inertia {
-        let rh = self.rot * i.h;
-        let p = &self.trans;
-        let diag = i.mass * p.dot(p) + 2.0 * rh.dot(p);
-        let outer = i.mass * p * p.transpose() + p * rh.transpose() + rh * p.transpose();
-        Inertia {
-            mass: i.mass,
-            h: rh + i.mass * p,
-            i_o: self.rot * i.i_o * self.rot.transpose() - outer
-                + Matrix3::from_diagonal_element(diag),
-        }
-    }
 }
 
 /// Rotation matrix about a unit axis (Rodrigues' formula).
@@ -275,5 +238,180 @@ impl core::ops::AddAssign for Inertia {
         self.mass += o.mass;
         self.h += o.h;
         self.i_o += o.i_o;
+    }
+}
+
+/// The rotation of a parent-to-body placement, kept in the form the joint gives it so that the
+/// transforms below cost what the structure needs: nothing for a pure translation, 4
+/// multiplications per vector for a rotation about a frame axis (as Pinocchio's
+/// `JointRevoluteX/Y/Z` transforms), 9 for a general matrix.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Rot {
+    /// No rotation.
+    Identity,
+    /// Rotation about the first axis by the angle with cosine `c` and sine `s`.
+    X { c: f64, s: f64 },
+    /// Rotation about the second axis.
+    Y { c: f64, s: f64 },
+    /// Rotation about the third axis.
+    Z { c: f64, s: f64 },
+    /// Any rotation matrix.
+    General(Matrix3<f64>),
+}
+
+/// R v for the rotation about axis K, (a, b) = the next two axes cyclically.
+#[inline(always)]
+fn axis_rotate<const K: usize>(c: f64, s: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    let (a, b) = ((K + 1) % 3, (K + 2) % 3);
+    let mut out = *v;
+    out[a] = c * v[a] - s * v[b];
+    out[b] = s * v[a] + c * v[b];
+    out
+}
+
+/// R I Rᵀ of a symmetric I for the rotation about axis K: the K-th row turns like a vector and
+/// the (a, b) block like a 2×2 tensor.
+#[inline(always)]
+fn axis_sandwich<const K: usize>(c: f64, s: f64, m: &Matrix3<f64>) -> Matrix3<f64> {
+    let (a, b) = ((K + 1) % 3, (K + 2) % 3);
+    let (mka, mkb) = (m[(K, a)], m[(K, b)]);
+    let (maa, mab, mbb) = (m[(a, a)], m[(a, b)], m[(b, b)]);
+    let (uaa, uab) = (c * maa - s * mab, c * mab - s * mbb);
+    let (uba, ubb) = (s * maa + c * mab, s * mab + c * mbb);
+    let mut out = Matrix3::zeros();
+    out[(K, K)] = m[(K, K)];
+    out[(K, a)] = c * mka - s * mkb;
+    out[(K, b)] = s * mka + c * mkb;
+    out[(a, K)] = out[(K, a)];
+    out[(b, K)] = out[(K, b)];
+    out[(a, a)] = uaa * c - uab * s;
+    out[(a, b)] = uaa * s + uab * c;
+    out[(b, a)] = out[(a, b)];
+    out[(b, b)] = uba * s + ubb * c;
+    out
+}
+
+impl Rot {
+    /// The rotation matrix.
+    pub(crate) fn matrix(&self) -> Matrix3<f64> {
+        match *self {
+            Rot::Identity => Matrix3::identity(),
+            Rot::X { c, s } => Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c),
+            Rot::Y { c, s } => Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+            Rot::Z { c, s } => Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
+            Rot::General(r) => r,
+        }
+    }
+
+    /// R v.
+    #[inline(always)]
+    pub(crate) fn apply(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        match *self {
+            Rot::Identity => *v,
+            Rot::X { c, s } => axis_rotate::<0>(c, s, v),
+            Rot::Y { c, s } => axis_rotate::<1>(c, s, v),
+            Rot::Z { c, s } => axis_rotate::<2>(c, s, v),
+            Rot::General(ref r) => r * v,
+        }
+    }
+
+    /// Rᵀ v (the rotation by the opposite angle).
+    #[inline(always)]
+    pub(crate) fn apply_t(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        match *self {
+            Rot::Identity => *v,
+            Rot::X { c, s } => axis_rotate::<0>(c, -s, v),
+            Rot::Y { c, s } => axis_rotate::<1>(c, -s, v),
+            Rot::Z { c, s } => axis_rotate::<2>(c, -s, v),
+            Rot::General(ref r) => r.tr_mul(v),
+        }
+    }
+
+    /// R I Rᵀ for a symmetric I.
+    #[inline(always)]
+    fn sandwich(&self, m: &Matrix3<f64>) -> Matrix3<f64> {
+        match *self {
+            Rot::Identity => *m,
+            Rot::X { c, s } => axis_sandwich::<0>(c, s, m),
+            Rot::Y { c, s } => axis_sandwich::<1>(c, s, m),
+            Rot::Z { c, s } => axis_sandwich::<2>(c, s, m),
+            Rot::General(ref r) => r * m * r.transpose(),
+        }
+    }
+}
+
+/// A parent-to-body placement x_parent = R x_body + p with its rotation in structured form
+/// ([`Rot`]); the same maps as [`Se3`]'s, at the cost of the structure.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Xform {
+    /// Rotation taking body axes to parent axes.
+    pub rot: Rot,
+    /// Position of the body origin in the parent frame.
+    pub trans: Vector3<f64>,
+}
+
+impl Xform {
+    /// The identity placement.
+    pub(crate) fn identity() -> Self {
+        Self {
+            rot: Rot::Identity,
+            trans: Vector3::zeros(),
+        }
+    }
+
+    /// The same placement as an [`Se3`].
+    pub(crate) fn to_se3(self) -> Se3 {
+        Se3 {
+            rot: self.rot.matrix(),
+            trans: self.trans,
+        }
+    }
+
+    /// Maps a motion vector from the parent frame to the body frame (Featherstone (2.24)):
+    /// ω' = Rᵀ ω, v' = Rᵀ (v − p × ω).
+    #[inline(always)]
+    pub(crate) fn act_inv_motion(&self, m: &Motion) -> Motion {
+        Motion {
+            w: self.rot.apply_t(&m.w),
+            v: self.rot.apply_t(&(m.v - self.trans.cross(&m.w))),
+        }
+    }
+
+    /// Maps a force vector from the body frame to the parent frame: f' = R f, n' = R n + p × f'.
+    #[inline(always)]
+    pub(crate) fn act_force(&self, f: &Force) -> Force {
+        let lin = self.rot.apply(&f.f);
+        Force {
+            f: lin,
+            n: self.rot.apply(&f.n) + self.trans.cross(&lin),
+        }
+    }
+
+    /// Maps a spatial inertia from the body frame to the parent frame (Featherstone (2.66)):
+    /// h' = R h + m p and I_o' = R I_o Rᵀ − (u pᵀ + p uᵀ) + 2 (u·p) 𝟙 with u = R h + (m/2) p:
+    /// the parallel-axis terms −m[p]ₓ² − [Rh]ₓ[p]ₓ − [p]ₓ[Rh]ₓ = m (pᵀp 𝟙 − p pᵀ) + 2 (Rh·p) 𝟙
+    /// − p (Rh)ᵀ − (Rh) pᵀ written symmetrically (six entries instead of nine).
+    #[inline(always)]
+    pub(crate) fn act_inertia(&self, i: &Inertia) -> Inertia {
+        let rh = self.rot.apply(&i.h);
+        let p = &self.trans;
+        let u = rh + 0.5 * i.mass * p;
+        let d = 2.0 * u.dot(p);
+        let mut io = self.rot.sandwich(&i.i_o);
+        for c in 0..3 {
+            for r in c..3 {
+                let mut x = io[(r, c)] - (u[r] * p[c] + p[r] * u[c]);
+                if r == c {
+                    x += d;
+                }
+                io[(r, c)] = x;
+                io[(c, r)] = x;
+            }
+        }
+        Inertia {
+            mass: i.mass,
+            h: rh + i.mass * p,
+            i_o: io,
+        }
     }
 }
