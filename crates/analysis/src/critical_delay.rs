@@ -57,6 +57,15 @@ impl CriticalDelay {
     pub fn rhs_evaluations(&self) -> usize {
         self.runs.iter().map(|r| r.rhs_evaluations).sum()
     }
+
+    /// Runs that exhausted the step budget (`simulation.max_steps`) before the horizon. They
+    /// count as unstable although none left the bound: near the critical delay the
+    /// predictor–adaptation loop can ring so fast that a bounded run needs more steps than the
+    /// budget. When one of them decided the bisection, the critical delay is a lower bound for
+    /// the given budget; a larger budget decides them (at a higher cost).
+    pub fn budget_exhausted(&self) -> usize {
+        self.runs.iter().filter(|r| r.outcome == MAX_STEPS).count()
+    }
 }
 
 /// Error of a critical-delay search.
@@ -97,6 +106,9 @@ pub struct DelayRun {
     pub adaptation_loop_rad_s: Option<f64>,
 }
 
+/// [`DelayRun::outcome`] of a run that exhausted the step budget.
+pub const MAX_STEPS: &str = "max-steps";
+
 /// Output samples per horizon of a search run: only ‖r_t‖∞ is read from them.
 pub const OUTPUT_SAMPLES: usize = 20;
 
@@ -118,7 +130,7 @@ pub fn delay_run(
     let (outcome, ended_at_s) = match res.outcome {
         Outcome::Completed => ("completed", options.horizon),
         Outcome::Diverged { t, .. } => ("diverged", t),
-        Outcome::MaxStepsReached { t } => ("max-steps", t),
+        Outcome::MaxStepsReached { t } => (MAX_STEPS, t),
         Outcome::StepSizeUnderflow { t, .. } => ("step-size-underflow", t),
         Outcome::InvalidInput(_) => ("invalid-input", 0.0),
     };

@@ -297,7 +297,8 @@ impl std::str::FromStr for Param {
 #[serde(rename_all = "kebab-case")]
 pub enum Metric {
     /// The critical input delay by simulation (Sec 2.5.5): columns `critical_delay_s`,
-    /// `first_unstable_s`, `non_monotone`, `simulations`, `rhs_evaluations` (the search's cost).
+    /// `first_unstable_s`, `non_monotone`, `simulations`, `rhs_evaluations` (the search's cost), `budget_exhausted` (runs
+    /// that ran out of step budget and counted as unstable).
     CriticalDelay,
     /// RMSD% (Sec 2.5.2), the largest over the outputs that have one: `rmsd_pct`.
     Rmsd,
@@ -347,6 +348,7 @@ impl Metric {
                 "non_monotone",
                 "simulations",
                 "rhs_evaluations",
+                "budget_exhausted",
             ],
             Metric::Rmsd => &["rmsd_pct"],
             Metric::MaxOvershoot => &["max_overshoot_pct"],
@@ -875,6 +877,7 @@ impl Sweep {
             cells.push(Cell::Bool(cd.non_monotone));
             cells.push(Cell::Int(cd.simulations as u64));
             cells.push(Cell::Int(cd.rhs_evaluations() as u64));
+            cells.push(Cell::Int(cd.budget_exhausted() as u64));
         }
         if ms.metrics.iter().any(|m| m.is_run_metric()) {
             let mut sc = sc.clone();

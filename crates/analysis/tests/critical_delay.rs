@@ -1,7 +1,9 @@
 //! The critical-delay search (Sec 2.5.5) records every simulation it runs, in order, with its
 //! verdict and cost, and sampling the outputs for those records does not change the integration.
 
-use lacs_analysis::critical_delay::{CriticalDelayOptions, OUTPUT_SAMPLES, critical_delay};
+use lacs_analysis::critical_delay::{
+    CriticalDelayOptions, MAX_STEPS, OUTPUT_SAMPLES, critical_delay,
+};
 use lacs_sim::{LoopController, simulate};
 
 fn options() -> CriticalDelayOptions {
@@ -88,4 +90,23 @@ fn the_records_output_grid_leaves_the_integration_unchanged() {
             "dt_out = {dt_out}"
         );
     }
+}
+
+#[test]
+fn runs_out_of_step_budget_count_as_unstable_and_are_counted() {
+    let opts = options();
+    let sc = lacs_scenario::load("ch4-3d", &[]).unwrap();
+    let full = critical_delay(&sc, &opts).unwrap();
+    assert_eq!(full.budget_exhausted(), 0);
+    // a budget far below what the bounded runs need (they take hundreds of steps over 2 s)
+    let tight = lacs_scenario::load("ch4-3d", &["simulation.max_steps=50".into()]).unwrap();
+    let cd = critical_delay(&tight, &opts).unwrap();
+    let exhausted: Vec<_> = cd.runs.iter().filter(|r| r.outcome == MAX_STEPS).collect();
+    assert!(!exhausted.is_empty());
+    assert_eq!(cd.budget_exhausted(), exhausted.len());
+    for r in exhausted {
+        assert!(!r.stable && r.ended_at_s < opts.horizon, "{r:?}");
+        assert_eq!(r.accepted_steps + r.rejected_steps, 50);
+    }
+    assert!(cd.critical_delay_s <= full.critical_delay_s);
 }

@@ -140,6 +140,7 @@ fn one_and_two_threads_give_byte_identical_results_and_match_critical_delay() {
         assert_eq!(rows[i]["first_unstable_s"].as_f64(), cd.first_unstable_s);
         assert_eq!(rows[i]["simulations"], cd.simulations);
         assert_eq!(rows[i]["rhs_evaluations"], cd.rhs_evaluations());
+        assert_eq!(rows[i]["budget_exhausted"], cd.budget_exhausted());
         assert_eq!(cd.runs.len(), cd.simulations);
         assert!(cd.rhs_evaluations() > 0);
         // the run at the scenario's own delay ε = 0.04 s (same bound and horizon) stays bounded
@@ -162,7 +163,7 @@ fn one_and_two_threads_give_byte_identical_results_and_match_critical_delay() {
     assert_eq!(csv.lines().count(), 3);
     assert!(csv.starts_with(
         "index,controller.bandwidth,critical_delay_s,first_unstable_s,non_monotone,simulations,\
-         rhs_evaluations,status,max_abs_final_error,diverged_at_s\n0,10,"
+         rhs_evaluations,budget_exhausted,status,max_abs_final_error,diverged_at_s\n0,10,"
     ));
 }
 

@@ -238,6 +238,13 @@ pub fn critical(
             cd.simulations,
             cd.rhs_evaluations()
         );
+        let exhausted = cd.budget_exhausted();
+        if exhausted > 0 {
+            println!(
+                "  {exhausted} run(s) exhausted the step budget (simulation.max_steps = {}) inside the bound and count as unstable; a larger budget decides them",
+                sc.simulation.max_steps
+            );
+        }
         if let Some(r) = cd.runs.iter().max_by_key(|r| r.rhs_evaluations) {
             let ringing = r.adaptation_loop_rad_s.map_or(String::new(), |w| {
                 format!(", adaptation loop at {w:.3e} rad/s")
