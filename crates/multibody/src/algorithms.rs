@@ -10,8 +10,8 @@ use crate::data::Data;
 use crate::error::{Error, Result, check_len};
 use crate::forces::ForceModel;
 use crate::linalg::{Ancestors, ltl_in_place, ltl_solve_in_place};
-use crate::model::{BodyId, Model};
-use crate::spatial::{Force, Motion};
+use crate::model::{BodyId, Model, Shape};
+use crate::spatial::{Force, Motion, cross_axis};
 
 /// Checks that `data` was made for `model`.
 #[inline]
@@ -58,10 +58,21 @@ fn rnea_core(
         };
         let li = b.joint_xform(qi);
         data.li_m_i[i] = li;
-        let s = b.joint.subspace();
-        let vj = s * qdi;
-        let v = li.act_inv_motion(&data.v[p]) + vj;
-        let a = li.act_inv_motion(&data.a[p]) + s * qddi + v.cross_motion(&vj);
+        let mut v = li.act_inv_motion(&data.v[p]);
+        let mut a = li.act_inv_motion(&data.a[p]);
+        if let Shape::AxisRevolute { axis, sign } = b.shape {
+            // S = σ e_k (angular): v += σ q̇ e_k, a += σ q̈ e_k + v × (σ q̇ e_k).
+            let wq = sign * qdi;
+            v.w[axis] += wq;
+            a.w += cross_axis(axis, &v.w, wq);
+            a.v += cross_axis(axis, &v.v, wq);
+            a.w[axis] += sign * qddi;
+        } else {
+            let s = b.joint.subspace();
+            let vj = s * qdi;
+            v = v + vj;
+            a = a + s * qddi + v.cross_motion(&vj);
+        }
         data.f[i] = if b.massless {
             Force::zero()
         } else {
@@ -74,7 +85,7 @@ fn rnea_core(
     for i in (1..model.bodies.len()).rev() {
         let b = &model.bodies[i];
         if let Some(j) = b.coordinate {
-            data.tau[j] = b.joint.subspace().dot_force(&data.f[i]);
+            data.tau[j] = b.subspace_dot(&data.f[i]);
         }
         let p = b.parent.0;
         if p != 0 {
@@ -100,16 +111,15 @@ fn crba_core(model: &Model, data: &mut Data) {
     for i in 1..nb {
         let b = &model.bodies[i];
         let Some(ci) = b.coordinate else { continue };
-        let s = b.joint.subspace();
-        let mut f = data.ic[i].mul_motion(&s);
-        data.m[(ci, ci)] = s.dot_force(&f);
+        let mut f = b.inertia_times_subspace(&data.ic[i]);
+        data.m[(ci, ci)] = b.subspace_dot(&f);
         let mut j = i;
         while model.bodies[j].parent.0 != 0 {
             f = data.li_m_i[j].act_force(&f);
             j = model.bodies[j].parent.0;
             let bj = &model.bodies[j];
             if let Some(cj) = bj.coordinate {
-                let mij = bj.joint.subspace().dot_force(&f);
+                let mij = bj.subspace_dot(&f);
                 data.m[(ci, cj)] = mij;
                 data.m[(cj, ci)] = mij;
             }

@@ -3,7 +3,7 @@
 use nalgebra::{Matrix3, Unit, Vector3};
 
 use crate::error::{Error, Result};
-use crate::spatial::{Inertia, Rot, Se3, Xform};
+use crate::spatial::{Force, Inertia, Rot, Se3, Xform, cross_axis};
 
 /// Identifies a body of a [`Model`]; [`WORLD`] is the fixed inertial frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -289,6 +289,29 @@ impl Body {
                 rot: Rot::General(self.placement.rot),
                 trans: self.placement.trans,
             },
+        }
+    }
+
+    /// The pairing Sᵀ f of the joint's motion subspace with a body-frame force (for a revolute
+    /// joint about ±e_k just ±n_k).
+    #[inline(always)]
+    pub(crate) fn subspace_dot(&self, f: &Force) -> f64 {
+        match self.shape {
+            Shape::AxisRevolute { axis, sign } => sign * f.n[axis],
+            _ => self.joint.subspace().dot_force(f),
+        }
+    }
+
+    /// The force I S of a body-frame spatial inertia on the joint's motion subspace (for a
+    /// revolute joint about σ e_k: f = σ e_k × h, n = σ I_o e_k, no products but the sign).
+    #[inline(always)]
+    pub(crate) fn inertia_times_subspace(&self, i: &Inertia) -> Force {
+        match self.shape {
+            Shape::AxisRevolute { axis, sign } => Force {
+                f: -cross_axis(axis, &i.h, sign),
+                n: i.i_o.column(axis) * sign,
+            },
+            _ => i.mul_motion(&self.joint.subspace()),
         }
     }
 

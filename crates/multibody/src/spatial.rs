@@ -291,6 +291,26 @@ fn axis_sandwich<const K: usize>(c: f64, s: f64, m: &Matrix3<f64>) -> Matrix3<f6
     out
 }
 
+/// u × (x e_K): the cross product with a multiple of frame axis K (two products, no sums).
+#[inline(always)]
+fn cross_axis_k<const K: usize>(u: &Vector3<f64>, x: f64) -> Vector3<f64> {
+    let (a, b) = ((K + 1) % 3, (K + 2) % 3);
+    let mut out = Vector3::zeros();
+    out[a] = u[b] * x;
+    out[b] = -u[a] * x;
+    out
+}
+
+/// u × (x e_axis) for a frame axis `axis` (0, 1 or 2).
+#[inline(always)]
+pub(crate) fn cross_axis(axis: usize, u: &Vector3<f64>, x: f64) -> Vector3<f64> {
+    match axis {
+        0 => cross_axis_k::<0>(u, x),
+        1 => cross_axis_k::<1>(u, x),
+        _ => cross_axis_k::<2>(u, x),
+    }
+}
+
 impl Rot {
     /// The rotation matrix.
     pub(crate) fn matrix(&self) -> Matrix3<f64> {
