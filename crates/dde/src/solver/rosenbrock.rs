@@ -68,6 +68,8 @@ pub(super) struct RosWork {
     ynew: Vec<f64>,
     /// The new state of the previous fixed-point pass.
     yprev: Vec<f64>,
+    /// The error estimate Σ e_j k_j.
+    err: Vec<f64>,
 }
 
 impl RosWork {
@@ -84,6 +86,7 @@ impl RosWork {
             dy: vec![0.0; dim],
             ynew: vec![0.0; dim],
             yprev: vec![0.0; dim],
+            err: vec![0.0; dim],
         }
     }
 }
@@ -104,6 +107,25 @@ fn add_combination(out: &mut [f64], x: &[f64], coefs: &[f64], k: &[Vec<f64>]) {
             for (o, kv) in out.iter_mut().zip(kj) {
                 *o += c * kv;
             }
+        }
+    }
+}
+
+/// out = Σ_j c_j k_j, from the first nonzero coefficient on, term by term in order, skipping
+/// zero coefficients (0 when all are zero).
+pub(super) fn combine_into(out: &mut [f64], coefs: &[f64], k: &[Vec<f64>]) {
+    let mut terms = coefs.iter().zip(k).filter(|(c, _)| **c != 0.0);
+    match terms.next() {
+        Some((&c, kj)) => {
+            for (o, kv) in out.iter_mut().zip(kj) {
+                *o = c * kv;
+            }
+        }
+        None => out.fill(0.0),
+    }
+    for (&c, kj) in terms {
+        for (o, kv) in out.iter_mut().zip(kj) {
+            *o += c * kv;
         }
     }
 }
@@ -148,20 +170,14 @@ impl Run<'_> {
     }
 
     /// RMS of the error estimate Σ e_j k_j of scheme `S` over atol + rtol · max(|x_n|, |x_{n+1}|).
-    fn rosenbrock_error<S: Scheme>(&self, w: &RosWork) -> f64 {
+    fn rosenbrock_error<S: Scheme>(&self, w: &mut RosWork) -> f64 {
         let dim = self.x.len();
         if dim == 0 {
             return 0.0;
         }
+        combine_into(&mut w.err, S::TABLEAU.e, &w.k);
         let mut sum = 0.0;
-        for (q, (x, y)) in self.x.iter().zip(&w.ynew).enumerate() {
-            let e: f64 = S::TABLEAU
-                .e
-                .iter()
-                .zip(&w.k)
-                .filter(|(c, _)| **c != 0.0)
-                .map(|(c, kj)| c * kj[q])
-                .sum();
+        for ((e, x), y) in w.err.iter().zip(&self.x).zip(&w.ynew) {
             let sk = self.opts.atol + self.opts.rtol * x.abs().max(y.abs());
             sum += (e / sk).powi(2);
         }

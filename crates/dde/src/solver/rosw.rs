@@ -4,7 +4,7 @@
 //!
 //! [`Method::Auto`]: crate::Method::Auto
 
-use super::rosenbrock::{RosWork, Scheme, combination};
+use super::rosenbrock::{RosWork, Scheme, combine_into};
 use super::{Leg, Run, Work, all_finite, finished, non_finite};
 use std::ops::Range;
 
@@ -236,8 +236,8 @@ impl Scheme for Ros34pw2 {
         } = self;
         let (done, rest) = k.split_at_mut(i);
         let ki = &mut rest[0];
-        for (q, gq) in g.iter_mut().enumerate() {
-            *gq = combination(G[i], done, q);
+        if i > 0 {
+            combine_into(g, G[i], done);
         }
         for (kc, fc) in ki.iter_mut().zip(f) {
             *kc = hh * fc;
