@@ -176,12 +176,14 @@ proptest! {
                                                  bias in vec_of(5), amp in vec_of(5),
                                                  omega in 0.1f64..10.0, y_max in 0.1f64..1e3) {
         let mut x = scaled(&dir[..n], r0 * x_b);
-        // y(t) = a + b sin(ωt), ‖a‖ = ‖b‖ = y_max/2: a constant push plus a wobble.
+        // y(t) = a + b sin(ωt), ‖a‖ = y_max/2, ‖b‖ = y_max/4: a constant push plus a wobble, so
+        // that along a the push is at least y_max/4 whatever the wobble's phase.
         let a = scaled(&bias[..n], 0.5 * y_max);
-        let b = scaled(&amp[..n], 0.5 * y_max);
+        let b = scaled(&amp[..n], 0.25 * y_max);
         let h = safe_step(gamma, y_max, x_b, eps);
-        // Long enough for the constant push to cross the ball twice.
-        let steps = ((4.0 * x_b / (0.5 * gamma * y_max * h)).ceil() as usize).min(20_000);
+        // Long enough for the slowest push to cross the ball's diameter twice over (≤ 1 608 steps
+        // since ε ≥ 0.01 x_b).
+        let steps = ((8.0 * x_b / (0.25 * gamma * y_max * h)).ceil() as usize).min(20_000);
         let mut excess = 0.0;
         let mut reached_shell = false;
         for k in 0..steps {
@@ -199,7 +201,7 @@ proptest! {
         }
         // Σ h²Γ²‖p‖² ≤ steps · (hΓ y_max)² ≤ steps · ε²/4: the excess over x_b stays below ε.
         prop_assert!(norm(&x) <= x_b + eps);
-        // With ‖a‖ ≥ ‖b‖ the constant push dominates, so every run reaches the projection shell.
+        // Along a the push is ≥ y_max/4 until the shell is reached, so every run reaches it.
         prop_assert!(reached_shell);
     }
 }
