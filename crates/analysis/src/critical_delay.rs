@@ -21,7 +21,17 @@ pub struct CriticalDelayOptions {
     pub bound: f64,
     /// Horizon (s).
     pub horizon: f64,
+    /// Step budget of each run (accepted and rejected steps), in place of the scenario's
+    /// `simulation.max_steps`. A run that exhausts it counts as unstable and is reported (see
+    /// [`CriticalDelay::budget_exhausted`]), so it must be large enough to decide the runs near
+    /// the critical delay: on the ship arm those need up to 4·10⁶ steps for 20 s.
+    pub max_steps: usize,
 }
+
+/// Default [`CriticalDelayOptions::max_steps`]: ten times the default budget of a single run.
+/// On the Fig 2.7 sweep a budget of 2·10⁶ left 52 of 1 300 runs undecided inside the bound,
+/// and those decided 26 of the 52 critical delays (each one too low); with this one, none is.
+pub const SEARCH_MAX_STEPS: usize = 20_000_000;
 
 impl Default for CriticalDelayOptions {
     fn default() -> Self {
@@ -31,6 +41,7 @@ impl Default for CriticalDelayOptions {
             tol: 5e-4,
             bound: 10.0,
             horizon: 20.0,
+            max_steps: SEARCH_MAX_STEPS,
         }
     }
 }
@@ -58,7 +69,7 @@ impl CriticalDelay {
         self.runs.iter().map(|r| r.rhs_evaluations).sum()
     }
 
-    /// Runs that exhausted the step budget (`simulation.max_steps`) before the horizon. They
+    /// Runs that exhausted the step budget ([`CriticalDelayOptions::max_steps`]) before the horizon. They
     /// count as unstable although none left the bound: near the critical delay the
     /// predictor–adaptation loop can ring so fast that a bounded run needs more steps than the
     /// budget. When one of them decided the bisection, the critical delay is a lower bound for
@@ -123,6 +134,7 @@ pub fn delay_run(
     sc.simulation.t_end = options.horizon;
     sc.simulation.divergence_bound = options.bound;
     sc.simulation.dt_out = options.horizon / OUTPUT_SAMPLES as f64;
+    sc.simulation.max_steps = options.max_steps;
     let mut cl = sc
         .build_loop()
         .map_err(|e| CriticalDelayError::Build(e.to_string()))?;
@@ -160,10 +172,11 @@ pub fn critical_delay(
     if !(options.d_max > 0.0
         && options.tol > 0.0
         && options.scan_intervals > 0
-        && options.horizon > 0.0)
+        && options.horizon > 0.0
+        && options.max_steps > 0)
     {
         return Err(CriticalDelayError::Options(
-            "d_max, tol, horizon and the scan size must be positive".into(),
+            "d_max, tol, horizon, the scan size and the step budget must be positive".into(),
         ));
     }
     let n = options.scan_intervals;

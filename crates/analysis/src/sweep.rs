@@ -386,6 +386,7 @@ struct CriticalDelayRepr {
     tol: f64,
     bound: f64,
     horizon: f64,
+    max_steps: usize,
 }
 
 mod opt_critical_delay {
@@ -403,6 +404,7 @@ mod opt_critical_delay {
                 tol: o.tol,
                 bound: o.bound,
                 horizon: o.horizon,
+                max_steps: o.max_steps,
             })
             .serialize(s)
     }
@@ -417,6 +419,7 @@ mod opt_critical_delay {
                 tol: r.tol,
                 bound: r.bound,
                 horizon: r.horizon,
+                max_steps: r.max_steps,
             }),
         )
     }
@@ -458,11 +461,12 @@ impl MetricSpec {
                 && o.tol > 0.0
                 && o.scan_intervals > 0
                 && o.horizon > 0.0
-                && o.bound > 0.0)
+                && o.bound > 0.0
+                && o.max_steps > 0)
                 || !(o.d_max.is_finite() && o.horizon.is_finite() && o.bound.is_finite())
             {
                 return Err(SweepError::Definition(
-                    "critical delay: max delay, tol, horizon, bound and scan must be positive and finite"
+                    "critical delay: max delay, tol, horizon, bound, scan and step budget must be positive and finite"
                         .into(),
                 ));
             }

@@ -2,7 +2,7 @@
 //! verdict and cost, and sampling the outputs for those records does not change the integration.
 
 use lacs_analysis::critical_delay::{
-    CriticalDelayOptions, MAX_STEPS, OUTPUT_SAMPLES, critical_delay,
+    CriticalDelayOptions, MAX_STEPS, OUTPUT_SAMPLES, SEARCH_MAX_STEPS, critical_delay,
 };
 use lacs_sim::{LoopController, simulate};
 
@@ -13,6 +13,7 @@ fn options() -> CriticalDelayOptions {
         tol: 5e-3,
         bound: 100.0,
         horizon: 2.0,
+        max_steps: SEARCH_MAX_STEPS,
     }
 }
 
@@ -81,6 +82,7 @@ fn the_records_output_grid_leaves_the_integration_unchanged() {
     sc.input_delay_s = run.delay_s;
     sc.simulation.t_end = opts.horizon;
     sc.simulation.divergence_bound = opts.bound;
+    sc.simulation.max_steps = opts.max_steps;
     for dt_out in [opts.horizon, opts.horizon / (3 * OUTPUT_SAMPLES) as f64] {
         sc.simulation.dt_out = dt_out;
         let res = simulate(&mut sc.build_loop().unwrap(), &sc.simulation);
@@ -95,12 +97,21 @@ fn the_records_output_grid_leaves_the_integration_unchanged() {
 #[test]
 fn runs_out_of_step_budget_count_as_unstable_and_are_counted() {
     let opts = options();
-    let sc = lacs_scenario::load("ch4-3d", &[]).unwrap();
+    assert_eq!(opts.max_steps, SEARCH_MAX_STEPS);
+    // the search's budget replaces the scenario's: a tiny `simulation.max_steps` changes nothing
+    let sc = lacs_scenario::load("ch4-3d", &["simulation.max_steps=50".into()]).unwrap();
     let full = critical_delay(&sc, &opts).unwrap();
     assert_eq!(full.budget_exhausted(), 0);
+    assert_eq!(
+        full,
+        critical_delay(&lacs_scenario::load("ch4-3d", &[]).unwrap(), &opts).unwrap()
+    );
     // a budget far below what the bounded runs need (they take hundreds of steps over 2 s)
-    let tight = lacs_scenario::load("ch4-3d", &["simulation.max_steps=50".into()]).unwrap();
-    let cd = critical_delay(&tight, &opts).unwrap();
+    let tight = CriticalDelayOptions {
+        max_steps: 50,
+        ..opts.clone()
+    };
+    let cd = critical_delay(&sc, &tight).unwrap();
     let exhausted: Vec<_> = cd.runs.iter().filter(|r| r.outcome == MAX_STEPS).collect();
     assert!(!exhausted.is_empty());
     assert_eq!(cd.budget_exhausted(), exhausted.len());

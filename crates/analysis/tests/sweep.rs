@@ -2,7 +2,7 @@
 //! resume, sharding and merge, refusal of mismatched specs, and clear errors for bad specs. The
 //! sweeps are tiny (2–6 points of the `ch4-3d` preset (4.102) over a 2 s horizon).
 
-use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
+use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS, critical_delay};
 use lacs_analysis::sweep::{
     Cell, HEADER_FILE, Metric, MetricSpec, POINTS_FILE, Param, Progress, RESULTS_CSV, RESULTS_JSON,
     RunOptions, Shard, Sweep, SweepError, merge,
@@ -27,6 +27,7 @@ fn cd_options() -> CriticalDelayOptions {
         tol: 1e-2,
         bound: 100.0,
         horizon: 2.0,
+        max_steps: SEARCH_MAX_STEPS,
     }
 }
 

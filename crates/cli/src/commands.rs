@@ -188,25 +188,19 @@ pub fn show_scenario(name: &str) -> Result<u8> {
 }
 
 /// `lacs delay critical`.
-#[allow(clippy::too_many_arguments)]
 pub fn critical(
     scenario: &str,
-    bound: f64,
-    horizon: f64,
-    tol: f64,
-    max_delay: f64,
-    scan: usize,
+    opts: CriticalDelayOptions,
     as_json: bool,
     ov: &Overrides,
 ) -> Result<u8> {
     let sc = lacs_scenario::load(scenario, &ov.to_set_list())?;
-    let opts = CriticalDelayOptions {
+    let CriticalDelayOptions {
         d_max: max_delay,
-        scan_intervals: scan,
-        tol,
         bound,
         horizon,
-    };
+        ..
+    } = opts;
     let cd = critical_delay(&sc, &opts)?;
     if as_json {
         println!(
@@ -241,8 +235,8 @@ pub fn critical(
         let exhausted = cd.budget_exhausted();
         if exhausted > 0 {
             println!(
-                "  {exhausted} run(s) exhausted the step budget (simulation.max_steps = {}) inside the bound and count as unstable; a larger budget decides them",
-                sc.simulation.max_steps
+                "  {exhausted} run(s) exhausted the step budget (--max-steps {}) inside the bound and count as unstable; a larger budget decides them",
+                opts.max_steps
             );
         }
         if let Some(r) = cd.runs.iter().max_by_key(|r| r.rhs_evaluations) {

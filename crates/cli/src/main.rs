@@ -10,6 +10,7 @@ mod sweep_cmd;
 mod sweep_plot;
 
 use clap::{Parser, Subcommand};
+use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -187,6 +188,10 @@ enum DelayAction {
         /// Number of coarse scan intervals before bisection.
         #[arg(long, default_value_t = 50)]
         scan: usize,
+        /// Step budget of each run (replaces `simulation.max_steps`); a run that exhausts it counts
+        /// as unstable and is reported.
+        #[arg(long, default_value_t = SEARCH_MAX_STEPS)]
+        max_steps: usize,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -227,11 +232,22 @@ fn main() -> ExitCode {
                     tol,
                     max_delay,
                     scan,
+                    max_steps,
                     json,
                     overrides,
                 },
         } => commands::critical(
-            &scenario, bound, horizon, tol, max_delay, scan, json, &overrides,
+            &scenario,
+            CriticalDelayOptions {
+                d_max: max_delay,
+                scan_intervals: scan,
+                tol,
+                bound,
+                horizon,
+                max_steps,
+            },
+            json,
+            &overrides,
         ),
         Command::Analyze { action } => analyze_cmd::run(action),
         Command::Sweep(args) => sweep_cmd::sweep(args),

@@ -3,7 +3,7 @@
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use lacs_analysis::critical_delay::CriticalDelayOptions;
+use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS};
 use lacs_analysis::sweep::{
     Metric, MetricSpec, Param, Progress, RESULTS_CSV, RESULTS_JSON, RunOptions, Shard, Sweep,
     merge, write_atomic,
@@ -85,6 +85,10 @@ struct SweepRunArgs {
     /// Critical delay: number of coarse scan intervals before bisection.
     #[arg(long, default_value_t = 50)]
     scan: usize,
+    /// Critical delay: step budget of each run (replaces `simulation.max_steps`); a run that
+    /// exhausts it counts as unstable and is counted in `budget_exhausted`.
+    #[arg(long, default_value_t = SEARCH_MAX_STEPS)]
+    max_steps: usize,
     /// Sweep directory (default: out/sweep/SCENARIO_NAME, with a shard suffix).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -135,6 +139,7 @@ fn run(a: SweepRunArgs) -> Result<u8> {
         tol: a.tol,
         bound: a.bound,
         horizon: a.horizon.unwrap_or(CriticalDelayOptions::default().horizon),
+        max_steps: a.max_steps,
     };
     let metric = MetricSpec::new(&a.metrics, cd, a.horizon)?;
     let sw = Sweep::new(&scenario, &base, a.params, metric)?;

@@ -18,7 +18,7 @@ use crate::artifacts::{
 };
 use crate::claim::{Claim, Criterion};
 use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
-use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
+use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS, critical_delay};
 use lacs_analysis::linearize::InputForm;
 use lacs_analysis::lti_margin::{
     DelayMarginOptions, LtiLoop, LtiMargin, MarginOptions, SigmaCurves, lti_delay_margin,
@@ -256,6 +256,7 @@ const SIM_OPTS: CriticalDelayOptions = CriticalDelayOptions {
     tol: 5e-4,
     bound: 10.0,
     horizon: 20.0,
+    max_steps: SEARCH_MAX_STEPS,
 };
 
 /// Sec 3.1, Figs 3.1–3.3: the fixed-base arm under input delay, and its critical delays.
@@ -491,6 +492,7 @@ const PREDICTOR_OPTS: CriticalDelayOptions = CriticalDelayOptions {
     tol: 5e-4,
     bound: 10.0,
     horizon: 20.0,
+    max_steps: SEARCH_MAX_STEPS,
 };
 
 const BANDWIDTHS: [f64; 7] = [10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0];
@@ -727,7 +729,7 @@ impl Study for Fig2_7 {
         if ctx.quick {
             not_run(
                 &mut out,
-                "the ship-arm sweep takes about 16 min of two cores: skipped in quick mode (the full 52-point sweep, its commands and results are in docs/chapter2.md)",
+                "the ship-arm sweep takes about 13 min of two cores: skipped in quick mode (the full 52-point sweep, its commands and results are in docs/chapter2.md)",
             );
             return out;
         }
@@ -760,10 +762,19 @@ impl Study for Fig2_7 {
             tol: 5e-4,
             bound: 10.0,
             horizon: 20.0,
+            max_steps: SEARCH_MAX_STEPS,
         };
         let mut panel = Panel::new("d_crit vs Γ", "Γ", "d_crit [s]");
         panel.log_x = true;
         let mut table: Vec<Vec<f64>> = Vec::new();
+        // runs that ran out of step budget inside the bound (they count as unstable)
+        let mut exhausted = 0;
+        let mut search = |sc: &lacs_scenario::Scenario, opts: &CriticalDelayOptions| {
+            critical_delay(sc, opts).map_or(f64::NAN, |c| {
+                exhausted += c.budget_exhausted();
+                c.critical_delay_s
+            })
+        };
         for k in ks {
             let mut row = Vec::new();
             for g in gammas {
@@ -771,7 +782,7 @@ impl Study for Fig2_7 {
                 sc.controller.gamma = g;
                 sc.controller.a_sp = None;
                 sc.controller.filter = FilterSpec::FirstOrder { bandwidth: k };
-                row.push(critical_delay(&sc, &opts).map_or(f64::NAN, |c| c.critical_delay_s));
+                row.push(search(&sc, &opts));
             }
             panel.series.push(Series::new(
                 format!("k = {k}"),
@@ -802,7 +813,7 @@ impl Study for Fig2_7 {
                 let mut sc = mr_base.clone();
                 sc.controller.gamma = g;
                 sc.controller.a_sp = None;
-                critical_delay(&sc, &mr_opts).map_or(f64::NAN, |c| c.critical_delay_s)
+                search(&sc, &mr_opts)
             })
             .collect();
         panel.series.push(Series::new(
@@ -812,7 +823,9 @@ impl Study for Fig2_7 {
             LineStyle::Markers,
         ));
         let elapsed = start.elapsed().as_secs_f64();
-        let note = format!("Γ ∈ {gammas:?}, k ∈ {ks:?}; total {elapsed:.0} s");
+        let note = format!(
+            "Γ ∈ {gammas:?}, k ∈ {ks:?}; {exhausted} run(s) exhausted the step budget inside the bound and count as unstable; total {elapsed:.0} s"
+        );
         let mr_ok = mr.iter().all(|d| *d > 2e-4 && *d < 5e-3);
         out.claims.push(Claim::qualitative(
             claims[0].0,

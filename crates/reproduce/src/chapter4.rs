@@ -6,7 +6,7 @@
 use crate::artifacts::{controls_panel, outputs_panel, run_title, tracking_error_peak_to_peak};
 use crate::claim::{Claim, Criterion};
 use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
-use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
+use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS, critical_delay};
 use lacs_analysis::run_metrics;
 use lacs_report::Figure;
 use lacs_scenario::Scenario;
@@ -209,6 +209,7 @@ impl Study for Fig4_2 {
             tol: if ctx.quick { 1e-3 } else { 5e-4 },
             bound: base.simulation.divergence_bound,
             horizon,
+            max_steps: SEARCH_MAX_STEPS,
         };
         let printed_note = if ctx.quick {
             String::new()

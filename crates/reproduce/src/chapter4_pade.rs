@@ -10,7 +10,7 @@
 
 use crate::claim::{Claim, Criterion};
 use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
-use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
+use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS, critical_delay};
 use lacs_analysis::pade_bound::{
     DelayModel, EpsLRow, L1Options, PadeBound, RhoChoice, SearchOptions, example,
 };
@@ -59,6 +59,7 @@ fn sim_margin(
         tol: 2e-3 * eps_us,
         bound,
         horizon: 20.0,
+        max_steps: SEARCH_MAX_STEPS,
     };
     critical_delay(&sc, &opts)
         .map(|c| c.critical_delay_s)
