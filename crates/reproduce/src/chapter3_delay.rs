@@ -729,7 +729,7 @@ impl Study for Fig2_7 {
         if ctx.quick {
             not_run(
                 &mut out,
-                "the ship-arm sweep takes about 13 min of two cores: skipped in quick mode (the full 52-point sweep, its commands and results are in docs/chapter2.md)",
+                "the ship-arm sweep takes about 16 min of two cores: skipped in quick mode (the full 52-point sweep, its commands and results are in docs/chapter2.md)",
             );
             return out;
         }
