@@ -767,11 +767,13 @@ impl Study for Fig2_7 {
         let mut panel = Panel::new("d_crit vs Γ", "Γ", "d_crit [s]");
         panel.log_x = true;
         let mut table: Vec<Vec<f64>> = Vec::new();
-        // runs that ran out of step budget inside the bound (they count as unstable)
-        let mut exhausted = 0;
+        // runs that ran out of step budget inside the bound (they count as unstable), and
+        // searches whose scan found the loop bounded again above its first loss
+        let (mut exhausted, mut non_monotone) = (0, 0);
         let mut search = |sc: &lacs_scenario::Scenario, opts: &CriticalDelayOptions| {
             critical_delay(sc, opts).map_or(f64::NAN, |c| {
                 exhausted += c.budget_exhausted();
+                non_monotone += usize::from(c.non_monotone);
                 c.critical_delay_s
             })
         };
@@ -824,7 +826,7 @@ impl Study for Fig2_7 {
         ));
         let elapsed = start.elapsed().as_secs_f64();
         let note = format!(
-            "Γ ∈ {gammas:?}, k ∈ {ks:?}; {exhausted} run(s) exhausted the step budget inside the bound and count as unstable; total {elapsed:.0} s"
+            "Γ ∈ {gammas:?}, k ∈ {ks:?}; {exhausted} run(s) exhausted the step budget inside the bound and count as unstable; {non_monotone} search(es) non-monotone (bounded again above the first loss, which is what is reported); total {elapsed:.0} s"
         );
         let mr_ok = mr.iter().all(|d| *d > 2e-4 && *d < 5e-3);
         out.claims.push(Claim::qualitative(
