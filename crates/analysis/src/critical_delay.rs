@@ -57,7 +57,7 @@ pub struct CriticalDelay {
     pub non_monotone: bool,
     /// The coarse scan: (delay, stable).
     pub scan: Vec<(f64, bool)>,
-    /// Number of simulations run.
+    /// Number of simulations run (the length of `runs`, kept for the JSON output).
     pub simulations: usize,
     /// Every simulation in the order run: the scan (by delay), then the bisection.
     pub runs: Vec<DelayRun>,
@@ -69,8 +69,8 @@ impl CriticalDelay {
         self.runs.iter().map(|r| r.rhs_evaluations).sum()
     }
 
-    /// Runs that exhausted the step budget ([`CriticalDelayOptions::max_steps`]) before the horizon. They
-    /// count as unstable although none left the bound: near the critical delay the
+    /// Runs that exhausted the step budget ([`CriticalDelayOptions::max_steps`]) before the
+    /// horizon. They count as unstable although none left the bound: near the critical delay the
     /// predictor–adaptation loop can ring so fast that a bounded run needs more steps than the
     /// budget. When one of them decided the bisection, the critical delay is a lower bound for
     /// the given budget; a larger budget decides them (at a higher cost).
