@@ -24,6 +24,7 @@
 use nalgebra::DMatrix;
 
 use crate::error::NetworkError;
+use crate::graph::eigenvalues;
 
 /// The frozen-configuration consensus reference loop of the module docs, ready for spectra.
 #[derive(Debug, Clone)]
@@ -125,14 +126,7 @@ impl ConsensusReference {
     /// # Errors
     /// [`NetworkError::Numerics`] if the eigenvalue iteration fails.
     pub fn spectrum(&self) -> Result<Vec<[f64; 2]>, NetworkError> {
-        let dim = self.matrix.nrows();
-        let m = lacs_lti::Matrix::from_fn(dim, dim, |i, j| self.matrix[(i, j)]);
-        let mut ev: Vec<[f64; 2]> = m
-            .eigenvalues()
-            .map_err(|e| NetworkError::Numerics(e.to_string()))?
-            .iter()
-            .map(|z| [z.re, z.im])
-            .collect();
+        let mut ev = eigenvalues(&self.matrix)?;
         ev.sort_by(|a, b| a[0].hypot(a[1]).total_cmp(&b[0].hypot(b[1])));
         let mut rest = ev.split_off(self.consensus_modes.min(ev.len()));
         rest.sort_by(|a, b| b[0].total_cmp(&a[0]));

@@ -292,14 +292,7 @@ impl Digraph {
     /// # Errors
     /// [`NetworkError::Numerics`] if the eigenvalue iteration fails.
     pub fn laplacian_eigenvalues(&self) -> Result<Vec<[f64; 2]>, NetworkError> {
-        let l = self.laplacian();
-        let m = lacs_lti::Matrix::from_fn(self.nodes, self.nodes, |i, j| l[(i, j)]);
-        let mut ev: Vec<[f64; 2]> = m
-            .eigenvalues()
-            .map_err(|e| NetworkError::Numerics(e.to_string()))?
-            .iter()
-            .map(|z| [z.re, z.im])
-            .collect();
+        let mut ev = eigenvalues(&self.laplacian())?;
         ev.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
         Ok(ev)
     }
@@ -429,6 +422,19 @@ pub struct GraphInfo {
     pub laplacian_eigenvalues: Vec<[f64; 2]>,
     /// Left null vector of L, unit 2-norm, non-negative; `null` without a spanning tree.
     pub left_null_vector: Option<Vec<f64>>,
+}
+
+/// The eigenvalues (re, im) of a square matrix, unsorted (by `lacs_lti`'s faer eigensolver).
+///
+/// # Errors
+/// [`NetworkError::Numerics`] if the eigenvalue iteration fails.
+pub(crate) fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<[f64; 2]>, NetworkError> {
+    let m = lacs_lti::Matrix::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)]);
+    Ok(m.eigenvalues()
+        .map_err(|e| NetworkError::Numerics(e.to_string()))?
+        .iter()
+        .map(|z| [z.re, z.im])
+        .collect())
 }
 
 fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {

@@ -5,21 +5,11 @@
 //! band, in the synchronisation, consensus and leader modes.
 
 use lacs_dde::{DdeProblem, History};
+
+mod common;
+use common::Constant;
 use lacs_network::network_loop::NetworkLoop;
 use lacs_network::{build_network_loop, load_network_scenario};
-
-/// The constant initial history x(t) = x0.
-struct Constant(Vec<f64>);
-
-impl History for Constant {
-    fn state(&self, _t: f64, out: &mut [f64]) {
-        let n = out.len().min(self.0.len());
-        out[..n].copy_from_slice(&self.0[..n]);
-    }
-    fn component(&self, _t: f64, i: usize) -> f64 {
-        self.0.get(i).copied().unwrap_or(f64::NAN)
-    }
-}
 
 /// Which estimate blocks of an arm the state puts in the band with an outward update.
 #[derive(Clone, Copy, Debug, PartialEq)]

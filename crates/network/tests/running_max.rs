@@ -2,23 +2,13 @@
 //! accepted state (SPEC 1), whatever state the integrator's last stage evaluated: RODAS
 //! evaluates the end of its step at the embedded solution, not at the accepted one.
 
-use lacs_dde::{DdeProblem, History};
+use lacs_dde::DdeProblem;
+
+mod common;
+use common::Constant;
 use lacs_network::testbed::{ArmsOnPlatform, PlatformMotion, SimpleArm};
 use lacs_network::{build_network_loop_on, load_network_scenario};
 use lacs_plants::Plant;
-
-/// The constant initial history x(t) = x0.
-struct Constant(Vec<f64>);
-
-impl History for Constant {
-    fn state(&self, _t: f64, out: &mut [f64]) {
-        let n = out.len().min(self.0.len());
-        out[..n].copy_from_slice(&self.0[..n]);
-    }
-    fn component(&self, _t: f64, i: usize) -> f64 {
-        self.0.get(i).copied().unwrap_or(f64::NAN)
-    }
-}
 
 fn consensus_loop(preset: &str) -> lacs_network::network_loop::NetworkLoop {
     let sc = load_network_scenario(preset, &["delay.t_s=1.0".into()]).unwrap();

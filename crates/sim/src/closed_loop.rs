@@ -723,20 +723,14 @@ impl DdeProblem for ClosedLoop {
     /// ∂θ̂'/∂θ̂ and ∂σ̂'/∂σ̂ of the adaptive laws (2.74)–(2.75) at the current r̃ and ‖r_t‖∞ (see
     /// [`AdaptiveController::estimate_jacobian`]).
     fn jacobian_estimate(&mut self, t: f64, x: &[f64], _history: &dyn History, blocks: &mut [f64]) {
+        if !matches!(self.controller, LoopController::Adaptive(_)) {
+            return;
+        }
+        self.track(t, x);
         let LoopController::Adaptive(c) = &self.controller else {
             return;
         };
         let (np, nc) = (self.np, self.nc);
-        // Field-wise borrows: `self.track` would borrow the controller too.
-        Self::tracking(
-            &self.measurement,
-            &self.config,
-            t,
-            x,
-            &mut self.r,
-            &mut self.yd,
-            &mut self.yd_dot,
-        );
         let r_max = x[np + nc].max(inf_norm(&self.r));
         let m = c.m();
         let (d_theta, d_sigma) = blocks.split_at_mut(m * m);
