@@ -179,6 +179,24 @@ struct Work {
     yprev: Vec<f64>,
 }
 
+/// The new state of a step and that of the previous pass of its delayed-argument iteration
+/// ([`Run::settle_delayed_arguments`]).
+trait TrialState {
+    /// Copies the new state into the previous one, before the stages are re-run.
+    fn keep_previous(&mut self);
+    /// (previous, new).
+    fn previous_and_new(&self) -> (&[f64], &[f64]);
+}
+
+impl TrialState for Work {
+    fn keep_previous(&mut self) {
+        self.yprev.copy_from_slice(&self.ynew);
+    }
+    fn previous_and_new(&self) -> (&[f64], &[f64]) {
+        (&self.yprev, &self.ynew)
+    }
+}
+
 impl Work {
     fn new(dim: usize) -> Self {
         Self {
@@ -407,23 +425,13 @@ impl Run<'_> {
             self.attempts += 1;
             self.history.begin_attempt();
             self.dp5_stages(problem, t_new, w);
-            let mut settled = true;
-            if self.history.overlapped() {
-                settled = false;
-                for _ in 0..FIXED_POINT_ITERS {
-                    if !all_finite(&w.ynew) {
-                        break;
-                    }
-                    let slot = self.history.set_trial(t_new);
-                    dp5_dense(slot, &self.x, w, hh);
-                    w.yprev.copy_from_slice(&w.ynew);
-                    self.dp5_stages(problem, t_new, w);
-                    if self.scaled_rms(&w.yprev, &w.ynew) <= FIXED_POINT_TOL {
-                        settled = true;
-                        break;
-                    }
-                }
-            }
+            let settled = self.settle_delayed_arguments(
+                t_new,
+                w,
+                |w| all_finite(&w.ynew),
+                |slot, x, w| dp5_dense(slot, x, w, hh),
+                |run, w| run.dp5_stages(problem, t_new, w),
+            );
             let err = self.dp5_error(w, hh);
             if !err.is_finite() || !all_finite(&w.ynew) {
                 return Leg::Done(non_finite(t));
@@ -461,6 +469,38 @@ impl Run<'_> {
                 }
             }
         }
+    }
+
+    /// The delayed-argument iteration (see the crate docs): while the stages of the step to
+    /// `t_new` read the history inside the step itself, serve those reads from the step's own
+    /// continuous extension (`dense`) and re-run the stages (`stages`), until two passes agree to
+    /// [`FIXED_POINT_TOL`]. It stops early when `finite` says the extension would not be. True
+    /// when the step needed no iteration or settled within [`FIXED_POINT_ITERS`] passes.
+    fn settle_delayed_arguments<W: TrialState>(
+        &mut self,
+        t_new: f64,
+        w: &mut W,
+        finite: impl Fn(&W) -> bool,
+        dense: impl Fn(&mut [f64], &[f64], &W),
+        mut stages: impl FnMut(&mut Self, &mut W),
+    ) -> bool {
+        if !self.history.overlapped() {
+            return true;
+        }
+        for _ in 0..FIXED_POINT_ITERS {
+            if !finite(w) {
+                break;
+            }
+            let slot = self.history.set_trial(t_new);
+            dense(slot, &self.x, w);
+            w.keep_previous();
+            stages(self, w);
+            let (previous, new) = w.previous_and_new();
+            if self.scaled_rms(previous, new) <= FIXED_POINT_TOL {
+                return true;
+            }
+        }
+        false
     }
 
     /// RMS over components of (a − b) / (atol + rtol · max(|x|, |b|)).
@@ -596,20 +636,14 @@ impl Run<'_> {
             attempts += 1;
             self.history.begin_attempt();
             self.rk4_stages(problem, t_new, &mut w);
-            if self.history.overlapped() {
-                for _ in 0..FIXED_POINT_ITERS {
-                    if !all_finite(&w.ynew) || !all_finite(&w.k[4]) {
-                        break;
-                    }
-                    let slot = self.history.set_trial(t_new);
-                    hermite(slot, &self.x, &w.ynew, &w.k[0], &w.k[4], hh);
-                    w.yprev.copy_from_slice(&w.ynew);
-                    self.rk4_stages(problem, t_new, &mut w);
-                    if self.scaled_rms(&w.yprev, &w.ynew) <= FIXED_POINT_TOL {
-                        break;
-                    }
-                }
-            }
+            // A fixed step is taken whether or not the iteration settled.
+            self.settle_delayed_arguments(
+                t_new,
+                &mut w,
+                |w| all_finite(&w.ynew) && all_finite(&w.k[4]),
+                |slot, x, w| hermite(slot, x, &w.ynew, &w.k[0], &w.k[4], hh),
+                |run, w| run.rk4_stages(problem, t_new, w),
+            );
             if !all_finite(&w.ynew) || !all_finite(&w.k[4]) {
                 return non_finite(t);
             }

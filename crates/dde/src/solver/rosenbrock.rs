@@ -10,10 +10,7 @@
 //! k_1, …, k_s from the factorised matrix I/(hγ) − W; the new state is x + Σ b_j k_j and the
 //! error estimate Σ e_j k_j (e = b − b̂, the difference to the embedded solution).
 
-use super::{
-    FIXED_POINT_ITERS, FIXED_POINT_TOL, Leg, PredictiveControl, Run, all_finite, non_finite,
-    step_after_accept,
-};
+use super::{Leg, PredictiveControl, Run, TrialState, all_finite, non_finite, step_after_accept};
 use crate::problem::DdeProblem;
 use crate::solution::Outcome;
 use crate::tableau::Rosenbrock;
@@ -70,6 +67,15 @@ pub(super) struct RosWork {
     yprev: Vec<f64>,
     /// The error estimate Σ e_j k_j.
     err: Vec<f64>,
+}
+
+impl TrialState for RosWork {
+    fn keep_previous(&mut self) {
+        self.yprev.copy_from_slice(&self.ynew);
+    }
+    fn previous_and_new(&self) -> (&[f64], &[f64]) {
+        (&self.yprev, &self.ynew)
+    }
 }
 
 impl RosWork {
@@ -208,7 +214,7 @@ impl Run<'_> {
     /// the history after the present they are recomputed with the step's own continuous
     /// extension until the new state moves by at most [`FIXED_POINT_TOL`] in error-norm units.
     /// `Ok(Some(err))` for a step to judge by its error, `Ok(None)` for one to halve (a singular
-    /// I/(hγ) − W, or an iteration not settled within [`FIXED_POINT_ITERS`] passes), `Err` when
+    /// I/(hγ) − W, or an iteration not settled within [`super::FIXED_POINT_ITERS`] passes), `Err` when
     /// the new state or its error is not finite.
     fn rosenbrock_attempt<S: Scheme, P: DdeProblem + ?Sized>(
         &mut self,
@@ -223,23 +229,13 @@ impl Run<'_> {
         }
         self.history.begin_attempt();
         self.rosenbrock_stages(problem, t_new, scheme, w);
-        let mut settled = true;
-        if self.history.overlapped() {
-            settled = false;
-            for _ in 0..FIXED_POINT_ITERS {
-                if !all_finite(&w.ynew) {
-                    break;
-                }
-                let slot = self.history.set_trial(t_new);
-                S::dense(slot, &self.x, &w.ynew, &w.k);
-                w.yprev.copy_from_slice(&w.ynew);
-                self.rosenbrock_stages(problem, t_new, scheme, w);
-                if self.scaled_rms(&w.yprev, &w.ynew) <= FIXED_POINT_TOL {
-                    settled = true;
-                    break;
-                }
-            }
-        }
+        let settled = self.settle_delayed_arguments(
+            t_new,
+            w,
+            |w| all_finite(&w.ynew),
+            |slot, x, w| S::dense(slot, x, &w.ynew, &w.k),
+            |run, w| run.rosenbrock_stages(problem, t_new, scheme, w),
+        );
         let err = self.rosenbrock_error::<S>(w);
         if !err.is_finite() || !all_finite(&w.ynew) {
             return Err(non_finite(self.t));
