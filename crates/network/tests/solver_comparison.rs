@@ -6,6 +6,9 @@
 //! `cargo test -p lacs-network --release --test solver_comparison -- --ignored --nocapture`.
 
 use lacs_dde::{DdeProblem, History, Method, Options, solve};
+
+mod common;
+use common::Constant;
 use lacs_network::network_loop::NetworkLoop;
 use lacs_network::{NetworkResult, build_network_loop, load_network_scenario, run_network};
 
@@ -161,18 +164,6 @@ struct BandCount {
     stiff: usize,
 }
 
-struct Frozen(Vec<f64>);
-
-impl History for Frozen {
-    fn state(&self, _t: f64, out: &mut [f64]) {
-        let n = out.len().min(self.0.len());
-        out[..n].copy_from_slice(&self.0[..n]);
-    }
-    fn component(&self, _t: f64, i: usize) -> f64 {
-        self.0.get(i).copied().unwrap_or(f64::NAN)
-    }
-}
-
 impl DdeProblem for BandCount {
     fn dim(&self) -> usize {
         self.inner.dim()
@@ -189,7 +180,7 @@ impl DdeProblem for BandCount {
     fn after_step(&mut self, t: f64, x: &mut [f64]) -> bool {
         let changed = self.inner.after_step(t, x);
         // Sync modes only: r_i needs no delayed values, so a frozen history is exact.
-        let history = Frozen(x.to_vec());
+        let history = Constant(x.to_vec());
         let blocks = self.inner.stiff_blocks();
         self.jac.fill(0.0);
         self.inner.jacobian_estimate(t, x, &history, &mut self.jac);
