@@ -3,8 +3,9 @@
 //! first (in parallel), so that a non-monotone stability region — delays that destabilise, then
 //! stabilise again — is seen and reported; bisection then refines the first loss of stability.
 
+use crate::run::run;
 use lacs_scenario::Scenario;
-use lacs_sim::{LoopController, Outcome, simulate};
+use lacs_sim::Outcome;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -97,8 +98,9 @@ pub struct DelayRun {
     pub delay_s: f64,
     /// True when the run completed the horizon within the bound.
     pub stable: bool,
-    /// How it ended: `completed`, `diverged` (the bound was exceeded or the state became
-    /// non-finite), `max-steps`, `step-size-underflow` or `invalid-input`.
+    /// How it ended ([`lacs_sim::Outcome::status`]): `completed`, `diverged` (the bound was
+    /// exceeded or the state became non-finite), `step-budget-exhausted`, `step-size-underflow`
+    /// or `invalid-input`.
     pub outcome: &'static str,
     /// Time the integration stopped (s): the horizon, or the divergence time.
     pub ended_at_s: f64,
@@ -118,7 +120,7 @@ pub struct DelayRun {
 }
 
 /// [`DelayRun::outcome`] of a run that exhausted the step budget.
-pub const MAX_STEPS: &str = "max-steps";
+pub const MAX_STEPS: &str = "step-budget-exhausted";
 
 /// Output samples per horizon of a search run: only ‖r_t‖∞ is read from them.
 pub const OUTPUT_SAMPLES: usize = 20;
@@ -135,32 +137,24 @@ pub fn delay_run(
     sc.simulation.divergence_bound = options.bound;
     sc.simulation.dt_out = options.horizon / OUTPUT_SAMPLES as f64;
     sc.simulation.max_steps = options.max_steps;
-    let mut cl = sc
-        .build_loop()
-        .map_err(|e| CriticalDelayError::Build(e.to_string()))?;
-    let res = simulate(&mut cl, &sc.simulation);
-    let (outcome, ended_at_s) = match res.outcome {
-        Outcome::Completed => ("completed", options.horizon),
-        Outcome::Diverged { t, .. } => ("diverged", t),
-        Outcome::MaxStepsReached { t } => (MAX_STEPS, t),
-        Outcome::StepSizeUnderflow { t, .. } => ("step-size-underflow", t),
-        Outcome::InvalidInput(_) => ("invalid-input", 0.0),
+    let record = run(&sc).map_err(|e| CriticalDelayError::Build(e.to_string()))?;
+    let res = &record.result;
+    let ended_at_s = match res.outcome {
+        Outcome::Completed => options.horizon,
+        Outcome::InvalidInput(_) => 0.0,
+        _ => res.outcome.at_s().unwrap_or(0.0),
     };
     let peak_r = res.trajectory.r_max.last().copied().unwrap_or(0.0);
-    let adaptation_loop_rad_s = match cl.controller() {
-        LoopController::Adaptive(c) => c.adaptation_loop_frequency(peak_r),
-        LoopController::Baseline(_) => None,
-    };
     Ok(DelayRun {
         delay_s: d,
-        stable: matches!(res.outcome, Outcome::Completed),
-        outcome,
+        stable: res.outcome.is_completed(),
+        outcome: res.outcome.status(),
         ended_at_s,
         accepted_steps: res.stats.accepted,
         rejected_steps: res.stats.rejected,
         rhs_evaluations: res.stats.rhs_evals,
         peak_r,
-        adaptation_loop_rad_s,
+        adaptation_loop_rad_s: record.adaptation_loop_rad_s,
     })
 }
 

@@ -7,11 +7,13 @@ pub mod linearize;
 pub mod lti_margin;
 pub mod metrics;
 pub mod pade_bound;
+pub mod run;
 pub mod scalar_l1;
 pub mod sweep;
 
 pub use critical_delay::{CriticalDelay, CriticalDelayOptions, critical_delay};
 pub use metrics::{RunMetrics, run_metrics};
+pub use run::{IntegratorSummary, OutcomeSummary, RunRecord, run};
 pub use sweep::{
     Metric, MetricSpec, Param, Progress, RunOptions, Shard, Sweep, SweepError, SweepReport,
     SweepSpec, merge,

@@ -29,9 +29,8 @@
 //! well), and CSV output is a few cells per row with one quoting rule.
 
 use crate::critical_delay::{CriticalDelayError, CriticalDelayOptions, critical_delay};
-use crate::metrics::run_metrics;
+use crate::run::run;
 use lacs_scenario::{Scenario, ScenarioError};
-use lacs_sim::{Outcome, simulate};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -335,7 +334,7 @@ impl Metric {
             .map_or("", |(_, n)| n)
     }
 
-    /// Whether the metric comes from one run of the scenario ([`run_metrics`]).
+    /// Whether the metric comes from one run of the scenario ([`run`]).
     pub fn is_run_metric(self) -> bool {
         self != Metric::CriticalDelay
     }
@@ -888,20 +887,10 @@ impl Sweep {
             if let Some(h) = ms.run_horizon_s {
                 sc.simulation.t_end = h;
             }
-            let mut cl = sc.build_loop().map_err(|e| fail(e.to_string()))?;
-            let res = simulate(&mut cl, &sc.simulation);
+            let record = run(&sc).map_err(|e| fail(e.to_string()))?;
             sims += 1;
-            let m = run_metrics(&res);
-            cells.push(Cell::Text(
-                match res.outcome {
-                    Outcome::Completed => "completed",
-                    Outcome::Diverged { .. } => "diverged",
-                    Outcome::StepSizeUnderflow { .. } => "step-size-underflow",
-                    Outcome::MaxStepsReached { .. } => "max-steps",
-                    Outcome::InvalidInput(_) => "invalid-input",
-                }
-                .to_string(),
-            ));
+            let m = &record.metrics;
+            cells.push(Cell::Text(record.outcome().status().to_string()));
             for metric in ms.metrics.iter().filter(|m| m.is_run_metric()) {
                 cells.push(match metric {
                     Metric::Rmsd => Cell::opt(max_of(m.rmsd_pct.iter().flatten().copied())),

@@ -3,31 +3,13 @@
 use crate::{EXIT_DIVERGED, Overrides};
 use anyhow::{Context, Result};
 use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
-use lacs_analysis::run_metrics;
 use lacs_report::output::OutputDir;
 use lacs_report::render_svg;
 use lacs_reproduce::artifacts::{run_figures, trajectory_csv};
 use lacs_reproduce::{Status, StudyContext};
 use lacs_scenario::presets::PRESETS;
-use lacs_sim::{LoopController, Outcome, simulate};
 use serde_json::json;
 use std::path::{Path, PathBuf};
-
-fn outcome_json(outcome: &Outcome) -> serde_json::Value {
-    match outcome {
-        Outcome::Completed => json!({"status": "completed"}),
-        Outcome::Diverged { t, cause } => {
-            json!({"status": "diverged", "diverged_at_s": t, "cause": format!("{cause:?}")})
-        }
-        Outcome::StepSizeUnderflow { t, h } => {
-            json!({"status": "step-size-underflow", "at_s": t, "h": h})
-        }
-        Outcome::MaxStepsReached { t } => json!({"status": "max-steps", "at_s": t}),
-        Outcome::InvalidInput(msg) => {
-            json!({"status": "invalid-input", "message": msg.to_string()})
-        }
-    }
-}
 
 /// `lacs run`.
 pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) -> Result<u8> {
@@ -35,58 +17,22 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
         return crate::network_cmd::run(scenario, out, as_json, ov);
     }
     let sc = lacs_scenario::load(scenario, &ov.to_set_list())?;
-    let mut cl = sc.build_loop().context("building the closed loop")?;
     let start = std::time::Instant::now();
-    let res = simulate(&mut cl, &sc.simulation);
+    let record = lacs_analysis::run(&sc).context("building the closed loop")?;
     let wall = start.elapsed().as_secs_f64();
-    let metrics = run_metrics(&res);
-    let status = match res.outcome {
-        Outcome::Completed => "completed",
-        Outcome::Diverged { .. } => "diverged",
-        Outcome::MaxStepsReached { .. } => "step-budget-exhausted",
-        _ => "failed",
-    };
-    // The predictor–adaptation loop's ringing frequency at the final ‖r_t‖∞: what sets the
-    // explicit steps when that loop is excited.
-    let adaptation_loop_rad_s = match cl.controller() {
-        LoopController::Adaptive(c) => res
-            .trajectory
-            .r_max
-            .last()
-            .and_then(|&m| c.adaptation_loop_frequency(m)),
-        LoopController::Baseline(_) => None,
-    };
+    let (res, metrics) = (&record.result, &record.metrics);
     let out_dir = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
     let dir = OutputDir::create(&out_dir)?;
     dir.write(
         "trajectory.csv",
-        trajectory_csv(&res, &cl.plant().state_names())?.as_bytes(),
+        trajectory_csv(res, &record.state_names)?.as_bytes(),
     )?;
-    let report = json!({
-        "scenario": sc.name,
-        "status": status,
-        "diverged_at_s": res.diverged_at_s(),
-        "outcome": outcome_json(&res.outcome),
-        "input_delay_s": sc.input_delay_s,
-        "metrics": metrics,
-        "integrator": {
-            "solver": match sc.simulation.fixed_step {
-                Some(_) => "rk4",
-                None => sc.simulation.solver.name(),
-            },
-            "accepted_steps": res.stats.accepted,
-            "rejected_steps": res.stats.rejected,
-            "rhs_evaluations": res.stats.rhs_evals,
-            "jacobians": res.stats.jacobians,
-            "switches": res.stats.switches,
-            "adaptation_loop_rad_s": adaptation_loop_rad_s,
-        },
-    });
+    let report = record.summary_json(&sc);
     dir.write(
         "metrics.json",
         serde_json::to_string_pretty(&report)?.as_bytes(),
     )?;
-    for (name, fig) in run_figures(&sc, &res) {
+    for (name, fig) in run_figures(&sc, res) {
         dir.write(&name, render_svg(&fig)?.as_bytes())?;
     }
     let written = dir.commit()?;
@@ -95,14 +41,7 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
         r["output_dir"] = json!(written.display().to_string());
         println!("{}", serde_json::to_string(&r)?);
     } else {
-        println!(
-            "{}: {status}{}",
-            sc.name,
-            match res.diverged_at_s() {
-                Some(t) => format!(" (diverged at t = {t:.3} s)"),
-                None => String::new(),
-            }
-        );
+        println!("{}: {} ({})", sc.name, res.outcome.status(), res.outcome);
         let fmt = |v: &[Option<f64>]| {
             v.iter()
                 .map(|x| x.map_or("—".to_string(), |x| format!("{x:.3}")))
@@ -137,7 +76,7 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
         );
         println!("  wrote {}", written.display());
     }
-    Ok(if !matches!(res.outcome, Outcome::Completed) {
+    Ok(if !res.outcome.is_completed() {
         EXIT_DIVERGED
     } else {
         0
@@ -153,7 +92,7 @@ fn description_of(toml_text: &str) -> &str {
         .unwrap_or("")
 }
 
-/// `lacs scenarios`: single-robot and network presets.
+/// `lacs scenarios`: single-robot and network presets, then the plant models of the catalog.
 pub fn list_scenarios() -> Result<u8> {
     for p in PRESETS {
         let sc = lacs_scenario::parse(&format!("preset:{}", p.name), p.toml)?;
@@ -162,19 +101,26 @@ pub fn list_scenarios() -> Result<u8> {
     for p in lacs_network::NETWORK_PRESETS {
         println!("{:<22} {}", p.name, description_of(p.toml));
     }
+    println!(
+        "\nplant models ([plant] model = …; `lacs scenario show <preset>` prints every parameter):"
+    );
+    for e in lacs_scenario::catalog::CATALOG {
+        println!("  {:<20} {}", e.model, e.summary);
+    }
     Ok(0)
 }
 
 /// `lacs scenario show`.
 pub fn show_scenario(name: &str) -> Result<u8> {
-    let text = lacs_scenario::presets::find(name)
-        .map(|p| p.toml)
-        .or_else(|| {
-            lacs_network::NETWORK_PRESETS
-                .iter()
-                .find(|p| p.name == name)
-                .map(|p| p.toml)
-        })
+    if !crate::network_cmd::is_network(name) {
+        print!("{}", lacs_scenario::show(name)?);
+        return Ok(0);
+    }
+    let text = lacs_network::NETWORK_PRESETS
+        .iter()
+        .find(|p| p.name == name)
+        .map(|p| p.toml.to_string())
+        .or_else(|| std::fs::read_to_string(name).ok())
         .with_context(|| {
             let names: Vec<&str> = PRESETS
                 .iter()
@@ -286,32 +232,31 @@ pub fn reproduce(out: &Path, quick: bool, only: Option<&str>) -> Result<u8> {
     Ok(0)
 }
 
+/// `lacs model list`.
+pub fn list_models(markdown: bool) -> Result<u8> {
+    if markdown {
+        print!("{}", lacs_scenario::catalog::markdown());
+        return Ok(0);
+    }
+    for e in lacs_scenario::catalog::CATALOG {
+        println!("{:<16} {}", e.model, e.summary);
+        println!("{:<16} keys: {}", "", e.keys.join(", "));
+    }
+    Ok(0)
+}
+
 /// `lacs model inspect`.
-pub fn inspect_model(
-    model: &str,
-    q: &[f64],
-    qd: &[f64],
-    platform: &str,
-    as_json: bool,
-) -> Result<u8> {
-    use lacs_plants::inspect::{inspect, inspect_urdf, model_names};
+pub fn inspect_model(model: &str, q: &[f64], qd: &[f64], as_json: bool) -> Result<u8> {
     let qd: Vec<f64> = if qd.is_empty() {
         vec![0.0; q.len()]
     } else {
         qd.to_vec()
     };
-    let ins = if model_names().contains(&model) {
-        inspect(model, q, &qd)?
-    } else if Path::new(model).is_file() {
-        let p = lacs_plants::urdf_arm::Platform::from_name(platform)
-            .with_context(|| format!("unknown platform `{platform}` (fixed, ship, rover)"))?;
-        inspect_urdf(model, &p, q, &qd)?
-    } else {
-        anyhow::bail!(
-            "no model or URDF file `{model}` (models: {})",
-            model_names().join(", ")
-        );
-    };
+    let spec = lacs_scenario::catalog::plant_of(model)?;
+    let plant = spec.build()?;
+    let ins = plant
+        .inspect(q, &qd)
+        .with_context(|| format!("inspecting `{model}` ({})", spec.model()))?;
     if as_json {
         println!(
             "{}",

@@ -138,10 +138,18 @@ enum Command {
 
 #[derive(Subcommand)]
 enum ModelAction {
+    /// List the plant models of the catalog with their `[plant]` keys and defaults.
+    List {
+        /// Print the Markdown section of docs/scenario.md.
+        #[arg(long)]
+        markdown: bool,
+    },
     /// Print the coordinate names, M(q), h(q, q̇) = C(q, q̇)q̇ + G(q) (gravity only) and the
     /// kinetic and gravitational potential energies at a state.
     Inspect {
-        /// `ship-arm`, `rover`, `fixed-arm`, `ship-4arms`, or a URDF file.
+        /// A plant model (`lacs scenarios` lists them) with its default parameters, a scenario
+        /// (preset or TOML file, e.g. one with `model = "lagrangian"`) whose plant to inspect, or
+        /// a URDF file.
         model: String,
         /// Coordinates, comma-separated, in the model's order.
         #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
@@ -149,9 +157,6 @@ enum ModelAction {
         /// Coordinate rates, comma-separated (default zeros).
         #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
         qd: Vec<f64>,
-        /// For a URDF file: the platform it is mounted on (`fixed`, `ship`, `rover`).
-        #[arg(long, default_value = "fixed")]
-        platform: String,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -160,9 +165,10 @@ enum ModelAction {
 
 #[derive(Subcommand)]
 enum ScenarioAction {
-    /// Print a preset's TOML (which `lacs run` accepts unchanged).
+    /// Print a preset's or file's TOML (which `lacs run` accepts unchanged), with every
+    /// physical parameter of its plant written out at its value.
     Show {
-        /// Preset name.
+        /// Preset name or scenario file.
         preset: String,
     },
 }
@@ -211,15 +217,11 @@ fn main() -> ExitCode {
         } => commands::run(&scenario, out, json, &overrides),
         Command::Scenarios => commands::list_scenarios(),
         Command::Model {
-            action:
-                ModelAction::Inspect {
-                    model,
-                    q,
-                    qd,
-                    platform,
-                    json,
-                },
-        } => commands::inspect_model(&model, &q, &qd, &platform, json),
+            action: ModelAction::List { markdown },
+        } => commands::list_models(markdown),
+        Command::Model {
+            action: ModelAction::Inspect { model, q, qd, json },
+        } => commands::inspect_model(&model, &q, &qd, json),
         Command::Scenario {
             action: ScenarioAction::Show { preset },
         } => commands::show_scenario(&preset),

@@ -4,6 +4,7 @@
 use crate::{EXIT_DIVERGED, Overrides};
 use anyhow::{Result, bail};
 use clap::Subcommand;
+use lacs_analysis::OutcomeSummary;
 use lacs_network::network_loop::Mode;
 use lacs_network::{
     Conditions, GraphInfo, NetworkResult, graph_info, is_network_source, load_network_scenario,
@@ -12,7 +13,6 @@ use lacs_network::{
 use lacs_report::output::OutputDir;
 use lacs_report::render_svg;
 use lacs_reproduce::chapter6_7::{network_run_figures, network_trajectory_csv};
-use lacs_sim::Outcome;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -224,42 +224,16 @@ fn mode_name(mode: Mode) -> &'static str {
     }
 }
 
-fn outcome_json(outcome: &Outcome) -> serde_json::Value {
-    match outcome {
-        Outcome::Completed => json!({"status": "completed"}),
-        Outcome::Diverged { t, cause } => {
-            json!({"status": "diverged", "diverged_at_s": t, "cause": format!("{cause:?}")})
-        }
-        Outcome::StepSizeUnderflow { t, h } => {
-            json!({"status": "step-size-underflow", "at_s": t, "h": h})
-        }
-        Outcome::MaxStepsReached { t } => json!({"status": "max-steps", "at_s": t}),
-        Outcome::InvalidInput(msg) => {
-            json!({"status": "invalid-input", "message": msg.to_string()})
-        }
-    }
-}
-
 fn report(res: &NetworkResult, delay_s: f64, graph: &str, mode: &str) -> serde_json::Value {
     let outcome = &res.run.outcome;
-    let status = match outcome {
-        Outcome::Completed => "completed",
-        Outcome::Diverged { .. } => "diverged",
-        _ => "failed",
-    };
-    let diverged_at_s = match outcome {
-        Outcome::Diverged { t, .. } => Some(*t),
-        _ => None,
-    };
     json!({
         "scenario": res.name,
         "plant": res.plant,
         "mode": mode,
         "graph": graph,
         "delay_s": delay_s,
-        "status": status,
-        "diverged_at_s": diverged_at_s,
-        "outcome": outcome_json(outcome),
+        "status": outcome.status(),
+        "outcome": OutcomeSummary::of(outcome),
         "final_time_s": res.run.t.last().copied().unwrap_or(0.0),
         "metrics": res.metrics,
         "integrator": {

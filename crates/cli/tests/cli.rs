@@ -20,7 +20,7 @@ fn fig_4_1_eps_0_04_is_bounded_with_small_final_error() {
     assert_exit(&o, 0, "");
     let v = json(&o);
     assert_eq!(v["status"], "completed");
-    assert!(v["diverged_at_s"].is_null());
+    assert!(v["outcome"]["at_s"].is_null());
     let fe = v["metrics"]["final_error"].as_array().unwrap();
     assert_eq!(fe.len(), 3);
     for e in fe {
@@ -56,7 +56,9 @@ fn fig_4_2_eps_0_08_diverges_with_exit_1_and_time_in_metrics() {
     assert_eq!(o.status.code(), Some(1));
     let v = json(&o);
     assert_eq!(v["status"], "diverged");
-    let t = v["diverged_at_s"].as_f64().unwrap();
+    let t = v["outcome"]["at_s"].as_f64().unwrap();
+    let reason = v["outcome"]["reason"].as_str().unwrap();
+    assert!(reason.starts_with("diverged at t = "), "{reason}");
     assert!(t > 0.0 && t < 20.0);
     let m: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();

@@ -91,7 +91,7 @@ fn run_net_consensus_json_has_one_consensus_value_per_joint_and_writes_artefacts
     assert_exit(&o, 0, "");
     let v = json(&o);
     assert_eq!(v["status"], "completed");
-    assert!(v["diverged_at_s"].is_null());
+    assert!(v["outcome"]["at_s"].is_null());
     assert_eq!(v["mode"], "consensus");
     let predicted = floats(&v["metrics"]["consensus_predicted"]);
     let reached = floats(&v["metrics"]["consensus_reached"]);
@@ -134,8 +134,8 @@ fn a_network_run_stopped_early_exits_1_with_results() {
     ]);
     assert_exit(&o, 1, "");
     let v = json(&o);
-    assert_eq!(v["status"], "failed");
-    assert_eq!(v["outcome"]["status"], "max-steps");
+    assert_eq!(v["status"], "step-budget-exhausted");
+    assert_eq!(v["outcome"]["status"], "step-budget-exhausted");
     assert!(out.join("metrics.json").is_file());
 }
 

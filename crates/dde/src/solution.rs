@@ -1,6 +1,7 @@
 //! What a solve returns: the sampled trajectory, why it stopped and what it cost.
 
 use crate::options::InputError;
+use std::fmt;
 
 /// Why a run was declared divergent.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,6 +49,73 @@ impl Outcome {
     /// True for [`Outcome::Completed`].
     pub fn is_completed(&self) -> bool {
         matches!(self, Outcome::Completed)
+    }
+
+    /// The outcome's one spelling in every output (JSON `status`, CSV cells, figure titles):
+    /// `completed`, `diverged`, `step-size-underflow`, `step-budget-exhausted` or
+    /// `invalid-input`.
+    pub fn status(&self) -> &'static str {
+        match self {
+            Outcome::Completed => "completed",
+            Outcome::Diverged { .. } => "diverged",
+            Outcome::StepSizeUnderflow { .. } => "step-size-underflow",
+            Outcome::MaxStepsReached { .. } => "step-budget-exhausted",
+            Outcome::InvalidInput(_) => "invalid-input",
+        }
+    }
+
+    /// The status with the time it took effect, for figure titles: `completed`, `diverged at
+    /// t = 3.214 s`, `step-budget-exhausted at t = 16.200 s`.
+    pub fn brief(&self) -> String {
+        match self.at_s() {
+            Some(t) => format!("{} at t = {t:.3} s", self.status()),
+            None => self.status().to_string(),
+        }
+    }
+
+    /// The time the integration stopped early (s); `None` for a completed run and for refused
+    /// inputs.
+    pub fn at_s(&self) -> Option<f64> {
+        match *self {
+            Outcome::Diverged { t, .. }
+            | Outcome::StepSizeUnderflow { t, .. }
+            | Outcome::MaxStepsReached { t } => Some(t),
+            Outcome::Completed | Outcome::InvalidInput(_) => None,
+        }
+    }
+}
+
+impl fmt::Display for DivergenceCause {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DivergenceCause::NormExceeded { norm } => {
+                write!(
+                    f,
+                    "the monitored norm reached {norm:.4}, above the divergence bound"
+                )
+            }
+            DivergenceCause::NonFinite => f.write_str("the state became NaN or infinite"),
+        }
+    }
+}
+
+/// The reason in words, e.g. "diverged at t = 3.214 s: the monitored norm reached 10.02, above
+/// the divergence bound".
+impl fmt::Display for Outcome {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Outcome::Completed => f.write_str("reached the horizon"),
+            Outcome::Diverged { t, cause } => write!(f, "diverged at t = {t:.3} s: {cause}"),
+            Outcome::StepSizeUnderflow { t, h } => write!(
+                f,
+                "stopped at t = {t:.3} s: the step size fell to {h:.3e} s (a stiff or singular loop)"
+            ),
+            Outcome::MaxStepsReached { t } => write!(
+                f,
+                "stopped at t = {t:.3} s: the step budget (simulation.max_steps) was exhausted"
+            ),
+            Outcome::InvalidInput(e) => write!(f, "nothing integrated: {e}"),
+        }
     }
 }
 

@@ -205,7 +205,7 @@ pub fn run_network_loop(scenario: &NetworkScenario, mut lp: NetworkLoop) -> Netw
         name: scenario.name.clone(),
         plant,
         completed: run.outcome.is_completed(),
-        outcome: format!("{:?}", run.outcome),
+        outcome: run.outcome.to_string(),
         accepted_steps: run.stats.accepted,
         rejected_steps: run.stats.rejected,
         rhs_evals: run.stats.rhs_evals,

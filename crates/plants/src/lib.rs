@@ -112,4 +112,11 @@ pub trait Plant: Send + Sync {
         let _ = (t, x, accel, u);
         Err(error::PlantError::NoModel)
     }
+    /// The Lagrangian terms at (q, q̇) in plant coordinate order: M(q), h(q, q̇) with gravity as
+    /// the only applied force, T and U (see [`inspect`]), for `lacs model inspect`. The default:
+    /// the plant offers no model (the Chapter 4 systems are not Lagrangian).
+    fn inspect(&self, q: &[f64], qd: &[f64]) -> Result<inspect::Inspection, error::PlantError> {
+        let _ = (q, qd);
+        Err(error::PlantError::NoModel)
+    }
 }

@@ -963,6 +963,13 @@ macro_rules! plant_via_core {
             ) -> Result<(), $crate::error::PlantError> {
                 self.core.model_torque(t, x, accel, u)
             }
+            fn inspect(
+                &self,
+                q: &[f64],
+                qd: &[f64],
+            ) -> Result<$crate::inspect::Inspection, $crate::error::PlantError> {
+                <$plant>::inspect(self, q, qd)
+            }
         }
     };
 }

@@ -222,4 +222,7 @@ impl Plant for UrdfArm {
             Core::Rover(c) => c.model_torque(t, x, accel, u),
         }
     }
+    fn inspect(&self, q: &[f64], qd: &[f64]) -> Result<Inspection, crate::error::PlantError> {
+        UrdfArm::inspect(self, q, qd)
+    }
 }

@@ -123,20 +123,11 @@ pub fn estimates_panel(result: &SimResult) -> Panel {
 
 /// Title line of a run: scenario, delay, outcome.
 pub fn run_title(scenario: &Scenario, result: &SimResult) -> String {
-    let status = match &result.outcome {
-        lacs_sim::Outcome::Completed => "completed".to_string(),
-        lacs_sim::Outcome::Diverged { t, .. } => format!("diverged at t = {t:.3} s"),
-        lacs_sim::Outcome::MaxStepsReached { t } => {
-            format!("step budget exhausted at t = {t:.3} s")
-        }
-        lacs_sim::Outcome::StepSizeUnderflow { t, .. } => {
-            format!("step-size underflow at t = {t:.3} s")
-        }
-        lacs_sim::Outcome::InvalidInput(e) => format!("invalid integrator input: {e}"),
-    };
     format!(
-        "{} — input delay {} s — {status}",
-        scenario.name, scenario.input_delay_s
+        "{} — input delay {} s — {}",
+        scenario.name,
+        scenario.input_delay_s,
+        result.outcome.brief()
     )
 }
 

@@ -37,10 +37,8 @@ use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
 use lacs_analysis::{RunMetrics, run_metrics};
 use lacs_plants::Channel;
 use lacs_plants::Measurement;
-use lacs_plants::rover::Rover;
-use lacs_plants::ship_arm::ShipArm;
 use lacs_report::Figure;
-use lacs_scenario::{ControllerKind, PlantSpec, Scenario};
+use lacs_scenario::{ControllerKind, Scenario};
 use lacs_sim::{Baseline, BaselineKind, Outcome, SimResult, Solver, simulate};
 use nalgebra::{DMatrix, SymmetricEigen};
 
@@ -160,18 +158,20 @@ fn load(preset: &str, overrides: &[String]) -> Result<Scenario, String> {
 /// The diagonal of the inertia matrix of the measured channels at the nominal pose (module docs).
 fn nominal_inertia(sc: &Scenario) -> Result<Vec<f64>, String> {
     let x = &sc.initial_state;
-    match sc.plant {
-        PlantSpec::ShipArm => {
-            let p = ShipArm::paper();
+    let plant = sc.plant.build().map_err(|e| e.to_string())?;
+    match sc.plant.model() {
+        "ship-arm" => {
             let q = [1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
-            let m = p.inspect(&q, &[0.0; 6]).map_err(|e| e.to_string())?.m;
+            let m = plant.inspect(&q, &[0.0; 6]).map_err(|e| e.to_string())?.m;
             Ok((0..3).map(|i| m[i][i]).collect())
         }
-        PlantSpec::Rover => {
+        "rover" => {
             // plant order q1, q2, phi_p, phi_h, x_v, y_v; channels q1, q2, φ_h and the speed
             // along b1 (x_v at heading 0).
-            let p = Rover::paper();
-            let m = p.inspect(&x[..6], &[0.0; 6]).map_err(|e| e.to_string())?.m;
+            let m = plant
+                .inspect(&x[..6], &[0.0; 6])
+                .map_err(|e| e.to_string())?
+                .m;
             Ok(vec![m[0][0], m[1][1], m[3][3], m[4][4]])
         }
         _ => Err("Chapter 2 baselines are defined for the ship arm and the rover".into()),
@@ -639,9 +639,10 @@ impl Study for Fig2_5 {
     }
 }
 
-/// λ_max of the actuated block of M⁻¹ (the input gain M_a⁻¹ of (2.50)) along a ship-arm run.
-fn ship_input_gain_max(res: &SimResult) -> Result<(f64, f64), String> {
-    let p = ShipArm::paper();
+/// λ_max of the actuated block of M⁻¹ (the input gain M_a⁻¹ of (2.50)) along a run of the ship
+/// arm of `sc`.
+fn ship_input_gain_max(sc: &Scenario, res: &SimResult) -> Result<(f64, f64), String> {
+    let p = sc.plant.build().map_err(|e| e.to_string())?;
     let (mut worst, mut at) = (0.0f64, 0.0);
     for (k, &t) in res.trajectory.t.iter().enumerate() {
         let q: Vec<f64> = (0..6).map(|i| res.trajectory.plant[i][k]).collect();
@@ -773,8 +774,7 @@ impl Study for Fig2_6 {
         }
         // Why the torque reading cannot hold 50 ms: the reference-system delay bound against k.
         let gain = load("ship-sine", &[])
-            .and_then(|sc| run(&sc))
-            .and_then(|(res, _)| ship_input_gain_max(&res));
+            .and_then(|sc| run(&sc).and_then(|(res, _)| ship_input_gain_max(&sc, &res)));
         let (lmax, t_at) = match gain {
             Ok(g) => g,
             Err(e) => return StudyOutput::failed(study, "fig2.6-setup", &e),

@@ -97,7 +97,7 @@ fn describe(res: &SimResult) -> String {
             tracking_error_peak_to_peak(res, 5.0, 10.0),
             tracking_error_peak_to_peak(res, 15.0, 20.0)
         ),
-        ref other => format!("stopped: {other:?}"),
+        ref other => other.to_string(),
     }
 }
 
@@ -748,7 +748,7 @@ impl Study for Fig2_7 {
             not_run(
                 &mut out,
                 &format!(
-                    "a single ship-step run at zero delay did not complete ({:?}, {:.0} s wall, {} accepted steps), so critical delays cannot be measured yet",
+                    "a single ship-step run at zero delay did not complete ({}, {:.0} s wall, {} accepted steps), so critical delays cannot be measured yet",
                     probe.outcome, probe_s, probe.stats.accepted
                 ),
             );

@@ -289,7 +289,7 @@ impl Study for Fig3_6 {
                 "fig3.6-unbounded-growth-tau-0.4",
                 study,
                 "unbounded growth",
-                &format!("{:?}", sol.outcome),
+                &sol.outcome.to_string(),
                 false,
                 "",
             )),

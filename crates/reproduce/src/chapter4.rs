@@ -9,7 +9,8 @@ use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
 use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS, critical_delay};
 use lacs_analysis::run_metrics;
 use lacs_report::Figure;
-use lacs_scenario::Scenario;
+use lacs_scenario::catalog::chapter4::Chapter4Model;
+use lacs_scenario::{PlantSpec, Scenario};
 use lacs_sim::{SimResult, simulate};
 
 /// The final error below which tracking counts as good (our reading of "good tracking": 5 % of
@@ -215,8 +216,12 @@ impl Study for Fig4_2 {
             String::new()
         } else {
             let mut printed = base.clone();
-            if let lacs_scenario::PlantSpec::Chapter4 { linear, .. } = &mut printed.plant {
-                *linear = lacs_plants::chapter4::LinearPart::Printed;
+            if let Some(c4) = printed.plant.downcast_ref::<Chapter4Model>() {
+                let model = Chapter4Model {
+                    linear: lacs_plants::chapter4::LinearPart::Printed,
+                    ..c4.clone()
+                };
+                printed.plant = PlantSpec::new(printed.plant.model(), model);
             }
             match critical_delay(&printed, &opts) {
                 Ok(cd) => format!(

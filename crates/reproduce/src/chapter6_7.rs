@@ -110,9 +110,9 @@ pub fn network_run_figures(res: &NetworkResult, title: &str) -> Vec<(String, Fig
     let with_qd =
         res.metrics.consensus_reached.is_none() || res.metrics.leader_final_error.is_some();
     let head = if title.is_empty() {
-        format!("{} ({})", res.name, res.outcome)
+        format!("{} ({})", res.name, res.run.outcome.brief())
     } else {
-        format!("{title} ({})", res.outcome)
+        format!("{title} ({})", res.run.outcome.brief())
     };
     let mut r_panel = Panel::new("‖r_i‖∞ per arm", "t (s)", "‖r_i‖∞");
     for (i, ri) in run.r.iter().enumerate() {

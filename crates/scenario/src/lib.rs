@@ -6,6 +6,9 @@
 //! assert_eq!(sc.controller.gamma, 1e5);
 //! ```
 
+pub mod catalog;
+mod ctx;
+mod document;
 pub mod error;
 pub mod presets;
 pub mod scenario;
@@ -14,12 +17,38 @@ pub mod schema;
 pub use error::ScenarioError;
 pub use scenario::{BuildError, ControllerKind, ControllerSpec, FilterSpec, PlantSpec, Scenario};
 
+use catalog::PlantInput;
+use ctx::Ctx;
 use schema::RawScenario;
 
 /// Parses and validates scenario text. `source_name` names the file (or preset) in errors.
+///
+/// The plant's own keys go to its catalog entry; every other section has one validator.
 pub fn parse(source_name: &str, text: &str) -> Result<Scenario, ScenarioError> {
-    let raw: RawScenario = toml::from_str(text).map_err(|e| toml_error(source_name, text, &e))?;
-    scenario::validate(&raw, source_name, text)
+    let cx = Ctx {
+        source: source_name,
+        text,
+    };
+    let doc = document::read(&cx)?;
+    let raw: RawScenario = document::typed(&cx, doc.rest, "")?;
+    let entry = doc.entry.ok_or_else(|| {
+        let model = raw.plant.get_ref().model.get_ref();
+        cx.err(
+            raw.plant.get_ref().model.span(),
+            "plant.model",
+            format!(
+                "unknown model `{model}`; known: {}",
+                catalog::model_names().join(", ")
+            ),
+        )
+    })?;
+    let plant = (entry.read)(&PlantInput {
+        model: entry.model,
+        model_span: doc.model_span,
+        cx: &cx,
+        table: doc.owned,
+    })?;
+    scenario::validate(&raw, plant, &cx)
 }
 
 /// Loads a preset name or a file path, applies `key.path=value` overrides, and validates.
@@ -60,58 +89,15 @@ pub fn source_text(preset_or_path: &str) -> Result<(String, String), ScenarioErr
     Ok((preset_or_path.to_string(), text))
 }
 
-fn toml_error(source: &str, text: &str, e: &toml::de::Error) -> ScenarioError {
-    let msg = e.message().trim().to_string();
-    // serde names the offending key in messages such as "unknown field `foo`, expected …"
-    let key = msg
-        .split('`')
-        .nth(1)
-        .filter(|_| msg.starts_with("unknown field") || msg.starts_with("missing field"))
-        .unwrap_or("")
-        .to_string();
-    let key = if key.is_empty() {
-        e.span().map_or(String::new(), |s| key_at(text, s.start))
-    } else {
-        key
-    };
-    ScenarioError::at(source, text, e.span(), &key, msg)
-}
-
-/// The dotted key of the line containing byte `pos` (table header + key), best effort.
-fn key_at(text: &str, pos: usize) -> String {
-    let mut table = String::new();
-    let mut key = String::new();
-    let mut offset = 0;
-    for line in text.split_inclusive('\n') {
-        let trimmed = line.trim();
-        if trimmed.starts_with('[') {
-            table = trimmed
-                .trim_matches(|c| c == '[' || c == ']')
-                .trim()
-                .to_string();
-            key.clear();
-        } else if let Some((k, _)) = trimmed.split_once('=') {
-            key = k.trim().to_string();
-        }
-        offset += line.len();
-        if offset > pos {
-            break;
-        }
-    }
-    match (table.is_empty(), key.is_empty()) {
-        (true, _) => key,
-        (false, true) => table,
-        (false, false) => format!("{table}.{key}"),
-    }
-}
-
 /// Applies `a.b.c=value` overrides to the document and returns the effective TOML text.
 pub fn apply_overrides(
     source: &str,
     text: &str,
     overrides: &[String],
 ) -> Result<String, ScenarioError> {
-    let mut doc: toml::Table = toml::from_str(text).map_err(|e| toml_error(source, text, &e))?;
+    let cx = Ctx { source, text };
+    let mut doc: toml::Table =
+        toml::from_str(text).map_err(|e| document::toml_error(&cx, &e, ""))?;
     for ov in overrides {
         let bad = |msg: String| ScenarioError::at(&format!("--set {ov}"), "", None, "", msg);
         let (path, value) = ov
@@ -142,4 +128,53 @@ pub fn apply_overrides(
     toml::to_string(&doc).map_err(|e| {
         ScenarioError::at(source, "", None, "", format!("cannot apply overrides: {e}"))
     })
+}
+
+/// The scenario's TOML as `lacs scenario show` prints it: the text itself, with every physical
+/// parameter of the plant the text leaves at its default written out in `[plant]` (with its
+/// unit and meaning), so a copied preset shows everything that can be changed.
+pub fn show(preset_or_path: &str) -> Result<String, ScenarioError> {
+    let (source, text) = source_text(preset_or_path)?;
+    let sc = parse(&source, &text)?;
+    let cx = Ctx {
+        source: &source,
+        text: &text,
+    };
+    let written = document::read(&cx)?.owned;
+    let skip: Vec<&str> = written
+        .get_ref()
+        .keys()
+        .map(|k| k.get_ref().as_ref())
+        .collect();
+    let (top, tables) = catalog::params::render(&sc.plant.parameters(), &skip);
+    Ok(insert_into_plant_section(&text, &top, &tables))
+}
+
+/// `text` with `top` appended to the keys of its `[plant]` table and `tables` after them.
+fn insert_into_plant_section(text: &str, top: &str, tables: &str) -> String {
+    let lines: Vec<&str> = text.split_inclusive('\n').collect();
+    let header = lines
+        .iter()
+        .position(|l| l.split('#').next().unwrap_or("").trim() == "[plant]");
+    let Some(header) = header else {
+        return text.to_string();
+    };
+    let next = lines[header + 1..]
+        .iter()
+        .position(|l| l.trim_start().starts_with('['))
+        .map_or(lines.len(), |k| header + 1 + k);
+    // insert after the section's last non-blank line
+    let mut end = next;
+    while end > header + 1 && lines[end - 1].trim().is_empty() {
+        end -= 1;
+    }
+    let mut out: String = lines[..end].concat();
+    if !out.ends_with('\n') {
+        out.push('\n');
+    }
+    out.push_str(top);
+    out.push_str(tables);
+    out.push('\n');
+    out.push_str(lines[end..].concat().trim_start_matches('\n'));
+    out
 }

@@ -1,99 +1,22 @@
 //! A validated scenario: everything needed to build and run one closed loop.
 
+pub use crate::catalog::PlantSpec;
+use crate::ctx::Ctx;
 use crate::error::ScenarioError;
-use crate::schema::{RawMatrix, RawScenario, RawSignal, RawVector};
+use crate::schema::{RawScenario, RawSignal, RawVector};
 use lacs_control::adaptive::{
     AdaptiveController, AdaptiveParams, Variant, default_a_sp, reference_gain,
 };
 use lacs_control::filter::LowPassFilter;
 use lacs_control::lyapunov::is_hurwitz;
-use lacs_plants::Channel;
-use lacs_plants::chapter4::{Chapter4Plant, Example, LinearPart};
-use lacs_plants::error::PlantError;
-use lacs_plants::fixed_arm::FixedArm;
-use lacs_plants::rover::Rover;
-use lacs_plants::ship_arm::ShipArm;
-use lacs_plants::ship_arms::ShipArms;
-use lacs_plants::urdf_arm::{Platform, UrdfArm};
-use lacs_plants::{Measurement, Plant};
+use lacs_plants::{Channel, Measurement};
 use lacs_sim::{
     Baseline, BaselineKind, ClosedLoop, HeldNoise, InputForm, LoopConfig, Reference, Signal,
     SimOptions, Solver,
 };
 use nalgebra::DMatrix;
 use std::ops::Range;
-use std::path::PathBuf;
 use toml::Spanned;
-
-/// The plant of a scenario.
-#[derive(Debug, Clone, PartialEq)]
-pub enum PlantSpec {
-    /// A Chapter 4 system.
-    Chapter4 {
-        /// Which example.
-        example: Example,
-        /// Linear part integrated by the plant.
-        linear: LinearPart,
-        /// Input gain ω.
-        omega: DMatrix<f64>,
-    },
-    /// The ship-mounted 3-DOF arm of Sec 2.5.1.
-    ShipArm,
-    /// The mobile manipulator of Sec 2.6.
-    Rover,
-    /// The fixed-base 3-DOF arm of Sec 3.1.
-    FixedArm,
-    /// The four arms of Table 6.1 on one ship, controlled as one 12-input system.
-    ShipArms,
-    /// A URDF arm mounted on a platform (`fixed`, `ship`, `rover`).
-    Urdf {
-        /// The URDF file.
-        path: PathBuf,
-        /// Platform name.
-        platform: String,
-    },
-}
-
-impl PlantSpec {
-    /// Instantiates the plant.
-    pub fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
-        Ok(match self {
-            PlantSpec::Chapter4 {
-                example,
-                linear,
-                omega,
-            } => Box::new(Chapter4Plant::with_omega(*example, *linear, omega)),
-            PlantSpec::ShipArm => Box::new(ShipArm::paper()),
-            PlantSpec::Rover => Box::new(Rover::paper()),
-            PlantSpec::FixedArm => Box::new(FixedArm::paper()),
-            PlantSpec::ShipArms => Box::new(ShipArms::table_6_1()),
-            PlantSpec::Urdf { path, platform } => {
-                let platform =
-                    Platform::from_name(platform).ok_or_else(|| PlantError::UnknownModel {
-                        name: platform.clone(),
-                        known: "fixed, ship, rover".to_string(),
-                    })?;
-                Box::new(UrdfArm::from_file(path, &platform, 9.81)?)
-            }
-        })
-    }
-
-    /// The output matrix D for direct plants (None: y = r or y = q_a).
-    pub fn output_matrix(&self) -> Option<DMatrix<f64>> {
-        match self {
-            PlantSpec::Chapter4 { example, .. } => Some(example.d()),
-            _ => None,
-        }
-    }
-
-    /// The input matrix B the controller uses (the identity for the robots, (2.50)).
-    pub fn input_matrix(&self, m: usize) -> DMatrix<f64> {
-        match self {
-            PlantSpec::Chapter4 { example, .. } => example.b(),
-            _ => DMatrix::identity(m, m),
-        }
-    }
-}
 
 /// The low-pass filter of every control channel.
 #[derive(Debug, Clone, PartialEq)]
@@ -262,248 +185,27 @@ impl Scenario {
     }
 }
 
-/// Validation context: the source text and its name, for located errors.
-struct Ctx<'a> {
-    source: &'a str,
-    text: &'a str,
-}
-
-impl Ctx<'_> {
-    fn err(&self, span: Range<usize>, key: &str, msg: impl Into<String>) -> ScenarioError {
-        ScenarioError::at(self.source, self.text, Some(span), key, msg)
-    }
-
-    fn finite(&self, v: &Spanned<f64>, key: &str) -> Result<f64, ScenarioError> {
-        let x = *v.get_ref();
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(self.err(v.span(), key, format!("must be a finite number, got {x}")))
-        }
-    }
-
-    fn positive(&self, v: &Spanned<f64>, key: &str) -> Result<f64, ScenarioError> {
-        let x = self.finite(v, key)?;
-        if x > 0.0 {
-            Ok(x)
-        } else {
-            Err(self.err(v.span(), key, format!("must be > 0, got {x}")))
-        }
-    }
-
-    fn non_negative(&self, v: &Spanned<f64>, key: &str) -> Result<f64, ScenarioError> {
-        let x = self.finite(v, key)?;
-        if x >= 0.0 {
-            Ok(x)
-        } else {
-            Err(self.err(v.span(), key, format!("must be ≥ 0, got {x}")))
-        }
-    }
-
-    fn opt(
-        &self,
-        v: &Option<Spanned<f64>>,
-        key: &str,
-        default: f64,
-        check: impl Fn(&Self, &Spanned<f64>, &str) -> Result<f64, ScenarioError>,
-    ) -> Result<f64, ScenarioError> {
-        match v {
-            Some(s) => check(self, s, key),
-            None => Ok(default),
-        }
-    }
-
-    fn vector(
-        &self,
-        v: &Spanned<Vec<f64>>,
-        key: &str,
-        len: usize,
-    ) -> Result<Vec<f64>, ScenarioError> {
-        let x = v.get_ref();
-        if x.len() != len {
-            return Err(self.err(
-                v.span(),
-                key,
-                format!("must have {len} entries, got {}", x.len()),
-            ));
-        }
-        if let Some(bad) = x.iter().find(|e| !e.is_finite()) {
-            return Err(self.err(v.span(), key, format!("entries must be finite, got {bad}")));
-        }
-        Ok(x.clone())
-    }
-
-    fn matrix(
-        &self,
-        v: &Spanned<RawMatrix>,
-        key: &str,
-        n: usize,
-    ) -> Result<DMatrix<f64>, ScenarioError> {
-        let m = match v.get_ref() {
-            RawMatrix::Scalar(a) => DMatrix::from_diagonal_element(n, n, *a),
-            RawMatrix::Diagonal(d) => {
-                if d.len() != n {
-                    return Err(self.err(
-                        v.span(),
-                        key,
-                        format!("diagonal must have {n} entries, got {}", d.len()),
-                    ));
-                }
-                DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(d))
-            }
-            RawMatrix::Full(rows) => {
-                if rows.len() != n || rows.iter().any(|r| r.len() != n) {
-                    let shape: Vec<usize> = rows.iter().map(Vec::len).collect();
-                    return Err(self.err(
-                        v.span(),
-                        key,
-                        format!(
-                            "must be {n}×{n}, got {} rows of lengths {shape:?}",
-                            rows.len()
-                        ),
-                    ));
-                }
-                DMatrix::from_fn(n, n, |i, j| rows[i][j])
-            }
-        };
-        if m.iter().any(|e| !e.is_finite()) {
-            return Err(self.err(v.span(), key, "entries must be finite"));
-        }
-        Ok(m)
-    }
-}
-
-const MODELS: &[&str] = &[
-    "ch4-3d",
-    "ch4-unbounded",
-    "ch4-finite",
-    "ship-arm",
-    "rover",
-    "fixed-arm",
-    "ship-4arms",
-    "urdf",
-];
-
-/// Validates a parsed file.
+/// Validates a parsed file whose plant section the catalog entry `plant` has already read.
 pub(crate) fn validate(
     raw: &RawScenario,
-    source: &str,
-    text: &str,
+    plant: PlantSpec,
+    cx: &Ctx,
 ) -> Result<Scenario, ScenarioError> {
-    let cx = Ctx { source, text };
-    // plant
     let p = raw.plant.get_ref();
     let model = p.model.get_ref().as_str();
-    let only_ch4 = |v: &Option<Spanned<_>>, key: &str| -> Result<(), ScenarioError> {
-        match v {
-            Some(s) if Example::from_id(model).is_none() => Err(cx.err(
-                s.span(),
-                key,
-                format!("applies to the Chapter 4 models only, not `{model}`"),
-            )),
-            _ => Ok(()),
-        }
-    };
-    only_ch4(
-        &p.linear_part.clone().map(|s| Spanned::new(s.span(), ())),
-        "plant.linear_part",
-    )?;
-    only_ch4(
-        &p.omega.clone().map(|s| Spanned::new(s.span(), ())),
-        "plant.omega",
-    )?;
-    let needs_urdf = model == "urdf";
-    for (v, key) in [(&p.urdf, "plant.urdf"), (&p.platform, "plant.platform")] {
-        if let (Some(s), false) = (v, needs_urdf) {
-            return Err(cx.err(
-                s.span(),
-                key,
-                format!("applies to `model = \"urdf\"` only, not `{model}`"),
-            ));
-        }
-    }
-    let plant = if let Some(example) = Example::from_id(model) {
-        let linear = match &p.linear_part {
-            None => LinearPart::Design,
-            Some(s) => match s.get_ref().as_str() {
-                "printed" => LinearPart::Printed,
-                "design" => LinearPart::Design,
-                other => {
-                    return Err(cx.err(
-                        s.span(),
-                        "plant.linear_part",
-                        format!("must be `printed` or `design`, got `{other}`"),
-                    ));
-                }
-            },
-        };
-        let omega = match &p.omega {
-            Some(o) => cx.matrix(o, "plant.omega", example.m())?,
-            None => example.omega(),
-        };
-        PlantSpec::Chapter4 {
-            example,
-            linear,
-            omega,
-        }
-    } else {
-        match model {
-            "ship-arm" => PlantSpec::ShipArm,
-            "rover" => PlantSpec::Rover,
-            "fixed-arm" => PlantSpec::FixedArm,
-            "ship-4arms" => PlantSpec::ShipArms,
-            "urdf" => {
-                let path = p.urdf.as_ref().ok_or_else(|| {
-                    cx.err(
-                        p.model.span(),
-                        "plant.urdf",
-                        "`model = \"urdf\"` needs `urdf = \"path/to/arm.urdf\"`",
-                    )
-                })?;
-                // relative to the scenario file
-                let base = std::path::Path::new(source)
-                    .parent()
-                    .unwrap_or(std::path::Path::new(""));
-                let resolved = base.join(path.get_ref());
-                let platform = p
-                    .platform
-                    .as_ref()
-                    .map_or("fixed".to_string(), |s| s.get_ref().clone());
-                if Platform::from_name(&platform).is_none() {
-                    let span = p.platform.as_ref().map_or(p.model.span(), |s| s.span());
-                    return Err(cx.err(
-                        span,
-                        "plant.platform",
-                        format!("must be `fixed`, `ship` or `rover`, got `{platform}`"),
-                    ));
-                }
-                let spec = PlantSpec::Urdf {
-                    path: resolved,
-                    platform,
-                };
-                if let Err(e) = spec.build() {
-                    return Err(cx.err(path.span(), "plant.urdf", e.to_string()));
-                }
-                spec
-            }
-            _ => {
-                return Err(cx.err(
-                    p.model.span(),
-                    "plant.model",
-                    format!("unknown model `{model}`; known: {}", MODELS.join(", ")),
-                ));
-            }
-        }
-    };
     let built = plant
         .build()
         .map_err(|e| cx.err(p.model.span(), "plant.model", e.to_string()))?;
     let measurement = built.measurement();
     let n = measurement.r_dim();
     let m = built.input_dim();
-    let initial_state = match (&p.initial_state, &p.initial_q, &plant) {
+    let initial_state = match (
+        &p.initial_state,
+        &p.initial_q,
+        plant.default_initial_state(),
+    ) {
         (Some(v), None, _) => cx.vector(v, "plant.initial_state", built.state_dim())?,
-        (None, None, PlantSpec::Chapter4 { example, .. }) => example.r0().as_slice().to_vec(),
+        (None, None, Some(x0)) => x0,
         (None, q, _) => {
             let mut x = vec![0.0; built.state_dim()];
             if let Some(q) = q {
@@ -576,10 +278,10 @@ pub(crate) fn validate(
         },
     };
     let gamma = cx.opt(&c.gamma, "controller.gamma", 1e5, Ctx::positive)?;
-    let a_m = match (&c.a_m, &plant) {
+    let a_m = match (&c.a_m, plant.default_a_m()) {
         (Some(a), _) => cx.matrix(a, "controller.a_m", n)?,
-        (None, PlantSpec::Chapter4 { example, .. }) => example.a_m(),
-        (None, _) => {
+        (None, Some(a_m)) => a_m,
+        (None, None) => {
             return Err(cx.err(
                 c_span.clone(),
                 "controller.a_m",
@@ -704,7 +406,7 @@ pub(crate) fn validate(
             ));
         }
     }
-    let kind = controller_kind(&cx, c, &c_span, &measurement, &a_m, &lambda)?;
+    let kind = controller_kind(cx, c, &c_span, &measurement, &a_m, &lambda)?;
     let controller = ControllerSpec {
         kind,
         variant,
@@ -752,7 +454,7 @@ pub(crate) fn validate(
                 .get_ref()
                 .iter()
                 .enumerate()
-                .map(|(i, s)| signal(&cx, s, i))
+                .map(|(i, s)| signal(cx, s, i))
                 .collect::<Result<Vec<_>, _>>()?;
             Reference { channels }
         }

@@ -54,26 +54,19 @@ pub struct RawScenario {
     pub simulation: Option<Spanned<RawSimulation>>,
 }
 
-/// `[plant]`.
+/// `[plant]`: the keys every model shares. The keys a model owns (its parameter tables) are
+/// read by its catalog entry ([`crate::catalog`]).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawPlant {
-    /// Built-in model name.
+    /// Model name, one of [`crate::catalog::CATALOG`].
     pub model: Spanned<String>,
-    /// Chapter 4 models: `printed` (A(t)) or `design` (A_m).
-    pub linear_part: Option<Spanned<String>>,
     /// Initial plant state (the whole state vector).
     pub initial_state: Option<Spanned<Vec<f64>>>,
     /// Initial actuated coordinates, one per channel (robots; the rest starts at rest).
     pub initial_q: Option<Spanned<Vec<f64>>>,
-    /// `model = "urdf"`: the URDF file, relative to the scenario file.
-    pub urdf: Option<Spanned<String>>,
-    /// `model = "urdf"`: `fixed`, `ship` or `rover`.
-    pub platform: Option<Spanned<String>>,
     /// Robots: `torque` (u is the joint torque) or `inertia-weighted` (u_T = M(q)(A_m r + u), (3.3)).
     pub input_form: Option<Spanned<String>>,
-    /// Chapter 4 models: input gain ω.
-    pub omega: Option<Spanned<RawMatrix>>,
 }
 
 /// `[controller]`.

@@ -55,7 +55,7 @@ fn syntax_error_has_line_and_column() {
 fn unknown_key_is_rejected_with_its_name_and_line() {
     let text = BASE.replace("bandwidth = 10.0", "bandwidth = 10.0\ngama = 3.0");
     let e = err(&text);
-    assert_eq!(e.key, "gama");
+    assert_eq!(e.key, "controller.gama");
     assert_eq!(e.line, line_of(&text, "gama"));
     assert!(e.message.contains("unknown field"), "{}", e.message);
 }
@@ -157,7 +157,7 @@ fn overrides_apply_and_bad_overrides_are_located() {
     assert_eq!(e.key, "delay.input");
     assert!(e.source_name.contains("--set"));
     let e = load("ch4-3d", &["controller.gammma=3".into()]).unwrap_err();
-    assert_eq!(e.key, "gammma");
+    assert_eq!(e.key, "controller.gammma");
     assert!(load("ch4-3d", &["no-equals-sign".into()]).is_err());
 }
 

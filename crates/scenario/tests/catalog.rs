@@ -1,0 +1,92 @@
+//! The plant catalog: every built-in plant's parameters are in the scenario file, `lacs scenario
+//! show` writes them all out, and keys are validated per model.
+
+use lacs_scenario::catalog::{self, CATALOG};
+use lacs_scenario::presets::PRESETS;
+use lacs_scenario::{load, parse, show};
+
+#[test]
+fn shown_presets_read_back_to_the_same_scenario() {
+    for p in PRESETS {
+        let shown = show(p.name).unwrap();
+        let back = parse(&format!("shown:{}", p.name), &shown)
+            .unwrap_or_else(|e| panic!("{}: {e}\n{shown}", p.name));
+        assert_eq!(back, load(p.name, &[]).unwrap(), "{}", p.name);
+        // everything the plant has is written out
+        for param in back.plant.parameters() {
+            let last = param.key.rsplit('.').next().unwrap();
+            assert!(
+                shown.contains(&format!("{last} = ")),
+                "{}: {}",
+                p.name,
+                param.key
+            );
+        }
+    }
+}
+
+#[test]
+fn a_parameter_changed_in_the_file_reaches_the_plant() {
+    let base = load("ship-sine", &[]).unwrap();
+    let heavy = load("ship-sine", &["plant.arm.m_e=9.0".into()]).unwrap();
+    assert_ne!(base.plant, heavy.plant);
+    let m_e = |sc: &lacs_scenario::Scenario| {
+        sc.plant
+            .parameters()
+            .into_iter()
+            .find(|p| p.key == "arm.m_e")
+            .map(|p| p.value.to_toml())
+    };
+    assert_eq!(m_e(&heavy).as_deref(), Some("9.0"));
+    // the payload is in the inertia the plant reports
+    let q = [0.5, 0.5, 0.5, 0.0, 0.0, 0.0];
+    let m = |sc: &lacs_scenario::Scenario| {
+        sc.plant.build().unwrap().inspect(&q, &[0.0; 6]).unwrap().m[0][0]
+    };
+    assert!(m(&heavy) > m(&base) + 0.1, "{} vs {}", m(&heavy), m(&base));
+}
+
+#[test]
+fn keys_of_another_model_are_refused_with_the_models_that_take_them() {
+    let e = load("fixed-arm", &["plant.ship.mass=1e5".into()]).unwrap_err();
+    assert_eq!(e.key, "plant.ship");
+    assert!(e.message.contains("ship-arm"), "{}", e.message);
+    assert!(e.line > 0);
+}
+
+#[test]
+fn parameter_values_are_checked_where_they_are_written() {
+    let e = load("ship-sine", &["plant.ship.mass=-1".into()]).unwrap_err();
+    assert_eq!(e.key, "plant.ship.mass");
+    assert!(e.message.contains("> 0"), "{}", e.message);
+    let e = load("rover", &["plant.rover.inertia=[1.0, 2.0]".into()]).unwrap_err();
+    assert_eq!(e.key, "plant.rover.inertia");
+    let e = load("ship-sine", &["plant.ship.massive=1".into()]).unwrap_err();
+    assert_eq!(e.key, "plant.ship.massive");
+    assert!(e.message.contains("roll_inertia"), "{}", e.message);
+}
+
+#[test]
+fn every_model_with_defaults_builds_and_inspects_or_says_why_not() {
+    for e in CATALOG {
+        match catalog::plant_of(e.model) {
+            Ok(spec) => {
+                let plant = spec.build().unwrap();
+                assert_eq!(spec.model(), e.model);
+                assert!(plant.state_dim() > 0);
+            }
+            // a URDF arm needs its file
+            Err(err) => assert!(err.message.contains("urdf"), "{}: {}", e.model, err.message),
+        }
+    }
+}
+
+#[test]
+fn the_docs_list_the_catalog() {
+    let docs = include_str!("../../../docs/scenario.md");
+    let generated = catalog::markdown();
+    assert!(
+        docs.contains(&generated),
+        "docs/scenario.md is out of date: paste the output of `lacs model list --markdown` between its catalog markers"
+    );
+}
