@@ -10,6 +10,8 @@
 //! - [`fixed_arm`]: the fixed-base 3-DOF arm of Sec 3.1 (geometry chosen and documented there).
 //! - [`ship_arms`]: N arms of different sizes on one ship (Sec 6.9, Table 6.1).
 //! - [`urdf_arm`]: a URDF arm mounted on any of those platforms.
+//! - [`equations`]: plants written as expressions — a Lagrangian from T, U and forces, or a
+//!   state-space ẋ = f(t, x, u), y = D x — parsed, differentiated and compiled once.
 //! - [`inspect`]: M(q), h(q, q̇) and the energies of a named model, for `lacs model inspect`.
 //!
 //! The multibody plants are built from the dissertation's kinematic descriptions with
@@ -18,6 +20,7 @@
 //! paper's coordinate order, actuated coordinates first.
 
 pub mod chapter4;
+pub mod equations;
 pub mod error;
 pub mod fixed_arm;
 pub mod inspect;

@@ -503,7 +503,7 @@ impl NoSideSlip {
 
 /// Cholesky factorisation A = L Lᵀ in place (row-major k×k, lower triangle used); false if A
 /// is not positive definite.
-fn cholesky(a: &mut [f64], k: usize) -> bool {
+pub(crate) fn cholesky(a: &mut [f64], k: usize) -> bool {
     for j in 0..k {
         let mut d = a[j * k + j];
         for p in 0..j {
@@ -526,7 +526,7 @@ fn cholesky(a: &mut [f64], k: usize) -> bool {
 }
 
 /// Solves L Lᵀ x = b in place with the factor from [`cholesky`].
-fn cholesky_solve(l: &[f64], k: usize, b: &mut [f64]) {
+pub(crate) fn cholesky_solve(l: &[f64], k: usize, b: &mut [f64]) {
     for i in 0..k {
         let mut v = b[i];
         for p in 0..i {

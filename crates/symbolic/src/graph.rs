@@ -367,7 +367,7 @@ impl Graph {
     }
 
     fn write_infix(&self, id: Id, var_name: &dyn Fn(u32) -> String, s: &mut String) {
-        let mut bin = |a: Id, op: &str, b: Id, s: &mut String| {
+        let bin = |a: Id, op: &str, b: Id, s: &mut String| {
             s.push('(');
             self.write_infix(a, var_name, s);
             s.push_str(op);

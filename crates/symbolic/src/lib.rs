@@ -31,7 +31,7 @@ pub mod lower;
 pub mod parse;
 pub mod tape;
 
-pub use error::{ExprError, Span};
+pub use error::{ErrorKind, ExprError, Span};
 pub use graph::{Func, Graph, Id, Node};
 pub use lower::{FUNCTIONS, Scope, TimeDerivative, lower};
 pub use parse::{Ast, BinOp, parse};

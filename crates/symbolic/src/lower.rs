@@ -6,7 +6,7 @@
 
 use std::collections::HashMap;
 
-use crate::error::{ExprError, Span};
+use crate::error::{ErrorKind, ExprError, Span};
 use crate::graph::{Func, Graph, Id};
 use crate::parse::{Ast, BinOp};
 
@@ -75,6 +75,10 @@ impl Scope {
         };
         ExprError::new(
             span,
+            ErrorKind::UnknownSymbol {
+                name: name.to_owned(),
+                declared: self.names.clone(),
+            },
             format!("unknown symbol `{name}` (declared: {declared}; constant: pi)"),
         )
     }
@@ -133,6 +137,7 @@ fn call(
         _ => {
             return Err(ExprError::new(
                 span,
+                ErrorKind::UnknownFunction(name.to_owned()),
                 format!(
                     "unknown function `{name}` (known: {})",
                     FUNCTIONS.join(", ")
@@ -143,6 +148,7 @@ fn call(
     if args.len() != arity {
         return Err(ExprError::new(
             span,
+            ErrorKind::Arity,
             format!(
                 "`{name}` takes {arity} argument{}, got {}",
                 if arity == 1 { "" } else { "s" },
@@ -158,6 +164,7 @@ fn call(
         let Some(d) = &scope.time_derivative else {
             return Err(ExprError::new(
                 span,
+                ErrorKind::TimeDerivative,
                 "`dt` (the time derivative) is not available in this expression",
             ));
         };
@@ -165,6 +172,7 @@ fn call(
         if let Some((_, rate)) = d.rates.iter().find(|(v, _)| used.contains(v)) {
             return Err(ExprError::new(
                 span,
+                ErrorKind::TimeDerivative,
                 format!(
                     "the argument of `dt` depends on the velocity `{rate}`: its time \
                      derivative would need accelerations"

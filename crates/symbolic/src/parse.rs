@@ -126,7 +126,7 @@ impl Lexer<'_> {
                 text.parse::<f64>()
                     .map(|v| (Tok::Num(v), Span::new(start, p - start)))
                     .map_err(|_| {
-                        ExprError::new(
+                        ExprError::syntax(
                             Span::new(start, p - start),
                             format!("`{text}` is not a number"),
                         )
@@ -147,7 +147,7 @@ impl Lexer<'_> {
                 let ch = self.src[start..].chars().next().unwrap_or('?');
                 let len = ch.len_utf8();
                 self.pos = start + len;
-                Err(ExprError::new(
+                Err(ExprError::syntax(
                     Span::new(start, len),
                     format!("unexpected character `{ch}`"),
                 ))
@@ -168,13 +168,13 @@ pub fn parse(src: &str) -> Result<Ast, ExprError> {
     let (tok, span) = lexer.next()?;
     let mut p = Parser { lexer, tok, span };
     if p.tok == Tok::End {
-        return Err(ExprError::new(p.span, "empty expression"));
+        return Err(ExprError::syntax(p.span, "empty expression"));
     }
     let ast = p.sum()?;
     match p.tok {
         Tok::End => Ok(ast),
-        Tok::Close => Err(ExprError::new(p.span, "unmatched `)`")),
-        _ => Err(ExprError::new(
+        Tok::Close => Err(ExprError::syntax(p.span, "unmatched `)`")),
+        _ => Err(ExprError::syntax(
             p.span,
             "expected an operator or the end of the expression",
         )),
@@ -270,7 +270,7 @@ impl Parser<'_> {
                     Tok::Comma => "expected a value, found `,`",
                     _ => "expected a value, found an operator",
                 };
-                Err(ExprError::new(span, what))
+                Err(ExprError::syntax(span, what))
             }
         }
     }
@@ -279,7 +279,7 @@ impl Parser<'_> {
         if self.tok == Tok::Close {
             self.bump()
         } else {
-            Err(ExprError::new(self.span, format!("expected `)` {why}")))
+            Err(ExprError::syntax(self.span, format!("expected `)` {why}")))
         }
     }
 }

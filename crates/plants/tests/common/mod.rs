@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests: a seeded generator, a plant-as-ODE adapter for
-//! `lacs-dde`, and peak-to-peak measurement.
+//! `lacs-dde`, peak-to-peak measurement, and the equation-plant specs of `tests/data`.
 #![allow(dead_code)] // each test binary uses a different subset of these helpers
+
+pub mod specs;
 
 use lacs_dde::{DdeProblem, History, Options, Solution, solve};
 use lacs_plants::Plant;
