@@ -1,7 +1,9 @@
 //! Right-hand-side cost of the plants: the 6-DOF ship arm (target ≤ 1 µs), the raw multibody
 //! forward dynamics it wraps (to show the cost of the coordinate permutation, the sea forces
 //! and the scratch lock), an uncontended `Mutex` lock alone, the rover with its constraint
-//! reduction, and the 15-DOF ship with four arms.
+//! reduction, the 15-DOF ship with four arms, and the plants from equations against their
+//! hand-written counterparts (the ship arm from T, U and sea forces; the Chapter 4 3-D example
+//! from f(t, x, u)).
 
 use std::hint::black_box;
 use std::sync::Mutex;
@@ -9,9 +11,14 @@ use std::sync::Mutex;
 use criterion::{Criterion, criterion_group, criterion_main};
 use lacs_multibody::{Data, forward_dynamics};
 use lacs_plants::Plant;
+use lacs_plants::chapter4::{Chapter4Plant, Example, LinearPart};
+use lacs_plants::equations::{LagrangianPlant, StateSpacePlant};
 use lacs_plants::rover::Rover;
 use lacs_plants::ship_arm::ShipArm;
 use lacs_plants::ship_arms::ShipArms;
+
+#[path = "../tests/common/specs.rs"]
+mod specs;
 
 fn bench(c: &mut Criterion) {
     let ship = ShipArm::paper();
@@ -69,5 +76,39 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+fn bench_equations(c: &mut Criterion) {
+    let x = [
+        0.3, -0.2, 0.4, 0.05, 0.6, -0.7, 0.1, 0.2, -0.3, 0.01, -0.5, 0.6,
+    ];
+    let u = [1.0, -2.0, 3.0];
+    let mut dx = [0.0; 12];
+    let ship = LagrangianPlant::new(&specs::lagrangian("ship_arm.toml")).expect("valid spec");
+    println!("ship arm from equations: {} instructions", ship.instructions());
+    c.bench_function("ship_arm_equations_rhs_6dof", |b| {
+        b.iter(|| {
+            ship.rhs(black_box(1.3), black_box(&x), black_box(&u), &mut dx);
+            black_box(dx[11]);
+        })
+    });
+
+    let (r, ur) = ([0.3, -0.8, 1.1], [0.5, -1.0, 2.0]);
+    let mut dr = [0.0; 3];
+    let hand = Chapter4Plant::new(Example::ThreeD, LinearPart::Printed);
+    c.bench_function("ch4_3d_rhs", |b| {
+        b.iter(|| {
+            hand.rhs(black_box(1.3), black_box(&r), black_box(&ur), &mut dr);
+            black_box(dr[2]);
+        })
+    });
+    let eq = StateSpacePlant::new(&specs::state_space("ch4_3d.toml")).expect("valid spec");
+    println!("ch4-3d from equations: {} instructions", eq.instructions());
+    c.bench_function("ch4_3d_equations_rhs", |b| {
+        b.iter(|| {
+            eq.rhs(black_box(1.3), black_box(&r), black_box(&ur), &mut dr);
+            black_box(dr[2]);
+        })
+    });
+}
+
+criterion_group!(benches, bench, bench_equations);
 criterion_main!(benches);

@@ -132,6 +132,7 @@ fn ship_arm_from_energies_matches_the_built_in_m_and_h() {
     let built_in = ShipArm::paper();
     assert_eq!(eq.coordinates(), built_in.coordinates());
     let mut rng = Rng::new(11);
+    let (mut worst_m, mut worst_h) = (0.0_f64, 0.0_f64);
     for k in 0..8 {
         let (q, qd) = random_ship_state(&mut rng);
         let a = eq.inspect(&q, &qd).unwrap();
@@ -141,17 +142,20 @@ fn ship_arm_from_energies_matches_the_built_in_m_and_h() {
             for j in 0..6 {
                 let scale = (b.m[i][i] * b.m[j][j]).sqrt();
                 let e = (a.m[i][j] - b.m[i][j]).abs() / scale;
+                worst_m = worst_m.max(e);
                 assert!(e < 1e-9, "state {k}: M[{i}][{j}] {} vs {}", a.m[i][j], b.m[i][j]);
             }
         }
         // h on the scale of its largest entry and of the ship's weight moment.
         let h_scale = b.h.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
         let e = rel_err(&a.h, &b.h, h_scale);
+        worst_h = worst_h.max(e);
         assert!(e < 1e-9, "state {k}: h {:?} vs {:?}", a.h, b.h);
         assert!((a.kinetic_energy - b.kinetic_energy).abs() < 1e-9 * b.kinetic_energy.abs());
         let u_scale = a.potential_energy.abs().max(b.potential_energy.abs());
         assert!((a.potential_energy - b.potential_energy).abs() < 1e-9 * u_scale);
     }
+    println!("ship arm: largest relative error of M {worst_m:.1e}, of h {worst_h:.1e}");
 }
 
 #[test]
@@ -159,6 +163,7 @@ fn ship_arm_from_energies_matches_the_built_in_rhs_with_sea_forces() {
     let eq = LagrangianPlant::new(&specs::lagrangian("ship_arm.toml")).unwrap();
     let built_in = ShipArm::paper();
     let mut rng = Rng::new(12);
+    let mut worst = 0.0_f64;
     for k in 0..8 {
         let (mut x, qd) = random_ship_state(&mut rng);
         x.extend(qd);
@@ -169,6 +174,7 @@ fn ship_arm_from_energies_matches_the_built_in_rhs_with_sea_forces() {
         built_in.rhs(t, &x, &u, &mut b);
         for i in 0..12 {
             let e = (a[i] - b[i]).abs() / b[i].abs().max(1.0);
+            worst = worst.max(e);
             assert!(e < 1e-9, "state {k}, t = {t}: dx[{i}] {} vs {}", a[i], b[i]);
         }
         let accel = rng.vec(3, -2.0, 2.0);
@@ -177,6 +183,7 @@ fn ship_arm_from_energies_matches_the_built_in_rhs_with_sea_forces() {
         built_in.model_torque(t, &x, &accel, &mut ub).unwrap();
         assert!(rel_err(&ua, &ub, ub.iter().fold(1.0, |s: f64, v| s.max(v.abs()))) < 1e-9);
     }
+    println!("ship arm: largest relative error of the rhs {worst:.1e}");
 }
 
 #[test]
