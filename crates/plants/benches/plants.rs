@@ -82,8 +82,15 @@ fn bench_equations(c: &mut Criterion) {
     ];
     let u = [1.0, -2.0, 3.0];
     let mut dx = [0.0; 12];
-    let ship = LagrangianPlant::new(&specs::lagrangian("ship_arm.toml")).expect("valid spec");
-    println!("ship arm from equations: {} instructions", ship.instructions());
+    let ship_spec = specs::lagrangian("ship_arm.toml");
+    c.bench_function("ship_arm_equations_build", |b| {
+        b.iter(|| black_box(LagrangianPlant::new(black_box(&ship_spec)).is_ok()))
+    });
+    let ship = LagrangianPlant::new(&ship_spec).expect("valid spec");
+    println!(
+        "ship arm from equations: {} instructions",
+        ship.instructions()
+    );
     c.bench_function("ship_arm_equations_rhs_6dof", |b| {
         b.iter(|| {
             ship.rhs(black_box(1.3), black_box(&x), black_box(&u), &mut dx);

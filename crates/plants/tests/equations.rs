@@ -25,7 +25,9 @@ fn names(v: &[&str]) -> Vec<String> {
 }
 
 fn pairs<T: Clone>(v: &[(&str, T)]) -> Vec<(String, T)> {
-    v.iter().map(|(k, x)| ((*k).to_owned(), x.clone())).collect()
+    v.iter()
+        .map(|(k, x)| ((*k).to_owned(), x.clone()))
+        .collect()
 }
 
 /// A cart (position x, actuated) carrying a pendulum (angle th from the upward vertical,
@@ -64,9 +66,9 @@ fn cart_pole_mass_matrix_and_bias_match_the_closed_form() {
         let (s, c) = q[1].sin_cos();
         let m_ref = [[CART_MASS + m, m * l * c], [m * l * c, m * l * l]];
         let h_ref = [-m * l * s * qd[1] * qd[1], -m * G * l * s];
-        for i in 0..2 {
-            for j in 0..2 {
-                assert!((ins.m[i][j] - m_ref[i][j]).abs() < 1e-14, "M[{i}][{j}]");
+        for (i, (row, row_ref)) in ins.m.iter().zip(&m_ref).enumerate() {
+            for (j, (mij, mij_ref)) in row.iter().zip(row_ref).enumerate() {
+                assert!((mij - mij_ref).abs() < 1e-14, "M[{i}][{j}]");
             }
             assert!((ins.h[i] - h_ref[i]).abs() < 1e-13, "h[{i}]");
         }
@@ -143,7 +145,12 @@ fn ship_arm_from_energies_matches_the_built_in_m_and_h() {
                 let scale = (b.m[i][i] * b.m[j][j]).sqrt();
                 let e = (a.m[i][j] - b.m[i][j]).abs() / scale;
                 worst_m = worst_m.max(e);
-                assert!(e < 1e-9, "state {k}: M[{i}][{j}] {} vs {}", a.m[i][j], b.m[i][j]);
+                assert!(
+                    e < 1e-9,
+                    "state {k}: M[{i}][{j}] {} vs {}",
+                    a.m[i][j],
+                    b.m[i][j]
+                );
             }
         }
         // h on the scale of its largest entry and of the ship's weight moment.
@@ -199,7 +206,10 @@ fn ch4_3d_from_expressions_matches_the_built_in() {
         eq.rhs(t, &x, &u, &mut a);
         built_in.rhs(t, &x, &u, &mut b);
         for i in 0..3 {
-            assert!((a[i] - b[i]).abs() <= 1e-12 * b[i].abs().max(1.0), "dx[{i}]");
+            assert!(
+                (a[i] - b[i]).abs() <= 1e-12 * b[i].abs().max(1.0),
+                "dx[{i}]"
+            );
         }
     }
     let ex = Example::ThreeD;
@@ -225,7 +235,11 @@ fn state_jacobian_matches_finite_differences() {
         eq.rhs(t, &xm, &u, &mut fm);
         for i in 0..3 {
             let fd = (fp[i] - fm[i]) / (2.0 * step);
-            assert!((jac[(i, j)] - fd).abs() < 1e-7, "J[{i}][{j}] {} vs {fd}", jac[(i, j)]);
+            assert!(
+                (jac[(i, j)] - fd).abs() < 1e-7,
+                "J[{i}][{j}] {} vs {fd}",
+                jac[(i, j)]
+            );
         }
     }
 }
@@ -271,9 +285,17 @@ fn unknown_symbol_is_located_and_lists_the_declared_names() {
     else {
         panic!("{e:?}")
     };
-    assert_eq!((field.as_str(), *offset, *len, name.as_str()), ("potential", 10, 1, "k"));
-    for d in ["t", "x", "th", "x_dot", "th_dot", "mc", "mp", "l", "g", "px", "s", "pz"] {
-        assert!(declared.iter().any(|n| n == d), "{d} missing from {declared:?}");
+    assert_eq!(
+        (field.as_str(), *offset, *len, name.as_str()),
+        ("potential", 10, 1, "k")
+    );
+    for d in [
+        "t", "x", "th", "x_dot", "th_dot", "mc", "mp", "l", "g", "px", "s", "pz",
+    ] {
+        assert!(
+            declared.iter().any(|n| n == d),
+            "{d} missing from {declared:?}"
+        );
         assert!(message.contains(d));
     }
     assert!(e.to_string().starts_with("potential: at byte 10"), "{e}");
@@ -342,13 +364,22 @@ fn misuse_is_reported_at_the_field() {
     assert_eq!((e.field(), e.span()), ("kinetic", (7, 2)));
     let mut spec = cart_pole_spec();
     spec.actuated = names(&["y"]);
-    assert_eq!(LagrangianPlant::new(&spec).unwrap_err().field(), "actuated[0]");
+    assert_eq!(
+        LagrangianPlant::new(&spec).unwrap_err().field(),
+        "actuated[0]"
+    );
     let mut spec = cart_pole_spec();
     spec.potential = "mp*g*pz*th_dot".into();
-    assert_eq!(LagrangianPlant::new(&spec).unwrap_err().field(), "potential");
+    assert_eq!(
+        LagrangianPlant::new(&spec).unwrap_err().field(),
+        "potential"
+    );
     let mut spec = cart_pole_spec();
     spec.parameters.push(("x".into(), 1.0));
-    assert_eq!(LagrangianPlant::new(&spec).unwrap_err().field(), "parameters.x");
+    assert_eq!(
+        LagrangianPlant::new(&spec).unwrap_err().field(),
+        "parameters.x"
+    );
     let mut spec = cart_pole_spec();
     spec.forces = pairs(&[("th", "-sinh(th)".to_owned())]);
     let e = LagrangianPlant::new(&spec).unwrap_err();

@@ -78,21 +78,37 @@ fn rhs_allocates_nothing_per_call() {
     assert_eq!(allocations(&ship), 0, "{} allocated in rhs", ship.name());
     let x = ShipArm::paper().initial_state([0.5, 0.5, 0.5]);
     let mut u = [0.0; 3];
-    ship.model_torque(0.0, &x, &[1.0, 2.0, 3.0], &mut u).unwrap();
+    ship.model_torque(0.0, &x, &[1.0, 2.0, 3.0], &mut u)
+        .unwrap();
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     for k in 0..100 {
-        ship.model_torque(0.01 * k as f64, &x, &[1.0, 2.0, 3.0], &mut u).unwrap();
+        ship.model_torque(0.01 * k as f64, &x, &[1.0, 2.0, 3.0], &mut u)
+            .unwrap();
     }
-    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst) - before, 0, "model_torque allocated");
+    assert_eq!(
+        ALLOCATIONS.load(Ordering::SeqCst) - before,
+        0,
+        "model_torque allocated"
+    );
 
     let ch4 = StateSpacePlant::new(&specs::state_space("ch4_3d.toml")).unwrap();
     assert_eq!(allocations(&ch4), 0, "{} allocated in rhs", ch4.name());
     let mut jac = nalgebra::DMatrix::zeros(3, 3);
-    ch4.state_jacobian(0.0, &[0.1, 0.2, 0.3], &[1.0, 2.0, 3.0], &mut jac).unwrap();
+    ch4.state_jacobian(0.0, &[0.1, 0.2, 0.3], &[1.0, 2.0, 3.0], &mut jac)
+        .unwrap();
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     for k in 0..100 {
-        ch4.state_jacobian(0.01 * k as f64, &[0.1, 0.2, 0.3], &[1.0, 2.0, 3.0], &mut jac)
-            .unwrap();
+        ch4.state_jacobian(
+            0.01 * k as f64,
+            &[0.1, 0.2, 0.3],
+            &[1.0, 2.0, 3.0],
+            &mut jac,
+        )
+        .unwrap();
     }
-    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst) - before, 0, "state_jacobian allocated");
+    assert_eq!(
+        ALLOCATIONS.load(Ordering::SeqCst) - before,
+        0,
+        "state_jacobian allocated"
+    );
 }

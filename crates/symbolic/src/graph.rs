@@ -163,8 +163,8 @@ impl Graph {
     pub fn add(&mut self, a: Id, b: Id) -> Id {
         match (self.value(a), self.value(b), self.node(a), self.node(b)) {
             (Some(x), Some(y), ..) => self.constant(x + y),
-            (Some(x), ..) if x == 0.0 => b,
-            (_, Some(y), ..) if y == 0.0 => a,
+            (Some(0.0), ..) => b,
+            (_, Some(0.0), ..) => a,
             (_, _, _, Node::Neg(c)) => self.sub(a, c),
             (_, _, Node::Neg(c), _) => self.sub(b, c),
             _ => {
@@ -181,8 +181,8 @@ impl Graph {
         }
         match (self.value(a), self.value(b), self.node(b)) {
             (Some(x), Some(y), _) => self.constant(x - y),
-            (_, Some(y), _) if y == 0.0 => a,
-            (Some(x), ..) if x == 0.0 => self.neg(b),
+            (_, Some(0.0), _) => a,
+            (Some(0.0), ..) => self.neg(b),
             (_, _, Node::Neg(c)) => self.add(a, c),
             _ => self.intern(Node::Sub(a, b)),
         }
@@ -197,9 +197,9 @@ impl Graph {
         };
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) => return self.constant(x * y),
-            (Some(x), None) if x == 0.0 => return a,
-            (Some(x), None) if x == 1.0 => return b,
-            (Some(x), None) if x == -1.0 => return self.neg(b),
+            (Some(0.0), None) => return a,
+            (Some(1.0), None) => return b,
+            (Some(-1.0), None) => return self.neg(b),
             (Some(x), None) => {
                 if let Node::Mul(c, y) = self.node(b)
                     && let Some(cv) = self.value(c)
@@ -234,9 +234,9 @@ impl Graph {
     pub fn div(&mut self, a: Id, b: Id) -> Id {
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) => self.constant(x / y),
-            (Some(x), _) if x == 0.0 => a,
-            (_, Some(y)) if y == 1.0 => a,
-            (_, Some(y)) if y == -1.0 => self.neg(a),
+            (Some(0.0), _) => a,
+            (_, Some(1.0)) => a,
+            (_, Some(-1.0)) => self.neg(a),
             _ if a == b => self.constant(1.0),
             _ => self.intern(Node::Div(a, b)),
         }
@@ -269,7 +269,7 @@ impl Graph {
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) => self.constant(x.powf(y)),
             (_, Some(y)) if y.fract() == 0.0 && y.abs() <= 64.0 => self.powi(a, y as i32),
-            (_, Some(y)) if y == 0.5 => self.call(Func::Sqrt, a),
+            (_, Some(0.5)) => self.call(Func::Sqrt, a),
             _ => self.intern(Node::Pow(a, b)),
         }
     }

@@ -22,7 +22,29 @@
 //!
 //! # Why our own, and not `exmex`
 //!
-//! `exmex` 0.21 (parse, evaluate, partial derivatives) was the first candidate. ENGINE_COMPARISON
+//! `exmex` 0.21 (feature `partial`: parse, evaluate, partial derivatives) was the first
+//! candidate. Measured on the ship-arm kinetic energy of Sec 2.5.1 (the `kinetic` of
+//! `crates/plants/tests/data/ship_arm.toml`; for exmex its definitions and `dt(…)` expanded by
+//! this crate into one 3.4 kB string of 10 variables, since exmex has neither), deriving the 21
+//! entries M_ij = ∂²T/∂q̇_i∂q̇_j and evaluating them, release build, 2 shared cores:
+//!
+//! | | exmex 0.21 | lacs-symbolic |
+//! |---|---|---|
+//! | parse T | 1.5 ms | (part of the build below) |
+//! | derive the 21 entries of M | 3.3 s | 0.49 ms |
+//! | size of the result | 20 kB of text, 21 separate trees | 787 DAG nodes in all (T included), a 386-instruction tape |
+//! | evaluate all 21 entries | 66 µs, 16 heap allocations | 0.59 µs, none |
+//! | error positions | a message string only (`ExError { msg }`) | byte offset and length of the token |
+//! | unknown names | become new variables silently | an error listing the declared names |
+//!
+//! (Values agreed to the last bit.) The gap comes from sharing: the energies of a multibody
+//! system repeat the same kinematic subexpressions (sin q1, the link axes, their rates) in every
+//! term, and their second derivatives repeat them again; exmex's trees copy them, its partial
+//! derivatives grow with every copy, and its evaluation clones the node list per call. Hash-consing
+//! keeps each subexpression once across T, U, M, h and the forces, and a single tape evaluates
+//! all of them together. The full ship-arm plant (M, h and the sea forces from T, U and Q) builds
+//! in 1.8 ms to an 1181-instruction tape evaluated in about 1.8 µs per right-hand side (see
+//! `lacs_plants::equations`).
 
 pub mod diff;
 pub mod error;

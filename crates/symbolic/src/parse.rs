@@ -317,7 +317,11 @@ mod tests {
         assert_eq!(parse("2.5e-3").unwrap(), Ast::Num(2.5e-3));
         assert_eq!(parse(".5").unwrap(), Ast::Num(0.5));
         let a = parse("q1_dot * m_e").unwrap();
-        let names: Vec<_> = a.names().into_iter().map(|(n, s)| (n.to_owned(), s)).collect();
+        let names: Vec<_> = a
+            .names()
+            .into_iter()
+            .map(|(n, s)| (n.to_owned(), s))
+            .collect();
         assert_eq!(
             names,
             vec![

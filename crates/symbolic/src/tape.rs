@@ -45,7 +45,12 @@ const FUNCS: [Func; 9] = [
 
 impl FuncKey {
     fn of(f: Func) -> Self {
-        Self(FUNCS.iter().position(|&g| g == f).expect("every Func is listed") as u8)
+        Self(
+            FUNCS
+                .iter()
+                .position(|&g| g == f)
+                .expect("every Func is listed") as u8,
+        )
     }
 }
 

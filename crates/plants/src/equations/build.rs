@@ -123,7 +123,10 @@ impl Builder {
                     field: format!("definitions.{}", defs[first].0),
                     offset: span.offset,
                     len: span.len,
-                    message: format!("definitions refer to each other in a cycle: {}", names.join(" → ")),
+                    message: format!(
+                        "definitions refer to each other in a cycle: {}",
+                        names.join(" → ")
+                    ),
                     cycle: names,
                 });
             }

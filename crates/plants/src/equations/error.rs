@@ -127,7 +127,11 @@ impl EquationError {
     }
 
     /// An [`EquationError::Invalid`] about a whole field of `len` bytes.
-    pub(crate) fn invalid(field: impl Into<String>, len: usize, message: impl Into<String>) -> Self {
+    pub(crate) fn invalid(
+        field: impl Into<String>,
+        len: usize,
+        message: impl Into<String>,
+    ) -> Self {
         Self::Invalid {
             field: field.into(),
             offset: 0,
@@ -138,7 +142,8 @@ impl EquationError {
 
     /// The expression error `e` of `field`.
     pub(crate) fn from_expr(field: &str, e: ExprError) -> Self {
-        let (field, offset, len, message) = (field.to_owned(), e.span.offset, e.span.len, e.message);
+        let (field, offset, len, message) =
+            (field.to_owned(), e.span.offset, e.span.len, e.message);
         match e.kind {
             ErrorKind::Syntax => Self::Syntax {
                 field,

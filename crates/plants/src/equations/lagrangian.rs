@@ -104,11 +104,18 @@ impl LagrangianPlant {
                 return Err(EquationError::invalid(
                     field,
                     a.len(),
-                    format!("`{a}` is not a coordinate ({})", spec.coordinates.join(", ")),
+                    format!(
+                        "`{a}` is not a coordinate ({})",
+                        spec.coordinates.join(", ")
+                    ),
                 ));
             };
             if actuated.contains(&i) {
-                return Err(EquationError::invalid(field, a.len(), format!("`{a}` is listed twice")));
+                return Err(EquationError::invalid(
+                    field,
+                    a.len(),
+                    format!("`{a}` is listed twice"),
+                ));
             }
             actuated.push(i);
         }
@@ -118,7 +125,9 @@ impl LagrangianPlant {
         b.definitions(&spec.definitions)?;
         let t_kin = b.expr("kinetic", &spec.kinetic)?;
         let u_pot = b.expr("potential", &spec.potential)?;
-        let velocity = |v: u32| (v as usize > n).then(|| format!("{}_dot", spec.coordinates[v as usize - n - 1]));
+        let velocity = |v: u32| {
+            (v as usize > n).then(|| format!("{}_dot", spec.coordinates[v as usize - n - 1]))
+        };
         if let Some(v) = b.graph.variables(&[u_pot]).into_iter().find_map(velocity) {
             return Err(EquationError::invalid(
                 "potential",
@@ -134,11 +143,18 @@ impl LagrangianPlant {
                 return Err(EquationError::invalid(
                     field,
                     src.len(),
-                    format!("`{name}` is not a coordinate ({})", spec.coordinates.join(", ")),
+                    format!(
+                        "`{name}` is not a coordinate ({})",
+                        spec.coordinates.join(", ")
+                    ),
                 ));
             };
             if q_force[i] != zero {
-                return Err(EquationError::invalid(field, src.len(), format!("a second force on `{name}`")));
+                return Err(EquationError::invalid(
+                    field,
+                    src.len(),
+                    format!("a second force on `{name}`"),
+                ));
             }
             q_force[i] = b.expr(&field, src)?;
         }
@@ -149,11 +165,13 @@ impl LagrangianPlant {
             s
         };
         let g = &mut b.graph;
-        let p: Vec<Id> = (0..n).map(|j| g.derivative(t_kin, var(1 + n + j))).collect();
+        let p: Vec<Id> = (0..n)
+            .map(|j| g.derivative(t_kin, var(1 + n + j)))
+            .collect();
         let mut outputs = Vec::with_capacity(n * (n + 1) / 2 + 2 * n);
         for i in 0..n {
-            for j in 0..=i {
-                let mij = g.derivative(p[j], var(1 + n + i));
+            for (j, &pj) in p.iter().enumerate().take(i + 1) {
+                let mij = g.derivative(pj, var(1 + n + i));
                 if let Some(v) = g.variables(&[mij]).into_iter().find_map(velocity) {
                     let (qi, qj) = (&spec.coordinates[i], &spec.coordinates[j]);
                     return Err(EquationError::NotQuadratic {
@@ -169,9 +187,9 @@ impl LagrangianPlant {
                 outputs.push(mij);
             }
         }
-        for j in 0..n {
+        for (j, &pj) in p.iter().enumerate() {
             // h_j = d/dt(∂T/∂q̇_j) without the q̈ terms, − ∂T/∂q_j + ∂U/∂q_j
-            let dp = g.directional(p[j], &time_derivative);
+            let dp = g.directional(pj, &time_derivative);
             let dt_q = g.derivative(t_kin, var(1 + j));
             let du_q = g.derivative(u_pot, var(1 + j));
             let a = g.sub(dp, dt_q);
@@ -370,7 +388,11 @@ impl Plant for LagrangianPlant {
         }
         let nu = self.unactuated.len();
         for (r, &ur) in self.unactuated.iter().enumerate() {
-            let coupling: f64 = self.actuated.iter().map(|&a| at(&sc.m, ur, a) * sc.acc[a]).sum();
+            let coupling: f64 = self
+                .actuated
+                .iter()
+                .map(|&a| at(&sc.m, ur, a) * sc.acc[a])
+                .sum();
             sc.bu[r] = sc.f[ur] - coupling;
             for (c, &uc) in self.unactuated.iter().enumerate() {
                 sc.muu[r * nu + c] = at(&sc.m, ur, uc);

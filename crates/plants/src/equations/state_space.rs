@@ -70,7 +70,11 @@ impl StateSpacePlant {
     pub fn new(spec: &StateSpaceSpec) -> Result<Self, EquationError> {
         let (n, m) = (spec.states.len(), spec.inputs.len());
         if n == 0 {
-            return Err(EquationError::invalid("states", 0, "at least one state is needed"));
+            return Err(EquationError::invalid(
+                "states",
+                0,
+                "at least one state is needed",
+            ));
         }
         if spec.dynamics.len() != n {
             return Err(EquationError::invalid(
@@ -109,7 +113,11 @@ impl StateSpacePlant {
             };
             let vars = b.graph.variables(&[y]);
             if let Some(&v) = vars.iter().find(|&&v| v == 0 || v as usize > n) {
-                let name = if v == 0 { "t" } else { &spec.inputs[v as usize - n - 1] };
+                let name = if v == 0 {
+                    "t"
+                } else {
+                    &spec.inputs[v as usize - n - 1]
+                };
                 return Err(nonlinear(format!(
                     "the output depends on `{name}`: it must be a function of the state only (y = D x)"
                 )));

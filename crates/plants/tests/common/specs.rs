@@ -17,7 +17,11 @@ fn string(t: &Table, key: &str) -> String {
 fn strings(t: &Table, key: &str) -> Vec<String> {
     t.get(key)
         .and_then(Value::as_array)
-        .map(|a| a.iter().map(|v| v.as_str().expect("a string").to_owned()).collect())
+        .map(|a| {
+            a.iter()
+                .map(|v| v.as_str().expect("a string").to_owned())
+                .collect()
+        })
         .unwrap_or_default()
 }
 
