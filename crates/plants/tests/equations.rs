@@ -43,7 +43,7 @@ fn cart_pole_spec() -> LagrangianSpec {
             ("l", POLE_LENGTH),
             ("g", G),
         ]),
-        // px is defined from pz's neighbour definitions in reverse order on purpose.
+        // px uses s, defined after it: definitions may come in any order.
         definitions: pairs(&[("px", "x + l*s"), ("s", "sin(th)"), ("pz", "l*cos(th)")])
             .into_iter()
             .map(|(k, v)| (k, v.to_owned()))
