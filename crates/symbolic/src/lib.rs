@@ -43,8 +43,8 @@
 //! derivatives grow with every copy, and its evaluation clones the node list per call. Hash-consing
 //! keeps each subexpression once across T, U, M, h and the forces, and a single tape evaluates
 //! all of them together. The full ship-arm plant (M, h and the sea forces from T, U and Q) builds
-//! in 1.8 ms to an 1181-instruction tape evaluated in about 1.8 µs per right-hand side (see
-//! `lacs_plants::equations`).
+//! in 1.3–1.8 ms to an 1181-instruction tape evaluated in 1.3–1.8 µs per right-hand side, 1.5–1.7×
+//! the hand-written multibody plant (see `lacs_plants::equations`).
 
 pub mod diff;
 pub mod error;

@@ -10,16 +10,16 @@
 //!
 //! # Cost (2 cores, `cargo bench -p lacs-plants --bench plants`)
 //!
-//! Criterion medians, against the hand-written plant of the same system (the machine is shared,
-//! so single runs vary by ±20 %):
+//! Criterion medians, against the hand-written plant of the same system, on a quiet and on a
+//! busy run of the shared machine:
 //!
 //! | system | hand-written `rhs` | from equations | ratio | tape |
 //! |---|---|---|---|---|
-//! | ship arm, Sec 2.5.1 (`tests/data/ship_arm.toml`; built-in: multibody ABA) | 1.07 µs | 1.82 µs | 1.7× | 1181 instructions |
-//! | Chapter 4 3-D example (4.102) (`tests/data/ch4_3d.toml`) | 113 ns | 212 ns | 1.9× | 48 instructions |
+//! | ship arm, Sec 2.5.1 (`tests/data/ship_arm.toml`; built-in: multibody ABA) | 871 ns / 1.07 µs | 1.32 µs / 1.82 µs | 1.5× / 1.7× | 1181 instructions |
+//! | Chapter 4 3-D example (4.102) (`tests/data/ch4_3d.toml`) | 101 ns / 113 ns | 143 ns / 212 ns | 1.4× / 1.9× | 48 instructions |
 //!
 //! Building the ship-arm plant (parsing, 21 + 6 symbolic derivatives of T, compilation) takes
-//! 1.8 ms, once per run. The target was 3× the hand-written right-hand side.
+//! 1.3–1.8 ms, once per run. The target was 3× the hand-written right-hand side.
 
 mod build;
 pub mod error;
