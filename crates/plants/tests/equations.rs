@@ -302,6 +302,25 @@ fn unknown_symbol_is_located_and_lists_the_declared_names() {
 }
 
 #[test]
+fn unknown_symbol_in_a_definition_lists_every_definition() {
+    let mut spec = cart_pole_spec();
+    spec.definitions[0].1 = "x + l*s + zeta".into();
+    let e = LagrangianPlant::new(&spec).unwrap_err();
+    let EquationError::UnknownSymbol { declared, .. } = &e else {
+        panic!("{e:?}")
+    };
+    assert_eq!((e.field(), e.span()), ("definitions.px", (10, 4)));
+    // pz is resolved after px, yet it is listed.
+    for d in ["px", "s", "pz"] {
+        assert!(
+            declared.iter().any(|n| n == d),
+            "{d} missing from {declared:?}"
+        );
+        assert!(e.message().contains(d), "{e}");
+    }
+}
+
+#[test]
 fn syntax_error_offset() {
     let mut spec = cart_pole_spec();
     spec.definitions[1].1 = "sin(th))".into();

@@ -134,8 +134,28 @@ impl Builder {
         for k in order {
             let (name, _) = &defs[k];
             let field = format!("definitions.{name}");
-            let id = lower(&mut self.graph, &asts[k], &self.scope)
-                .map_err(|e| EquationError::from_expr(&field, e))?;
+            let id = lower(&mut self.graph, &asts[k], &self.scope).map_err(|e| {
+                let mut err = EquationError::from_expr(&field, e);
+                // The scope holds only the definitions resolved so far: list them all.
+                if let EquationError::UnknownSymbol {
+                    name,
+                    declared,
+                    message,
+                    ..
+                } = &mut err
+                {
+                    for (d, _) in defs {
+                        if !declared.contains(d) {
+                            declared.push(d.clone());
+                        }
+                    }
+                    *message = format!(
+                        "unknown symbol `{name}` (declared: {}; constant: pi)",
+                        declared.join(", ")
+                    );
+                }
+                err
+            })?;
             self.declare(&field, name, id)?;
         }
         Ok(())
