@@ -75,8 +75,14 @@ fn every_model_with_defaults_builds_and_inspects_or_says_why_not() {
                 assert_eq!(spec.model(), e.model);
                 assert!(plant.state_dim() > 0);
             }
-            // a URDF arm needs its file
-            Err(err) => assert!(err.message.contains("urdf"), "{}: {}", e.model, err.message),
+            // a URDF arm needs its file, an equation plant its equations
+            Err(err) => assert!(
+                ["urdf", "lagrangian", "state-space"].contains(&e.model)
+                    && (err.message.contains("urdf") || err.message.contains("missing field")),
+                "{}: {}",
+                e.model,
+                err.message
+            ),
         }
     }
 }

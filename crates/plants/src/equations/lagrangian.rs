@@ -419,4 +419,7 @@ impl Plant for LagrangianPlant {
             Err(PlantError::Singular("non-finite torque"))
         }
     }
+    fn inspect(&self, q: &[f64], qd: &[f64]) -> Result<Inspection, PlantError> {
+        LagrangianPlant::inspect(self, q, qd)
+    }
 }

@@ -9,6 +9,7 @@
 
 pub mod chapter4;
 mod common;
+pub mod equations;
 pub mod params;
 pub mod robots;
 pub mod ship;
@@ -134,6 +135,18 @@ pub const CATALOG: &[PlantEntry] = &[
         read: robots::read_fixed_arm,
     },
     PlantEntry {
+        model: "lagrangian",
+        summary: "your own plant from its energies: coordinates, T(q, q̇), U(q), forces Q(t, q, q̇)",
+        keys: equations::LAGRANGIAN_KEYS,
+        read: equations::read_lagrangian,
+    },
+    PlantEntry {
+        model: "state-space",
+        summary: "your own plant ẋ = f(t, x, u), y = D x from expressions (the Chapter 4-5 form)",
+        keys: equations::STATE_SPACE_KEYS,
+        read: equations::read_state_space,
+    },
+    PlantEntry {
         model: "urdf",
         summary: "a URDF arm on a fixed base, the ship or the rover platform",
         keys: urdf::KEYS,
@@ -195,6 +208,12 @@ impl PlantSpec {
             model: model.into(),
             inner: Arc::new(inner),
         }
+    }
+
+    /// A plant written in Rust (any [`Plant`] that can be cloned): each run gets a clone. It
+    /// has no parameters in the scenario file; its own fields are its parameters.
+    pub fn from_plant<P: Plant + Clone + fmt::Debug + 'static>(model: &str, plant: P) -> Self {
+        Self::new(model, RustPlant(plant))
     }
 
     /// The model name.
@@ -294,4 +313,25 @@ pub fn markdown() -> String {
         out.push('\n');
     }
     out
+}
+
+/// A plant written in Rust, see [`PlantSpec::from_plant`].
+#[derive(Debug, Clone)]
+struct RustPlant<P>(P);
+
+impl<P: Plant + Clone + fmt::Debug + 'static> PlantModel for RustPlant<P> {
+    fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
+        Ok(Box::new(self.0.clone()))
+    }
+    fn parameters(&self) -> Vec<Param> {
+        vec![Param::new(
+            "rust",
+            params::ParamValue::Text(format!("{:?}", self.0)),
+            "",
+            "a plant written in Rust",
+        )]
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
 }
