@@ -4,7 +4,7 @@
 //! stabilise again — is seen and reported; bisection then refines the first loss of stability.
 
 use lacs_scenario::Scenario;
-use lacs_sim::{LoopController, Outcome, simulate};
+use lacs_sim::{Outcome, simulate};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -147,10 +147,7 @@ pub fn delay_run(
         Outcome::InvalidInput(_) => ("invalid-input", 0.0),
     };
     let peak_r = res.trajectory.r_max.last().copied().unwrap_or(0.0);
-    let adaptation_loop_rad_s = match cl.controller() {
-        LoopController::Adaptive(c) => c.adaptation_loop_frequency(peak_r),
-        LoopController::Baseline(_) => None,
-    };
+    let adaptation_loop_rad_s = cl.controller().adaptation_loop_frequency(peak_r);
     Ok(DelayRun {
         delay_s: d,
         stable: matches!(res.outcome, Outcome::Completed),

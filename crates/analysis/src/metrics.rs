@@ -1,6 +1,7 @@
 //! Performance metrics of one run (Sec 2.5.2): 2 % settling time, overshoot, RMSD%, peak-to-peak,
 //! max |u|, max ‖r̃‖∞, final error, divergence time.
 
+use lacs_sim::controllers::adaptive::R_TILDE;
 use lacs_sim::{SimResult, Trajectory};
 use serde::Serialize;
 
@@ -114,7 +115,7 @@ pub fn run_metrics(result: &SimResult) -> RunMetrics {
             .map(|u| u.iter().fold(0.0, |a: f64, &x| a.max(x.abs())))
             .collect(),
         max_prediction_error: tr
-            .r_tilde
+            .controller_signal(R_TILDE)
             .iter()
             .flat_map(|c| c.iter())
             .fold(0.0, |a: f64, &x| a.max(x.abs())),

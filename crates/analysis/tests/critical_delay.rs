@@ -4,7 +4,7 @@
 use lacs_analysis::critical_delay::{
     CriticalDelayOptions, MAX_STEPS, OUTPUT_SAMPLES, SEARCH_MAX_STEPS, critical_delay,
 };
-use lacs_sim::{LoopController, simulate};
+use lacs_sim::simulate;
 
 fn options() -> CriticalDelayOptions {
     CriticalDelayOptions {
@@ -58,13 +58,9 @@ fn runs_are_the_scan_then_the_bisection_with_their_verdicts_and_costs() {
         );
         // the adaptive loop's ringing frequency at the recorded ‖r_t‖∞
         let cl = sc.build_loop().unwrap();
-        let LoopController::Adaptive(c) = cl.controller() else {
-            panic!("ch4-3d is adaptive")
-        };
-        assert_eq!(
-            run.adaptation_loop_rad_s,
-            c.adaptation_loop_frequency(run.peak_r)
-        );
+        let frequency = cl.controller().adaptation_loop_frequency(run.peak_r);
+        assert!(frequency.is_some(), "ch4-3d is adaptive");
+        assert_eq!(run.adaptation_loop_rad_s, frequency);
         assert!(run.peak_r > 0.0);
     }
     assert_eq!(

@@ -9,7 +9,7 @@ use lacs_report::render_svg;
 use lacs_reproduce::artifacts::{run_figures, trajectory_csv};
 use lacs_reproduce::{Status, StudyContext};
 use lacs_scenario::presets::PRESETS;
-use lacs_sim::{LoopController, Outcome, simulate};
+use lacs_sim::{Outcome, simulate};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -48,14 +48,11 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
     };
     // The predictor–adaptation loop's ringing frequency at the final ‖r_t‖∞: what sets the
     // explicit steps when that loop is excited.
-    let adaptation_loop_rad_s = match cl.controller() {
-        LoopController::Adaptive(c) => res
-            .trajectory
-            .r_max
-            .last()
-            .and_then(|&m| c.adaptation_loop_frequency(m)),
-        LoopController::Baseline(_) => None,
-    };
+    let adaptation_loop_rad_s = res
+        .trajectory
+        .r_max
+        .last()
+        .and_then(|&m| cl.controller().adaptation_loop_frequency(m));
     let out_dir = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
     let dir = OutputDir::create(&out_dir)?;
     dir.write(

@@ -4,6 +4,7 @@ use lacs_report::csv_out::write_columns;
 use lacs_report::{Figure, LineStyle, Panel, ReportError, Series};
 use lacs_scenario::Scenario;
 use lacs_sim::SimResult;
+use lacs_sim::controllers::adaptive::{R_TILDE, SIGMA_HAT, THETA_HAT};
 
 /// `trajectory.csv`: time, outputs and their desired values, controls, r, r̃, estimates, the
 /// running maximum and the plant state, one row per output sample. Units: seconds for time; the
@@ -22,9 +23,9 @@ pub fn trajectory_csv(result: &SimResult, plant_names: &[String]) -> Result<Stri
     add("y_d", &tr.y_d);
     add("u", &tr.u);
     add("r", &tr.r);
-    add("r_tilde", &tr.r_tilde);
-    add("theta_hat", &tr.theta_hat);
-    add("sigma_hat", &tr.sigma_hat);
+    for s in &tr.controller {
+        add(s.name, &s.columns);
+    }
     header.push("r_max".to_string());
     cols.push(tr.r_max.clone());
     for (name, c) in plant_names.iter().zip(&tr.plant) {
@@ -87,15 +88,11 @@ pub fn controls_panel(result: &SimResult) -> Panel {
 /// Prediction error r̃.
 pub fn prediction_error_panel(result: &SimResult) -> Panel {
     let tr = &result.trajectory;
-    let s = (0..tr.r_tilde.len())
-        .map(|i| {
-            series(
-                format!("r̃{}", i + 1),
-                &tr.t,
-                &tr.r_tilde[i],
-                LineStyle::Solid,
-            )
-        })
+    let s = tr
+        .controller_signal(R_TILDE)
+        .iter()
+        .enumerate()
+        .map(|(i, c)| series(format!("r̃{}", i + 1), &tr.t, c, LineStyle::Solid))
         .collect();
     panel("Prediction error", "r̃", s)
 }
@@ -104,17 +101,23 @@ pub fn prediction_error_panel(result: &SimResult) -> Panel {
 pub fn estimates_panel(result: &SimResult) -> Panel {
     let tr = &result.trajectory;
     let mut s = Vec::new();
-    for i in 0..tr.theta_hat.len() {
+    let sigma_hat = tr.controller_signal(SIGMA_HAT);
+    for (i, (theta, sigma)) in tr
+        .controller_signal(THETA_HAT)
+        .iter()
+        .zip(sigma_hat)
+        .enumerate()
+    {
         s.push(series(
             format!("θ̂{}", i + 1),
             &tr.t,
-            &tr.theta_hat[i],
+            theta,
             LineStyle::Solid,
         ));
         s.push(series(
             format!("σ̂{}", i + 1),
             &tr.t,
-            &tr.sigma_hat[i],
+            sigma,
             LineStyle::Dashed,
         ));
     }

@@ -208,10 +208,10 @@ impl Scenario {
                 noise: self.noise.clone(),
                 input_form: self.input_form,
             };
-            return ClosedLoop::with_baseline(
+            return ClosedLoop::new(
                 plant,
                 self.initial_state.clone(),
-                baseline.clone(),
+                baseline.controller(),
                 config,
             )
             .map_err(|e| BuildError(e.to_string()));
@@ -257,8 +257,13 @@ impl Scenario {
             noise: self.noise.clone(),
             input_form: self.input_form,
         };
-        ClosedLoop::new(plant, self.initial_state.clone(), controller, config)
-            .map_err(|e| BuildError(e.to_string()))
+        ClosedLoop::new(
+            plant,
+            self.initial_state.clone(),
+            Box::new(controller),
+            config,
+        )
+        .map_err(|e| BuildError(e.to_string()))
     }
 }
 

@@ -40,7 +40,7 @@ fn three_d_loop(eps: f64) -> ClosedLoop {
     ClosedLoop::new(
         Box::new(Chapter4Plant::new(ex, LinearPart::Design)),
         vec![0.0; 3],
-        AdaptiveController::new(params).unwrap(),
+        Box::new(AdaptiveController::new(params).unwrap()),
         config,
     )
     .unwrap()

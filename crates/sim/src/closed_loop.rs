@@ -1,17 +1,15 @@
-//! The closed loop as one DDE: plant, controller (the adaptive controller, or a
-//! [`Baseline`] on a robot plant), reference, input and predictor
+//! The closed loop as one DDE: plant, [`Controller`], reference, input and predictor
 //! delays, measurement noise and the running maximum ‖r_t‖∞, wired into a [`DdeProblem`].
 //!
-//! State layout: `[plant state | controller state | running maximum m]` (a baseline has no
-//! controller state). The running maximum
+//! State layout: `[plant state | controller state | running maximum m]` (a static controller such
+//! as PD has no state). The running maximum
 //! `m(t) = max_{τ ≤ t} ‖r(τ)‖∞` is a state component with zero derivative that is raised only
 //! after accepted steps ([`DdeProblem::after_step`]); inside a step every stage uses
 //! `max(m, ‖r(stage)‖∞)`, so rejected trial stages never raise it (SPEC 1).
 
-use crate::baseline::{Baseline, BaselineKind};
+use crate::controller::{Controller, ControllerInput};
 use crate::noise::HeldNoise;
 use crate::signal::Reference;
-use lacs_control::adaptive::AdaptiveController;
 use lacs_dde::{DdeProblem, History};
 use lacs_plants::{Channel, Measurement, Plant};
 use nalgebra::DMatrix;
@@ -49,83 +47,16 @@ pub enum InputForm {
     InertiaWeighted,
 }
 
-/// The controller of a loop.
-// One per loop, never moved in a hot path: boxing the adaptive controller would only add an
-// indirection to every right-hand-side evaluation.
-#[allow(clippy::large_enum_variant)]
-#[derive(Debug, Clone)]
-pub enum LoopController {
-    /// The adaptive controller of the dissertation (2.72)–(2.75).
-    Adaptive(AdaptiveController),
-    /// A PD or computed-torque baseline (robot plants only).
-    Baseline(Baseline),
-}
-
-/// Preallocated scratch of the baseline controllers.
-#[derive(Debug, Clone, Default)]
-struct BaselineScratch {
-    yd: Vec<f64>,
-    yd_dot: Vec<f64>,
-    ydd: Vec<f64>,
-    /// The measured plant state (velocity noise added), given to the model.
-    x_meas: Vec<f64>,
-    /// Demanded accelerations of computed torque.
-    accel: Vec<f64>,
-}
-
-/// The baseline control at time t from the plant state `x` (see [`crate::baseline`]); NaN when
-/// the plant's model refuses the state.
-#[allow(clippy::too_many_arguments)]
-fn baseline_control(
-    b: &Baseline,
-    plant: &dyn Plant,
-    measurement: &Measurement,
-    config: &LoopConfig,
-    s: &mut BaselineScratch,
-    t: f64,
-    x: &[f64],
-    u: &mut [f64],
-) {
-    let Measurement::Lagrangian { channels } = measurement else {
-        u.fill(f64::NAN);
-        return;
-    };
-    config.reference.value(t, &mut s.yd);
-    config.reference.derivative(t, &mut s.yd_dot);
-    config.reference.second_derivative(t, &mut s.ydd);
-    s.x_meas.copy_from_slice(x);
-    for (i, ch) in channels.iter().enumerate() {
-        let noise = config.noise.as_ref().map_or(0.0, |n| n.sample(t, i));
-        let (kp, kd) = (b.kp[i], b.kd[i]);
-        let (fb, ff) = match *ch {
-            Channel::Position { q, qd } => {
-                s.x_meas[qd] += noise;
-                let e = x[q] - s.yd[i];
-                let e_dot = x[qd] + noise - s.yd_dot[i];
-                (-kp * e - kd * e_dot, s.ydd[i])
-            }
-            Channel::Rate { v } => {
-                s.x_meas[v] += noise;
-                (-kd * (x[v] + noise - s.yd[i]), s.yd_dot[i])
-            }
-        };
-        match b.kind {
-            BaselineKind::Pd => u[i] = fb,
-            BaselineKind::ComputedTorque => s.accel[i] = ff + fb,
-        }
-    }
-    if b.kind == BaselineKind::ComputedTorque
-        && plant.model_torque(t, &s.x_meas, &s.accel, u).is_err()
-    {
-        u.fill(f64::NAN);
-    }
-}
-
-/// The closed-loop DDE.
+/// The closed-loop DDE of a plant and any [`Controller`].
+// The controller is a trait object. On the Chapter 4 benchmark a type parameter saved 0.25 % of
+// the instructions against the same generic loop over `dyn Controller`, and this non-generic loop
+// (compiled once, here) runs 1.4 % fewer than either; a type parameter would also make every
+// caller generic.
 pub struct ClosedLoop {
     plant: Box<dyn Plant>,
-    controller: LoopController,
-    baseline_scratch: BaselineScratch,
+    controller: Box<dyn Controller>,
+    /// Total length of the controller's signals ([`Controller::signals`]).
+    signals_len: usize,
     /// A_m row-major, for the (3.3) input form (empty for the torque form).
     a_m_rows: Vec<f64>,
     /// Scratch of the (3.3) input form: v = A_m r + u, τ(v), τ(0).
@@ -153,91 +84,20 @@ pub struct ClosedLoop {
 pub struct WiringError(pub String);
 
 impl ClosedLoop {
-    /// Wires a plant (with its initial state) to the adaptive controller.
+    /// Wires a plant (with its initial state) to a controller: the controller's own checks
+    /// ([`Controller::wire`]) first, then the initial state, the output matrix D, Λ, the
+    /// reference and the input form.
+    ///
+    /// # Errors
+    /// A [`WiringError`] when dimensions of plant, controller and reference disagree, or the
+    /// controller cannot drive the plant.
     pub fn new(
         plant: Box<dyn Plant>,
         x0_plant: Vec<f64>,
-        controller: AdaptiveController,
+        mut controller: Box<dyn Controller>,
         config: LoopConfig,
     ) -> Result<Self, WiringError> {
-        let n = plant.measurement().r_dim();
-        if controller.n() != n {
-            return Err(WiringError(format!(
-                "controller works on r of length {}, the plant measures {n}",
-                controller.n()
-            )));
-        }
-        if controller.m() != plant.input_dim() {
-            return Err(WiringError(format!(
-                "controller has {} inputs, the plant {} takes {}",
-                controller.m(),
-                plant.name(),
-                plant.input_dim()
-            )));
-        }
-        Self::wire(
-            plant,
-            x0_plant,
-            LoopController::Adaptive(controller),
-            config,
-        )
-    }
-
-    /// Wires a robot plant (with its initial state) to a PD or computed-torque baseline: one
-    /// input per measured channel, finite non-negative gains per channel, and for computed
-    /// torque a plant that offers its model ([`Plant::model_torque`]).
-    pub fn with_baseline(
-        plant: Box<dyn Plant>,
-        x0_plant: Vec<f64>,
-        baseline: Baseline,
-        config: LoopConfig,
-    ) -> Result<Self, WiringError> {
-        let Measurement::Lagrangian { channels } = plant.measurement() else {
-            return Err(WiringError(format!(
-                "the {} baseline needs a robot (Lagrangian) plant, not {}",
-                baseline.kind.name(),
-                plant.name()
-            )));
-        };
-        let n = channels.len();
-        if plant.input_dim() != n {
-            return Err(WiringError(format!(
-                "the plant {} has {} inputs for {n} channels",
-                plant.name(),
-                plant.input_dim()
-            )));
-        }
-        for (name, g) in [("kp", &baseline.kp), ("kd", &baseline.kd)] {
-            if g.len() != n {
-                return Err(WiringError(format!(
-                    "{name} has {} entries, the plant has {n} channels",
-                    g.len()
-                )));
-            }
-            if let Some(bad) = g.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
-                return Err(WiringError(format!(
-                    "{name} entries must be finite and ≥ 0, got {bad}"
-                )));
-            }
-        }
-        if baseline.kind == BaselineKind::ComputedTorque && x0_plant.len() == plant.state_dim() {
-            let mut u = vec![0.0; n];
-            if let Err(e) = plant.model_torque(0.0, &x0_plant, &vec![0.0; n], &mut u) {
-                return Err(WiringError(format!(
-                    "computed torque on {}: {e}",
-                    plant.name()
-                )));
-            }
-        }
-        Self::wire(plant, x0_plant, LoopController::Baseline(baseline), config)
-    }
-
-    fn wire(
-        plant: Box<dyn Plant>,
-        x0_plant: Vec<f64>,
-        controller: LoopController,
-        config: LoopConfig,
-    ) -> Result<Self, WiringError> {
+        controller.wire(plant.as_ref(), &x0_plant, &config)?;
         let measurement = plant.measurement();
         let n = measurement.r_dim();
         let np = plant.state_dim();
@@ -276,13 +136,10 @@ impl ClosedLoop {
             Some(d) => d.transpose().as_slice().to_vec(),
             None => DMatrix::<f64>::identity(n, n).as_slice().to_vec(),
         };
-        let (nc, m) = match &controller {
-            LoopController::Adaptive(c) => (c.state_dim(), c.m()),
-            LoopController::Baseline(_) => (0, n),
-        };
-        let a_m_rows = match (&controller, config.input_form) {
+        let (nc, m) = (controller.state_dim(), controller.input_dim());
+        let a_m_rows = match (controller.desired_dynamics(), config.input_form) {
             (_, InputForm::Torque) => Vec::new(),
-            (LoopController::Adaptive(c), InputForm::InertiaWeighted) => {
+            (Some(a_m), InputForm::InertiaWeighted) => {
                 if !matches!(measurement, Measurement::Lagrangian { .. }) {
                     return Err(WiringError(
                         "the (3.3) input form u_T = M(q)(A_m r + u) needs a Lagrangian plant"
@@ -296,26 +153,19 @@ impl ClosedLoop {
                     .map_err(|e| {
                         WiringError(format!("the (3.3) input form needs the plant's model: {e}"))
                     })?;
-                c.params().a_m.transpose().as_slice().to_vec()
+                a_m.transpose().as_slice().to_vec()
             }
-            (LoopController::Baseline(_), InputForm::InertiaWeighted) => {
-                return Err(WiringError(
-                    "the (3.3) input form applies to the adaptive controller only".into(),
-                ));
+            (None, InputForm::InertiaWeighted) => {
+                return Err(WiringError(format!(
+                    "the (3.3) input form needs a controller designed for ṙ = A_m r + u − f \
+                     (the adaptive controller), not {}",
+                    controller.name()
+                )));
             }
         };
-        let baseline_scratch = match &controller {
-            LoopController::Adaptive(_) => BaselineScratch::default(),
-            LoopController::Baseline(_) => BaselineScratch {
-                yd: vec![0.0; p],
-                yd_dot: vec![0.0; p],
-                ydd: vec![0.0; p],
-                x_meas: vec![0.0; np],
-                accel: vec![0.0; n],
-            },
-        };
+        let signals_len = controller.signals().iter().map(|s| s.len).sum();
         Ok(Self {
-            baseline_scratch,
+            signals_len,
             a_m_rows,
             weighted: vec![0.0; 3 * m],
             past: vec![0.0; np + nc + 1],
@@ -376,24 +226,8 @@ impl ClosedLoop {
     }
 
     /// The controller.
-    pub fn controller(&self) -> &LoopController {
-        &self.controller
-    }
-
-    /// Length of the prediction error r̃ in the signals (0 for a baseline).
-    pub fn prediction_dim(&self) -> usize {
-        match self.controller {
-            LoopController::Adaptive(_) => self.r.len(),
-            LoopController::Baseline(_) => 0,
-        }
-    }
-
-    /// Number of adaptive estimates θ̂ (and σ̂) in the signals (0 for a baseline).
-    pub fn estimate_dim(&self) -> usize {
-        match self.controller {
-            LoopController::Adaptive(_) => self.u_now.len(),
-            LoopController::Baseline(_) => 0,
-        }
+    pub fn controller(&self) -> &dyn Controller {
+        self.controller.as_ref()
     }
 
     /// The configuration.
@@ -476,42 +310,33 @@ impl ClosedLoop {
         }
     }
 
-    /// Signals at time t from a loop state: r, y, y_d and the commanded control u(t) (the
-    /// controller output before any input delay), for outputs and metrics.
+    /// Signals at time t from a loop state: r, y, y_d, the commanded control u(t) (the
+    /// controller output before any input delay) and the controller's own signals
+    /// ([`Controller::signals`]), for outputs and metrics.
     pub fn signals(&mut self, t: f64, x: &[f64]) -> Signals {
         self.track(t, x);
         self.output(x);
-        let xc = &x[self.controller_range()];
-        let r_max = x[self.running_max_index()].max(inf_norm(&self.r));
-        let (r_tilde, theta_hat, sigma_hat) = match &self.controller {
-            LoopController::Adaptive(c) => {
-                c.control(xc, r_max, &self.yd, &mut self.u_now);
-                let mut r_tilde = vec![0.0; self.r.len()];
-                c.prediction_error(xc, &self.r, &mut r_tilde);
-                (r_tilde, c.theta_hat(xc).to_vec(), c.sigma_hat(xc).to_vec())
-            }
-            LoopController::Baseline(b) => {
-                baseline_control(
-                    b,
-                    self.plant.as_ref(),
-                    &self.measurement,
-                    &self.config,
-                    &mut self.baseline_scratch,
-                    t,
-                    &x[..self.np],
-                    &mut self.u_now,
-                );
-                (Vec::new(), Vec::new(), Vec::new())
-            }
+        let (np, nc) = (self.np, self.nc);
+        let r_max = x[np + nc].max(inf_norm(&self.r));
+        let input = ControllerInput {
+            t,
+            x_plant: &x[..np],
+            xc: &x[np..np + nc],
+            r: &self.r,
+            r_max,
+            y_d: &self.yd,
+            plant: self.plant.as_ref(),
+            config: &self.config,
         };
+        self.controller.control(&input, &mut self.u_now);
+        let mut controller = vec![0.0; self.signals_len];
+        self.controller.write_signals(&input, &mut controller);
         Signals {
             r: self.r.clone(),
             y: self.y.clone(),
             y_d: self.yd.clone(),
             u: self.u_now.clone(),
-            r_tilde,
-            theta_hat,
-            sigma_hat,
+            controller,
             r_max,
         }
     }
@@ -557,22 +382,18 @@ impl ClosedLoop {
             &mut yd,
             &mut yd_dot,
         );
-        let r_max = self.past[self.np + self.nc].max(inf_norm(&r));
-        match &self.controller {
-            LoopController::Adaptive(c) => {
-                c.control(&self.past[self.np..self.np + self.nc], r_max, &yd, out)
-            }
-            LoopController::Baseline(b) => baseline_control(
-                b,
-                self.plant.as_ref(),
-                &self.measurement,
-                &self.config,
-                &mut self.baseline_scratch,
-                tp,
-                &self.past[..self.np],
-                out,
-            ),
-        }
+        let (np, nc) = (self.np, self.nc);
+        let input = ControllerInput {
+            t: tp,
+            x_plant: &self.past[..np],
+            xc: &self.past[np..np + nc],
+            r: &r,
+            r_max: self.past[np + nc].max(inf_norm(&r)),
+            y_d: &yd,
+            plant: self.plant.as_ref(),
+            config: &self.config,
+        };
+        self.controller.control(&input, out);
         self.r = r;
         self.yd = yd;
         self.yd_dot = yd_dot;
@@ -590,12 +411,8 @@ pub struct Signals {
     pub y_d: Vec<f64>,
     /// Commanded control u(t).
     pub u: Vec<f64>,
-    /// Prediction error r̃ = r̂ − r.
-    pub r_tilde: Vec<f64>,
-    /// Adaptive estimate θ̂.
-    pub theta_hat: Vec<f64>,
-    /// Adaptive estimate σ̂.
-    pub sigma_hat: Vec<f64>,
+    /// The controller's signals ([`Controller::signals`]), concatenated in their order.
+    pub controller: Vec<f64>,
     /// Running maximum ‖r_t‖∞.
     pub r_max: f64,
 }
@@ -630,9 +447,8 @@ impl DdeProblem for ClosedLoop {
             &mut yd,
             &mut yd_dot,
         );
-        if let LoopController::Adaptive(c) = &self.controller {
-            c.initial_state(&r, &mut out[self.np..self.np + self.nc]);
-        }
+        self.controller
+            .initial_state(&r, &mut out[self.np..self.np + self.nc]);
         out[self.np + self.nc] = inf_norm(&r);
     }
 
@@ -640,29 +456,24 @@ impl DdeProblem for ClosedLoop {
         let (np, nc) = (self.np, self.nc);
         self.track(t, x);
         let r_max = x[np + nc].max(inf_norm(&self.r));
-        let xc = &x[np..np + nc];
-        let adaptive = match &self.controller {
-            LoopController::Adaptive(c) => {
-                c.control(xc, r_max, &self.yd, &mut self.u_now);
-                true
-            }
-            LoopController::Baseline(b) => {
-                baseline_control(
-                    b,
-                    self.plant.as_ref(),
-                    &self.measurement,
-                    &self.config,
-                    &mut self.baseline_scratch,
-                    t,
-                    &x[..np],
-                    &mut self.u_now,
-                );
-                false
-            }
+        let input = ControllerInput {
+            t,
+            x_plant: &x[..np],
+            xc: &x[np..np + nc],
+            r: &self.r,
+            r_max,
+            y_d: &self.yd,
+            plant: self.plant.as_ref(),
+            config: &self.config,
         };
+        self.controller.control(&input, &mut self.u_now);
         let (eps, d_p) = (self.config.input_delay_s, self.config.predictor_delay_s);
-        // A baseline has no predictor: the predictor delay does not apply to it.
-        let d_p = if adaptive { d_p } else { 0.0 };
+        // Without a predictor the predictor delay does not apply.
+        let d_p = if self.controller.has_predictor() {
+            d_p
+        } else {
+            0.0
+        };
         if eps > 0.0 {
             self.past_control(t - eps, history, true);
         } else {
@@ -681,16 +492,18 @@ impl DdeProblem for ClosedLoop {
             self.inertia_weighted_torque(t, &x[..np]);
         }
         self.plant.rhs(t, &x[..np], &self.u_plant, &mut dx[..np]);
-        if let LoopController::Adaptive(c) = &self.controller {
-            c.derivative(
-                xc,
-                &self.r,
-                r_max,
-                &self.u_pred,
-                &self.yd,
-                &mut dx[np..np + nc],
-            );
-        }
+        let input = ControllerInput {
+            t,
+            x_plant: &x[..np],
+            xc: &x[np..np + nc],
+            r: &self.r,
+            r_max,
+            y_d: &self.yd,
+            plant: self.plant.as_ref(),
+            config: &self.config,
+        };
+        self.controller
+            .derivative(&input, &self.u_pred, &mut dx[np..np + nc]);
         dx[np + nc] = 0.0;
     }
 
@@ -706,35 +519,32 @@ impl DdeProblem for ClosedLoop {
         }
     }
 
-    /// The stiff blocks of the loop: θ̂ and σ̂ of the adaptive controller (none for a baseline).
-    /// Inside a projection band their radial eigenvalue −2Γ yᵀx / (2εx_b − ε²) reaches
-    /// −10⁵…−10⁶ s⁻¹ at Γ = 10⁶, which is what holds an explicit method's steps; everything else
-    /// in the loop is slow enough for explicit stages.
+    /// The controller's stiff blocks ([`Controller::stiff_blocks`], e.g. θ̂ and σ̂ of the
+    /// adaptive controller), placed after the plant state.
     fn stiff_blocks(&self) -> Vec<std::ops::Range<usize>> {
-        match &self.controller {
-            LoopController::Adaptive(c) => {
-                let (start, m) = (self.np + c.n(), c.m());
-                vec![start..start + m, start + m..start + 2 * m]
-            }
-            LoopController::Baseline(_) => Vec::new(),
-        }
+        self.controller
+            .stiff_blocks()
+            .into_iter()
+            .map(|b| self.np + b.start..self.np + b.end)
+            .collect()
     }
 
-    /// ∂θ̂'/∂θ̂ and ∂σ̂'/∂σ̂ of the adaptive laws (2.74)–(2.75) at the current r̃ and ‖r_t‖∞ (see
-    /// [`AdaptiveController::estimate_jacobian`]).
+    /// The controller's estimate on its stiff blocks ([`Controller::stiff_jacobian`]) at r(t)
+    /// and ‖r_t‖∞.
     fn jacobian_estimate(&mut self, t: f64, x: &[f64], _history: &dyn History, blocks: &mut [f64]) {
-        if !matches!(self.controller, LoopController::Adaptive(_)) {
-            return;
-        }
         self.track(t, x);
-        let LoopController::Adaptive(c) = &self.controller else {
-            return;
-        };
         let (np, nc) = (self.np, self.nc);
-        let r_max = x[np + nc].max(inf_norm(&self.r));
-        let m = c.m();
-        let (d_theta, d_sigma) = blocks.split_at_mut(m * m);
-        c.estimate_jacobian(&x[np..np + nc], &self.r, r_max, d_theta, d_sigma);
+        let input = ControllerInput {
+            t,
+            x_plant: &x[..np],
+            xc: &x[np..np + nc],
+            r: &self.r,
+            r_max: x[np + nc].max(inf_norm(&self.r)),
+            y_d: &self.yd,
+            plant: self.plant.as_ref(),
+            config: &self.config,
+        };
+        self.controller.stiff_jacobian(&input, blocks);
     }
 
     fn monitor_norm(&self, _t: f64, x: &[f64]) -> f64 {

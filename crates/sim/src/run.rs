@@ -89,14 +89,33 @@ pub struct Trajectory {
     pub y_d: Vec<Vec<f64>>,
     /// Commanded control u.
     pub u: Vec<Vec<f64>>,
-    /// Prediction error r̃.
-    pub r_tilde: Vec<Vec<f64>>,
-    /// Estimates θ̂.
-    pub theta_hat: Vec<Vec<f64>>,
-    /// Estimates σ̂.
-    pub sigma_hat: Vec<Vec<f64>>,
+    /// The controller's signals ([`crate::Controller::signals`]: r̃, θ̂ and σ̂ of the adaptive
+    /// controller), in its order.
+    pub controller: Vec<SignalSeries>,
     /// Running maximum ‖r_t‖∞.
     pub r_max: Vec<f64>,
+}
+
+impl Trajectory {
+    /// The columns of the controller signal `name` (e.g.
+    /// [`crate::controllers::adaptive::THETA_HAT`]); empty when the controller has no such signal.
+    pub fn controller_signal(&self, name: &str) -> &[Vec<f64>] {
+        self.controller
+            .iter()
+            .find(|s| s.name == name)
+            .map_or(&[], |s| s.columns.as_slice())
+    }
+}
+
+/// One controller signal of a run on the output grid ([`crate::SignalSpec`] with its samples).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SignalSeries {
+    /// Column prefix in `trajectory.csv` (`theta_hat`).
+    pub name: &'static str,
+    /// Plot symbol (`θ̂`).
+    pub symbol: &'static str,
+    /// Samples per component, channel-major like the other signals.
+    pub columns: Vec<Vec<f64>>,
 }
 
 /// The result of one simulation.
@@ -151,9 +170,16 @@ pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
     tr.y = cols(cl.output_dim());
     tr.y_d = cols(cl.output_dim());
     tr.u = cols(cl.input_dim());
-    tr.r_tilde = cols(cl.prediction_dim());
-    tr.theta_hat = cols(cl.estimate_dim());
-    tr.sigma_hat = cols(cl.estimate_dim());
+    tr.controller = cl
+        .controller()
+        .signals()
+        .into_iter()
+        .map(|s| SignalSeries {
+            name: s.name,
+            symbol: s.symbol,
+            columns: cols(s.len),
+        })
+        .collect();
     for (k, &t) in sol.t.iter().enumerate() {
         let x = sol.state(k);
         for (col, &v) in tr.plant.iter_mut().zip(&x[cl.plant_range()]) {
@@ -164,9 +190,12 @@ pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
         push_all(&mut tr.y, &s.y);
         push_all(&mut tr.y_d, &s.y_d);
         push_all(&mut tr.u, &s.u);
-        push_all(&mut tr.r_tilde, &s.r_tilde);
-        push_all(&mut tr.theta_hat, &s.theta_hat);
-        push_all(&mut tr.sigma_hat, &s.sigma_hat);
+        let mut rest = s.controller.as_slice();
+        for series in &mut tr.controller {
+            let (values, tail) = rest.split_at(series.columns.len());
+            push_all(&mut series.columns, values);
+            rest = tail;
+        }
         tr.r_max.push(s.r_max);
     }
     SimResult {

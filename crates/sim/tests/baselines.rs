@@ -48,10 +48,10 @@ fn computed_torque_cancels_the_ship_arm_dynamics_exactly() {
         kp: vec![60.0; 3],
         kd: vec![32.0; 3],
     };
-    let mut cl = ClosedLoop::with_baseline(
+    let mut cl = ClosedLoop::new(
         Box::new(plant),
         x0,
-        baseline,
+        baseline.controller(),
         config(Reference::constant(&[1.0; 3])),
     )
     .unwrap();
@@ -74,7 +74,7 @@ fn computed_torque_cancels_the_ship_arm_dynamics_exactly() {
     let ptp = roll.iter().cloned().fold(f64::MIN, f64::max)
         - roll.iter().cloned().fold(f64::MAX, f64::min);
     assert!(ptp > 0.3, "roll peak-to-peak {ptp} rad");
-    assert!(tr.theta_hat.is_empty() && tr.r_tilde.is_empty());
+    assert!(tr.controller.is_empty());
 }
 
 /// PD on the fixed-base arm (Sec 3.1) has no gravity model: it settles where K_p e balances the
@@ -89,10 +89,10 @@ fn pd_settles_at_the_gravity_offset() {
         kp: vec![kp; 3],
         kd: vec![80.0; 3],
     };
-    let mut cl = ClosedLoop::with_baseline(
+    let mut cl = ClosedLoop::new(
         Box::new(plant.clone()),
         x0,
-        baseline,
+        baseline.controller(),
         config(Reference::constant(&[1.0; 3])),
     )
     .unwrap();
@@ -123,10 +123,10 @@ fn baselines_refuse_abstract_plants_and_bad_gains() {
         kp: vec![1.0; 3],
         kd: vec![1.0; 3],
     };
-    let err = ClosedLoop::with_baseline(
+    let err = ClosedLoop::new(
         Box::new(ch4),
         vec![0.0; n],
-        pd.clone(),
+        pd.controller(),
         config(Reference::constant(&[1.0; 3])),
     )
     .err()
@@ -138,10 +138,10 @@ fn baselines_refuse_abstract_plants_and_bad_gains() {
         kp: vec![1.0, f64::NAN, 1.0],
         ..pd
     };
-    let err = ClosedLoop::with_baseline(
+    let err = ClosedLoop::new(
         Box::new(ship),
         x0,
-        bad,
+        bad.controller(),
         config(Reference::constant(&[1.0; 3])),
     )
     .err()
