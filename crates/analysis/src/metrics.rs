@@ -117,7 +117,7 @@ pub fn run_metrics(result: &SimResult) -> RunMetrics {
         max_prediction_error: tr
             .controller_signal(R_TILDE)
             .iter()
-            .flat_map(|c| c.iter())
+            .flat_map(|s| s.columns.iter().flatten())
             .fold(0.0, |a: f64, &x| a.max(x.abs())),
         diverged_at_s: result.diverged_at_s(),
         completed: matches!(result.outcome, lacs_sim::Outcome::Completed),

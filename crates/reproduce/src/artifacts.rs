@@ -6,8 +6,9 @@ use lacs_scenario::Scenario;
 use lacs_sim::SimResult;
 use lacs_sim::controllers::adaptive::{R_TILDE, SIGMA_HAT, THETA_HAT};
 
-/// `trajectory.csv`: time, outputs and their desired values, controls, r, r̃, estimates, the
-/// running maximum and the plant state, one row per output sample. Units: seconds for time; the
+/// `trajectory.csv`: time, outputs and their desired values, controls, r, the controller's
+/// signals (r̃ and the estimates θ̂, σ̂ of the adaptive controller), the running maximum and the
+/// plant state, one row per output sample. Units: seconds for time; the
 /// plant's own units for its states (in their names).
 pub fn trajectory_csv(result: &SimResult, plant_names: &[String]) -> Result<String, ReportError> {
     let tr = &result.trajectory;
@@ -88,12 +89,15 @@ pub fn controls_panel(result: &SimResult) -> Panel {
 /// Prediction error r̃.
 pub fn prediction_error_panel(result: &SimResult) -> Panel {
     let tr = &result.trajectory;
-    let s = tr
-        .controller_signal(R_TILDE)
-        .iter()
-        .enumerate()
-        .map(|(i, c)| series(format!("r̃{}", i + 1), &tr.t, c, LineStyle::Solid))
-        .collect();
+    let s =
+        tr.controller_signal(R_TILDE)
+            .into_iter()
+            .flat_map(|r| {
+                r.columns.iter().enumerate().map(|(i, c)| {
+                    series(format!("{}{}", r.symbol, i + 1), &tr.t, c, LineStyle::Solid)
+                })
+            })
+            .collect();
     panel("Prediction error", "r̃", s)
 }
 
@@ -101,25 +105,24 @@ pub fn prediction_error_panel(result: &SimResult) -> Panel {
 pub fn estimates_panel(result: &SimResult) -> Panel {
     let tr = &result.trajectory;
     let mut s = Vec::new();
-    let sigma_hat = tr.controller_signal(SIGMA_HAT);
-    for (i, (theta, sigma)) in tr
-        .controller_signal(THETA_HAT)
-        .iter()
-        .zip(sigma_hat)
-        .enumerate()
-    {
-        s.push(series(
-            format!("θ̂{}", i + 1),
-            &tr.t,
-            theta,
-            LineStyle::Solid,
-        ));
-        s.push(series(
-            format!("σ̂{}", i + 1),
-            &tr.t,
-            sigma,
-            LineStyle::Dashed,
-        ));
+    if let (Some(theta), Some(sigma)) = (
+        tr.controller_signal(THETA_HAT),
+        tr.controller_signal(SIGMA_HAT),
+    ) {
+        for (i, (th, si)) in theta.columns.iter().zip(&sigma.columns).enumerate() {
+            s.push(series(
+                format!("{}{}", theta.symbol, i + 1),
+                &tr.t,
+                th,
+                LineStyle::Solid,
+            ));
+            s.push(series(
+                format!("{}{}", sigma.symbol, i + 1),
+                &tr.t,
+                si,
+                LineStyle::Dashed,
+            ));
+        }
     }
     panel("Adaptive estimates", "estimate", s)
 }

@@ -50,7 +50,7 @@ pub enum InputForm {
 /// The closed-loop DDE of a plant and any [`Controller`].
 // The controller is a trait object. On the Chapter 4 benchmark a type parameter saved 0.25 % of
 // the instructions against the same generic loop over `dyn Controller`, and this non-generic loop
-// (compiled once, here) runs 1.4 % fewer than either; a type parameter would also make every
+// (compiled once, here) runs 1.4–1.7 % fewer than either; a type parameter would also make every
 // caller generic.
 pub struct ClosedLoop {
     plant: Box<dyn Plant>,

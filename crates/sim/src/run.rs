@@ -41,7 +41,7 @@ pub enum Solver {
     RosenbrockW,
     /// The default: Dormand–Prince 5(4), handing over to ROS34PW2 while an estimate rides its
     /// projection band and the explicit steps are held by its stiffness (plain Dormand–Prince
-    /// for a baseline controller, which offers no stiff block).
+    /// for a controller that offers no stiff block, such as PD).
     #[default]
     Auto,
 }
@@ -97,13 +97,10 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    /// The columns of the controller signal `name` (e.g.
-    /// [`crate::controllers::adaptive::THETA_HAT`]); empty when the controller has no such signal.
-    pub fn controller_signal(&self, name: &str) -> &[Vec<f64>] {
-        self.controller
-            .iter()
-            .find(|s| s.name == name)
-            .map_or(&[], |s| s.columns.as_slice())
+    /// The controller signal `name` (e.g. [`crate::controllers::adaptive::THETA_HAT`]), if the
+    /// controller has one.
+    pub fn controller_signal(&self, name: &str) -> Option<&SignalSeries> {
+        self.controller.iter().find(|s| s.name == name)
     }
 }
 

@@ -91,11 +91,11 @@ fn final_errors_and_integral(k_i: f64) -> (Vec<f64>, Vec<f64>) {
     assert!(matches!(res.outcome, Outcome::Completed));
     let tr = &res.trajectory;
     let last = tr.t.len() - 1;
-    let z = tr.controller_signal("r_integral");
-    assert_eq!(z.len(), 3);
+    let z = tr.controller_signal("r_integral").unwrap();
+    assert_eq!((z.symbol, z.columns.len()), ("∫r", 3));
     (
         (0..3).map(|i| tr.y[i][last] - 1.0).collect(),
-        z.iter().map(|c| c[last]).collect(),
+        z.columns.iter().map(|c| c[last]).collect(),
     )
 }
 
