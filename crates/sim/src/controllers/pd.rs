@@ -60,9 +60,11 @@ pub(crate) struct ChannelFeedback {
     kd: Vec<f64>,
     /// The plant's measured channels (set when wired).
     channels: Vec<Channel>,
-    /// y_d(t), ẏ_d(t), ÿ_d(t).
+    /// y_d(t).
     yd: Vec<f64>,
+    /// ẏ_d(t).
     yd_dot: Vec<f64>,
+    /// ÿ_d(t).
     ydd: Vec<f64>,
     /// The measured plant state (velocity noise added).
     x_meas: Vec<f64>,
