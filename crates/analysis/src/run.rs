@@ -11,7 +11,7 @@
 
 use crate::metrics::{RunMetrics, run_metrics};
 use lacs_scenario::{BuildError, Scenario};
-use lacs_sim::{LoopController, Outcome, SimResult, simulate};
+use lacs_sim::{Outcome, SimResult, simulate};
 use serde::Serialize;
 
 /// The record of one run: the sampled signals, how the run ended, what it cost and its metrics.
@@ -82,14 +82,11 @@ pub fn run(sc: &Scenario) -> Result<RunRecord, BuildError> {
     let mut cl = sc.build_loop()?;
     let result = simulate(&mut cl, &sc.simulation);
     let metrics = run_metrics(&result);
-    let adaptation_loop_rad_s = match cl.controller() {
-        LoopController::Adaptive(c) => result
-            .trajectory
-            .r_max
-            .last()
-            .and_then(|&m| c.adaptation_loop_frequency(m)),
-        LoopController::Baseline(_) => None,
-    };
+    let adaptation_loop_rad_s = result
+        .trajectory
+        .r_max
+        .last()
+        .and_then(|&m| cl.controller().adaptation_loop_frequency(m));
     Ok(RunRecord {
         scenario: sc.name.clone(),
         state_names: cl.plant().state_names(),

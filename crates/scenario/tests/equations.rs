@@ -24,14 +24,21 @@ fn worst_relative(a: &SimResult, b: &SimResult) -> f64 {
     let (ta, tb) = (&a.trajectory, &b.trajectory);
     assert_eq!(ta.t, tb.t);
     let mut worst = 0.0f64;
-    for (sa, sb) in [
+    let mut pairs = vec![
         (&ta.y, &tb.y),
         (&ta.u, &tb.u),
         (&ta.r, &tb.r),
-        (&ta.theta_hat, &tb.theta_hat),
-        (&ta.sigma_hat, &tb.sigma_hat),
         (&ta.plant, &tb.plant),
-    ] {
+    ];
+    // the controller's own signals (r̃, θ̂, σ̂ of the adaptive controller)
+    assert_eq!(ta.controller.len(), tb.controller.len());
+    pairs.extend(
+        ta.controller
+            .iter()
+            .zip(&tb.controller)
+            .map(|(a, b)| (&a.columns, &b.columns)),
+    );
+    for (sa, sb) in pairs {
         for (x, y) in sa.iter().zip(sb) {
             let scale = y.iter().fold(1e-300f64, |m, v| m.max(v.abs()));
             let d = x
