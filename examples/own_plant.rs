@@ -48,7 +48,7 @@ impl Plant for FlexibleJoint {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let horizon = std::env::args().nth(1).unwrap_or_else(|| "10".into());
-    let mut sc = lacs::load("ship-step", &[format!("simulation.horizon={horizon}")])?;
+    let mut sc = lacs::load("ship-step", &[format!("simulation.horizon_s={horizon}")])?;
     let arm = FlexibleJoint {
         j_m: 0.5,
         j_l: 1.0,

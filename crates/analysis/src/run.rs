@@ -3,7 +3,7 @@
 //! critical-delay searches all go through [`run`], so a run means the same thing everywhere.
 //!
 //! ```
-//! let sc = lacs_scenario::load("ch4-3d", &["simulation.horizon=1".to_string()]).unwrap();
+//! let sc = lacs_scenario::load("ch4-3d", &["simulation.horizon_s=1".to_string()]).unwrap();
 //! let record = lacs_analysis::run(&sc).unwrap();
 //! assert_eq!(record.outcome().status(), "completed");
 //! assert!(record.metrics.final_time_s > 0.99);

@@ -56,9 +56,9 @@ pub const RESULTS_JSON: &str = "results.json";
 /// Short parameter names and the scenario keys they stand for.
 pub const ALIASES: &[(&str, &str)] = &[
     ("gamma", "controller.gamma"),
-    ("bandwidth", "controller.bandwidth"),
-    ("input-delay", "delay.input"),
-    ("predictor-delay", "delay.predictor"),
+    ("bandwidth", "controller.bandwidth_rad_s"),
+    ("input-delay", "delay.input_s"),
+    ("predictor-delay", "delay.predictor_s"),
 ];
 
 /// Errors of a sweep.
@@ -1374,7 +1374,7 @@ mod tests {
         );
         assert_eq!(
             spec.point_overrides(3),
-            vec!["controller.gamma=2", "controller.bandwidth=20"]
+            vec!["controller.gamma=2", "controller.bandwidth_rad_s=20"]
         );
     }
 

@@ -249,7 +249,7 @@ fn sec_3_2_tau_m_is_below_the_exact_delay_margin_of_the_linear_loop() {
     // The paper: τ_m is a conservative bound. Checked against the rightmost characteristic
     // roots of the same loop (torque decomposition (3.3), under which the loop is stable).
     for bw in [10.0, 20.0, 40.0] {
-        let sc = fixed_arm(&[&format!("controller.bandwidth={bw}")]);
+        let sc = fixed_arm(&[&format!("controller.bandwidth_rad_s={bw}")]);
         let lp = LtiLoop::from_scenario(&sc, InputForm::ComputedTorque).unwrap();
         let m = lti_margin(&lp, &MarginOptions::default()).unwrap();
         assert!(m.nominally_stable, "bandwidth {bw}: {m:?}");
@@ -277,7 +277,7 @@ fn torque_input_fixed_arm_loop_is_unstable_without_delay() {
     // Fed to the joints as plain torque (not the (3.3) decomposition of the preset), the
     // fixed-arm loop's large-Γ linearisation has a right-half-plane pair, and the simulation
     // diverges at zero delay.
-    let sc = fixed_arm(&["delay.input=0.0", "plant.input_form=\"torque\""]);
+    let sc = fixed_arm(&["delay.input_s=0.0", "plant.input_form=\"torque\""]);
     let lp = LtiLoop::from_scenario(&sc, InputForm::Torque).unwrap();
     let m = lti_margin(&lp, &MarginOptions::default()).unwrap();
     assert!(!m.nominally_stable, "{m:?}");
@@ -304,7 +304,7 @@ fn unsupported_scenarios_are_errors() {
         linearize_scenario(&ch4, InputForm::Torque),
         Err(LinearizeError::NotLagrangian(_))
     ));
-    let pred = fixed_arm(&["delay.predictor=0.06"]);
+    let pred = fixed_arm(&["delay.predictor_s=0.06"]);
     assert!(matches!(
         LtiLoop::from_scenario(&pred, InputForm::Torque),
         Err(LtiMarginError::PredictorDelay(_))
@@ -315,7 +315,7 @@ fn unsupported_scenarios_are_errors() {
 fn inertia_weighted_fixed_arm_tracks_at_zero_delay() {
     // The preset's (3.3) decomposition: the same arm is stable without delay, and its linear
     // loop is nominally stable with a positive exact delay margin.
-    let sc = fixed_arm(&["delay.input=0.0"]);
+    let sc = fixed_arm(&["delay.input_s=0.0"]);
     let lp = LtiLoop::from_scenario(&sc, InputForm::ComputedTorque).unwrap();
     let m = lti_margin(&lp, &MarginOptions::default()).unwrap();
     assert!(m.nominally_stable, "{m:?}");

@@ -67,12 +67,12 @@ fn grid_is_the_cartesian_product_with_the_first_parameter_slowest() {
     let spec = sw.spec();
     assert_eq!(spec.point_count(), 6);
     let expect = [
-        ["controller.gamma=1000.0", "controller.bandwidth=10"],
-        ["controller.gamma=1000.0", "controller.bandwidth=20"],
-        ["controller.gamma=10000.0", "controller.bandwidth=10"],
-        ["controller.gamma=10000.0", "controller.bandwidth=20"],
-        ["controller.gamma=100000.0", "controller.bandwidth=10"],
-        ["controller.gamma=100000.0", "controller.bandwidth=20"],
+        ["controller.gamma=1000.0", "controller.bandwidth_rad_s=10"],
+        ["controller.gamma=1000.0", "controller.bandwidth_rad_s=20"],
+        ["controller.gamma=10000.0", "controller.bandwidth_rad_s=10"],
+        ["controller.gamma=10000.0", "controller.bandwidth_rad_s=20"],
+        ["controller.gamma=100000.0", "controller.bandwidth_rad_s=10"],
+        ["controller.gamma=100000.0", "controller.bandwidth_rad_s=20"],
     ];
     for (i, e) in expect.iter().enumerate() {
         assert_eq!(spec.point_overrides(i), e, "point {i}");
@@ -89,7 +89,7 @@ fn grid_is_the_cartesian_product_with_the_first_parameter_slowest() {
         [
             "index",
             "controller.gamma",
-            "controller.bandwidth",
+            "controller.bandwidth_rad_s",
             "status",
             "rmsd_pct",
             "max_overshoot_pct",
@@ -129,11 +129,15 @@ fn one_and_two_threads_give_byte_identical_results_and_match_critical_delay() {
     let mut sims = 0;
     let mut delays = Vec::new();
     for (i, k) in ["10", "20"].iter().enumerate() {
-        let sc = lacs_scenario::load("ch4-3d", &[format!("controller.bandwidth={k}")]).unwrap();
+        let sc =
+            lacs_scenario::load("ch4-3d", &[format!("controller.bandwidth_rad_s={k}")]).unwrap();
         let cd = critical_delay(&sc, &cd_options()).unwrap();
         sims += cd.simulations + 1;
         assert_eq!(rows[i]["index"], i);
-        assert_eq!(rows[i]["controller.bandwidth"].as_f64(), k.parse().ok());
+        assert_eq!(
+            rows[i]["controller.bandwidth_rad_s"].as_f64(),
+            k.parse().ok()
+        );
         assert_eq!(
             rows[i]["critical_delay_s"].as_f64(),
             Some(cd.critical_delay_s)
@@ -163,7 +167,7 @@ fn one_and_two_threads_give_byte_identical_results_and_match_critical_delay() {
     let csv = String::from_utf8(std::fs::read(d1.join(RESULTS_CSV)).unwrap()).unwrap();
     assert_eq!(csv.lines().count(), 3);
     assert!(csv.starts_with(
-        "index,controller.bandwidth,critical_delay_s,first_unstable_s,non_monotone,simulations,\
+        "index,controller.bandwidth_rad_s,critical_delay_s,first_unstable_s,non_monotone,simulations,\
          rhs_evaluations,budget_exhausted,status,max_abs_final_error,diverged_at_s\n0,10,"
     ));
 }
@@ -509,9 +513,9 @@ fn bad_parameter_and_shard_specs_give_clear_errors() {
     // aliases resolve to scenario keys
     for (alias, key) in [
         ("gamma", "controller.gamma"),
-        ("bandwidth", "controller.bandwidth"),
-        ("input-delay", "delay.input"),
-        ("predictor-delay", "delay.predictor"),
+        ("bandwidth", "controller.bandwidth_rad_s"),
+        ("input-delay", "delay.input_s"),
+        ("predictor-delay", "delay.predictor_s"),
     ] {
         assert_eq!(Param::parse(&format!("{alias}=1,2")).unwrap().key, key);
     }
@@ -531,8 +535,8 @@ fn an_invalid_point_is_reported_with_its_key_before_anything_runs() {
             source,
         } => {
             assert_eq!(*index, 1);
-            assert_eq!(overrides, "controller.bandwidth=-5");
-            assert_eq!(source.key, "controller.bandwidth");
+            assert_eq!(overrides, "controller.bandwidth_rad_s=-5");
+            assert_eq!(source.key, "controller.bandwidth_rad_s");
         }
         other => panic!("{other}"),
     }

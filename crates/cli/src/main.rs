@@ -62,16 +62,16 @@ impl Overrides {
     pub fn to_set_list(&self) -> Vec<String> {
         let mut v = Vec::new();
         if let Some(x) = self.input_delay {
-            v.push(format!("delay.input={x:?}"));
+            v.push(format!("delay.input_s={x:?}"));
         }
         if let Some(x) = self.gamma {
             v.push(format!("controller.gamma={x:?}"));
         }
         if let Some(x) = self.bandwidth {
-            v.push(format!("controller.bandwidth={x:?}"));
+            v.push(format!("controller.bandwidth_rad_s={x:?}"));
         }
         if let Some(x) = self.horizon {
-            v.push(format!("simulation.horizon={x:?}"));
+            v.push(format!("simulation.horizon_s={x:?}"));
         }
         if let Some(x) = self.seed {
             v.push(format!("noise.seed={x}"));

@@ -206,7 +206,7 @@ fn network_overrides(ov: &Overrides) -> Result<Vec<String>> {
         v.push(format!("controller.gamma={x:?}"));
     }
     if let Some(x) = ov.bandwidth {
-        v.push(format!("controller.bandwidth={x:?}"));
+        v.push(format!("controller.bandwidth_rad_s={x:?}"));
     }
     if let Some(x) = ov.horizon {
         v.push(format!("simulation.horizon_s={x:?}"));

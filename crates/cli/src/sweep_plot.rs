@@ -119,16 +119,16 @@ mod tests {
     fn one_series_per_second_parameter_value() {
         let doc = json!({
             "spec": {"scenario_name": "ship-step",
-                     "params": [{"key": "controller.gamma"}, {"key": "controller.bandwidth"}]},
-            "columns": ["index", "controller.gamma", "controller.bandwidth", "status", "rmsd_pct"],
+                     "params": [{"key": "controller.gamma"}, {"key": "controller.bandwidth_rad_s"}]},
+            "columns": ["index", "controller.gamma", "controller.bandwidth_rad_s", "status", "rmsd_pct"],
             "rows": [
-                {"index": 0, "controller.gamma": 100.0, "controller.bandwidth": 10.0,
+                {"index": 0, "controller.gamma": 100.0, "controller.bandwidth_rad_s": 10.0,
                  "status": "completed", "rmsd_pct": 1.5},
-                {"index": 1, "controller.gamma": 100.0, "controller.bandwidth": 20.0,
+                {"index": 1, "controller.gamma": 100.0, "controller.bandwidth_rad_s": 20.0,
                  "status": "diverged", "rmsd_pct": null},
-                {"index": 2, "controller.gamma": 1e6, "controller.bandwidth": 10.0,
+                {"index": 2, "controller.gamma": 1e6, "controller.bandwidth_rad_s": 10.0,
                  "status": "completed", "rmsd_pct": 2.5},
-                {"index": 3, "controller.gamma": 1e6, "controller.bandwidth": 20.0,
+                {"index": 3, "controller.gamma": 1e6, "controller.bandwidth_rad_s": 20.0,
                  "status": "completed", "rmsd_pct": 3.5},
             ]
         });
@@ -137,7 +137,7 @@ mod tests {
         assert!(panel.log_x);
         assert_eq!(panel.y_label, "rmsd_pct");
         assert_eq!(panel.series.len(), 2);
-        assert_eq!(panel.series[0].label, "bandwidth = 10.0");
+        assert_eq!(panel.series[0].label, "bandwidth_rad_s = 10.0");
         assert_eq!(panel.series[0].x, vec![100.0, 1e6]);
         assert_eq!(panel.series[0].y, vec![1.5, 2.5]);
         assert!(panel.series[1].y[0].is_nan());

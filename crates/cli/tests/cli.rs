@@ -120,8 +120,8 @@ fn bad_scenarios_exit_2_with_line_and_key_and_leave_no_output() {
         ),
         (
             "delay.toml",
-            good.replace("input = 0.04", "input = -0.04"),
-            "delay.input",
+            good.replace("input_s = 0.04", "input_s = -0.04"),
+            "delay.input_s",
         ),
     ];
     for (name, text, needle) in cases {

@@ -10,7 +10,7 @@
 //! # Run a preset
 //!
 //! ```
-//! let sc = lacs::load("ship-sine", &["simulation.horizon=1".into()])?;
+//! let sc = lacs::load("ship-sine", &["simulation.horizon_s=1".into()])?;
 //! let record = lacs::run(&sc)?;
 //! assert_eq!(record.outcome().status(), "completed");
 //! println!("RMSD% per joint: {:?}", record.metrics.rmsd_pct);
@@ -26,7 +26,7 @@
 //! ```
 //! let heavy = lacs::load(
 //!     "ship-sine",
-//!     &["plant.arm.m_e=8.0".into(), "simulation.horizon=0.5".into()],
+//!     &["plant.arm.m_e=8.0".into(), "simulation.horizon_s=0.5".into()],
 //! )?;
 //! let mut fast = heavy.clone();
 //! fast.controller.gamma = 1e7;
@@ -62,7 +62,7 @@
 //!     }
 //! }
 //!
-//! let mut sc = lacs::load("ship-step", &["simulation.horizon=2".into()])?;
+//! let mut sc = lacs::load("ship-step", &["simulation.horizon_s=2".into()])?;
 //! sc.plant = PlantSpec::from_plant("pendulum", Pendulum { m: 1.0, l: 0.5, c: 0.1 });
 //! sc.initial_state = vec![0.0, 0.0];
 //! sc.controller.a_m = lacs::DMatrix::from_element(1, 1, -5.0);

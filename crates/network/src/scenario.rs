@@ -15,7 +15,7 @@
 //! [controller]
 //! gamma = 1e5
 //! a_m = [-15.0, -20.0, -10.0]   # diagonal (or full rows)
-//! bandwidth = 20.0
+//! bandwidth_rad_s = 20.0
 //! lambda = 1.0
 //! [leader]                      # leader mode
 //! index = 4
@@ -23,7 +23,7 @@
 //! [reference]
 //! q_d = [1.0, 1.2, 1.5]         # or joints = [{ amplitude = 1.0, freq_rad_s = 1.2 }, …]
 //! [simulation]
-//! horizon_s = 20.0              # also dt_s, rtol, atol, max_steps (default 400 000),
+//! horizon_s = 20.0              # also dt_out_s, rtol, atol, max_steps (default 400 000),
 //!                               # solver = "auto" (default) | "dormand-prince"
 //!                               #        | "rosenbrock-w" | "rodas4"
 //! ```
@@ -135,7 +135,7 @@ pub struct RawController {
     /// A_m,i (the same for every robot).
     pub a_m: Option<Spanned<RawMatrix>>,
     /// Filter bandwidth k (rad/s).
-    pub bandwidth: Option<Spanned<f64>>,
+    pub bandwidth_rad_s: Option<Spanned<f64>>,
     /// λ of (6.2).
     pub lambda: Option<Spanned<f64>>,
     /// θ_b.
@@ -189,7 +189,7 @@ pub struct RawSimulation {
     /// Horizon (s).
     pub horizon_s: Option<Spanned<f64>>,
     /// Output interval (s).
-    pub dt_s: Option<Spanned<f64>>,
+    pub dt_out_s: Option<Spanned<f64>>,
     /// Relative tolerance.
     pub rtol: Option<Spanned<f64>>,
     /// Absolute tolerance.
@@ -683,7 +683,7 @@ pub fn parse_network_scenario(
     let tuning = Tuning {
         gamma,
         a_m,
-        bandwidth_rad_s: cx.positive(&c.bandwidth, "controller.bandwidth", 20.0)?,
+        bandwidth_rad_s: cx.positive(&c.bandwidth_rad_s, "controller.bandwidth_rad_s", 20.0)?,
         lambda: cx.positive(&c.lambda, "controller.lambda", 1.0)?,
         theta_b: cx.positive(&c.theta_b, "controller.theta_b", 100.0)?,
         sigma_b: cx.positive(&c.sigma_b, "controller.sigma_b", 100.0)?,
@@ -782,7 +782,7 @@ pub fn parse_network_scenario(
     let defaults = SimOptions::default();
     let simulation = SimOptions {
         horizon_s: cx.positive(&s.horizon_s, "simulation.horizon_s", defaults.horizon_s)?,
-        dt_s: cx.positive(&s.dt_s, "simulation.dt_s", defaults.dt_s)?,
+        dt_s: cx.positive(&s.dt_out_s, "simulation.dt_out_s", defaults.dt_s)?,
         rtol: cx.positive(&s.rtol, "simulation.rtol", defaults.rtol)?,
         atol: cx.positive(&s.atol, "simulation.atol", defaults.atol)?,
         divergence_bound: defaults.divergence_bound,

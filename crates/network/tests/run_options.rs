@@ -61,11 +61,8 @@ fn max_steps_caps_the_run_and_is_validated() {
     assert_eq!(sc.simulation.max_steps, 50);
     let res = run_network(&sc).unwrap();
     assert!(!res.completed);
-    assert!(
-        res.outcome.starts_with("MaxStepsReached"),
-        "{}",
-        res.outcome
-    );
+    assert_eq!(res.run.outcome.status(), "step-budget-exhausted");
+    assert!(res.outcome.contains("step budget"), "{}", res.outcome);
     assert!(res.accepted_steps + res.rejected_steps <= 50);
     let full = parse_network_scenario("full.toml", BASE).unwrap();
     assert_eq!(full.simulation.max_steps, 400_000);

@@ -10,7 +10,7 @@ fn r_max(bandwidth: f64) -> (f64, f64, bool) {
     let sc = load_network_scenario(
         "net-consensus",
         &[
-            format!("controller.bandwidth={bandwidth}"),
+            format!("controller.bandwidth_rad_s={bandwidth}"),
             "simulation.horizon_s=5.0".into(),
             "simulation.max_steps=2000000".into(),
         ],

@@ -84,7 +84,7 @@ fn dormand_prince_and_auto_on_every_preset() {
             (
                 "k = 2π·20 rad/s",
                 vec![
-                    format!("controller.bandwidth={bandwidth_20_hz}"),
+                    format!("controller.bandwidth_rad_s={bandwidth_20_hz}"),
                     "simulation.max_steps=6000000".to_string(),
                 ],
             ),
@@ -129,7 +129,7 @@ fn converges_over(horizon: f64) {
     println!("net-sync, k = 2π·20 rad/s, {horizon} s");
     let run = |solver: &str, rtol: f64| {
         let sets = vec![
-            format!("controller.bandwidth={bandwidth_20_hz}"),
+            format!("controller.bandwidth_rad_s={bandwidth_20_hz}"),
             "simulation.max_steps=6000000".to_string(),
             format!("simulation.horizon_s={horizon}"),
             format!("simulation.rtol={rtol}"),
@@ -216,7 +216,7 @@ fn band_occupancy_of_the_dormand_prince_steps() {
     for sets in [
         vec![],
         vec![
-            format!("controller.bandwidth={bandwidth_20_hz}"),
+            format!("controller.bandwidth_rad_s={bandwidth_20_hz}"),
             "simulation.max_steps=6000000".to_string(),
         ],
     ] {

@@ -489,7 +489,7 @@ impl Study for Fig2_4 {
             let step = |reading: Reading, k: f64| {
                 load(
                     "ship-step",
-                    &[reading.set(), format!("controller.bandwidth={k}")],
+                    &[reading.set(), format!("controller.bandwidth_rad_s={k}")],
                 )
                 .and_then(|sc| run(&sc))
                 .map(|(_, m)| score(&m))
@@ -560,7 +560,7 @@ impl Study for Fig2_5 {
             let quick = ctx.quick && v.reading == Reading::Torque;
             let horizon = if quick { QUICK_SINE_HORIZON_S } else { 20.0 };
             let r = v
-                .scenario("ship-sine", &[format!("simulation.horizon={horizon}")])
+                .scenario("ship-sine", &[format!("simulation.horizon_s={horizon}")])
                 .and_then(|sc| run(&sc).map(|r| (sc, r)));
             let (sc, (res, m)) = match r {
                 Ok(r) => r,
@@ -804,7 +804,7 @@ impl Study for Fig2_6 {
         }
         .scenario(
             "ship-sine-delay-noise",
-            &[format!("controller.bandwidth={k_hz}")],
+            &[format!("controller.bandwidth_rad_s={k_hz}")],
         )
         .and_then(|sc| delayed.run(&sc));
         match (at_hz, at_rad) {
@@ -855,7 +855,7 @@ impl DelayedRuns {
     }
 
     fn overrides(&self) -> Vec<String> {
-        vec![format!("simulation.horizon={}", self.horizon)]
+        vec![format!("simulation.horizon_s={}", self.horizon)]
     }
 
     fn run(&self, sc: &Scenario) -> Result<(SimResult, RunMetrics, bool), String> {

@@ -299,8 +299,8 @@ impl Study for Sec3_1 {
         ];
         for (id, file, eps, pred, statement) in cases {
             let sc = match fixed_arm(&[
-                format!("delay.input={eps}"),
-                format!("delay.predictor={pred}"),
+                format!("delay.input_s={eps}"),
+                format!("delay.predictor_s={pred}"),
             ]) {
                 Ok(s) => s,
                 Err(e) => return StudyOutput::failed(study, "sec3.1-setup", &e),
@@ -331,7 +331,7 @@ impl Study for Sec3_1 {
             (
                 "sec3.1-critical-delay-bw10",
                 0.119,
-                vec!["controller.bandwidth=10.0".into()],
+                vec!["controller.bandwidth_rad_s=10.0".into()],
             ),
             (
                 "sec3.1-critical-delay-second-order",
@@ -733,7 +733,7 @@ impl Study for Fig2_7 {
             );
             return out;
         }
-        let base = match lacs_scenario::load("ship-step", &["simulation.horizon=20.0".into()]) {
+        let base = match lacs_scenario::load("ship-step", &["simulation.horizon_s=20.0".into()]) {
             Ok(s) => s,
             Err(e) => return StudyOutput::failed(study, "fig2.7-setup", &e.to_string()),
         };
@@ -802,7 +802,7 @@ impl Study for Fig2_7 {
         let mr_base = match lacs_scenario::load(
             "ship-step",
             &[
-                "simulation.horizon=20.0".into(),
+                "simulation.horizon_s=20.0".into(),
                 "controller.variant=\"model-reference\"".into(),
             ],
         ) {

@@ -47,8 +47,8 @@ fn sim_margin(
     quick: bool,
 ) -> Result<f64, String> {
     let sets = vec![
-        format!("controller.bandwidth={k:?}"),
-        format!("simulation.fixed_step={:?}", sim_step_s(k)),
+        format!("controller.bandwidth_rad_s={k:?}"),
+        format!("simulation.fixed_step_s={:?}", sim_step_s(k)),
         format!("plant.linear_part=\"{linear_part}\""),
         format!("reference={reference}"),
     ];
@@ -461,7 +461,7 @@ impl Study for Fig4_4 {
                 ("unit step", "{values=[1.0]}"),
                 (
                     "unit sine",
-                    "{channels=[{kind=\"sine\",amplitude=1.0,freq=1.0}]}",
+                    "{channels=[{kind=\"sine\",amplitude=1.0,freq_rad_s=1.0}]}",
                 ),
             ]
         };
@@ -612,11 +612,11 @@ impl Study for Fig4_5 {
                 ("y_d = 5", "{values=[5.0]}"),
                 (
                     "y_d = 5 sin t",
-                    "{channels=[{kind=\"sine\",amplitude=5.0,freq=1.0}]}",
+                    "{channels=[{kind=\"sine\",amplitude=5.0,freq_rad_s=1.0}]}",
                 ),
                 (
                     "y_d = 5(1 − e^(−0.2t)) sin 2t",
-                    "{channels=[{kind=\"growing-sine\",amplitude=5.0,rate=0.2,freq=2.0}]}",
+                    "{channels=[{kind=\"growing-sine\",amplitude=5.0,rate_1_s=0.2,freq_rad_s=2.0}]}",
                 ),
             ]
         };

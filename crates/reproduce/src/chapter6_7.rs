@@ -353,7 +353,7 @@ impl Study for Fig6_4 {
             let r20 = load(
                 "net-sync",
                 &[
-                    format!("controller.bandwidth={BANDWIDTH_20_HZ_RAD_S}"),
+                    format!("controller.bandwidth_rad_s={BANDWIDTH_20_HZ_RAD_S}"),
                     format!("simulation.max_steps={STIFF_MAX_STEPS}"),
                 ],
             )
@@ -584,7 +584,7 @@ impl Study for Fig7_2 {
         let r20 = load(
             "net-consensus",
             &[
-                format!("controller.bandwidth={BANDWIDTH_20_HZ_RAD_S}"),
+                format!("controller.bandwidth_rad_s={BANDWIDTH_20_HZ_RAD_S}"),
                 format!("simulation.max_steps={STIFF_MAX_STEPS}"),
             ],
         )
@@ -775,7 +775,7 @@ fn leader_figure(
         study,
         preset,
         &[
-            format!("controller.bandwidth={BANDWIDTH_20_HZ_RAD_S}"),
+            format!("controller.bandwidth_rad_s={BANDWIDTH_20_HZ_RAD_S}"),
             format!("simulation.max_steps={STIFF_MAX_STEPS}"),
         ],
         &format!("{caption}, k = 2π·20 rad/s"),

@@ -341,7 +341,12 @@ pub(crate) fn validate(
             FilterSpec::TransferFunction { num, den }
         }
         None => FilterSpec::FirstOrder {
-            bandwidth: cx.opt(&c.bandwidth, "controller.bandwidth", 10.0, Ctx::positive)?,
+            bandwidth: cx.opt(
+                &c.bandwidth_rad_s,
+                "controller.bandwidth_rad_s",
+                10.0,
+                Ctx::positive,
+            )?,
         },
     };
     let lambda = match &c.lambda {
@@ -433,8 +438,8 @@ pub(crate) fn validate(
         Some(d) => {
             let d = d.get_ref();
             (
-                cx.opt(&d.input, "delay.input", 0.0, Ctx::non_negative)?,
-                cx.opt(&d.predictor, "delay.predictor", 0.0, Ctx::non_negative)?,
+                cx.opt(&d.input_s, "delay.input_s", 0.0, Ctx::non_negative)?,
+                cx.opt(&d.predictor_s, "delay.predictor_s", 0.0, Ctx::non_negative)?,
             )
         }
         None => (0.0, 0.0),
@@ -482,7 +487,7 @@ pub(crate) fn validate(
         Some(nz) => {
             let nzr = nz.get_ref();
             let amplitude = cx.opt(&nzr.amplitude, "noise.amplitude", 0.0, Ctx::non_negative)?;
-            let hold_s = cx.opt(&nzr.hold, "noise.hold", 0.01, Ctx::positive)?;
+            let hold_s = cx.opt(&nzr.hold_s, "noise.hold_s", 0.01, Ctx::positive)?;
             let seed = match &nzr.seed {
                 Some(s) if *s.get_ref() < 0 => {
                     return Err(cx.err(s.span(), "noise.seed", "must be ≥ 0"));
@@ -518,11 +523,11 @@ pub(crate) fn validate(
         None => d.divergence_bound,
     };
     let simulation = SimOptions {
-        t_end: cx.opt(&s.horizon, "simulation.horizon", d.t_end, Ctx::positive)?,
-        dt_out: cx.opt(&s.dt_out, "simulation.dt_out", d.dt_out, Ctx::positive)?,
+        t_end: cx.opt(&s.horizon_s, "simulation.horizon_s", d.t_end, Ctx::positive)?,
+        dt_out: cx.opt(&s.dt_out_s, "simulation.dt_out_s", d.dt_out, Ctx::positive)?,
         rtol: cx.opt(&s.rtol, "simulation.rtol", d.rtol, Ctx::positive)?,
         atol: cx.opt(&s.atol, "simulation.atol", d.atol, Ctx::positive)?,
-        h_max: cx.opt(&s.h_max, "simulation.h_max", d.h_max, Ctx::positive)?,
+        h_max: cx.opt(&s.h_max_s, "simulation.h_max_s", d.h_max, Ctx::positive)?,
         divergence_bound,
         max_steps: match &s.max_steps {
             None => d.max_steps,
@@ -547,14 +552,14 @@ pub(crate) fn validate(
                 }
             },
         },
-        fixed_step: match &s.fixed_step {
-            Some(h) => Some(cx.positive(h, "simulation.fixed_step")?),
+        fixed_step: match &s.fixed_step_s {
+            Some(h) => Some(cx.positive(h, "simulation.fixed_step_s")?),
             None => None,
         },
     };
     if simulation.dt_out > simulation.t_end {
-        let span = s.dt_out.as_ref().map_or(0..0, |v| v.span());
-        return Err(cx.err(span, "simulation.dt_out", "must not exceed the horizon"));
+        let span = s.dt_out_s.as_ref().map_or(0..0, |v| v.span());
+        return Err(cx.err(span, "simulation.dt_out_s", "must not exceed the horizon"));
     }
 
     Ok(Scenario {
@@ -711,8 +716,8 @@ fn signal(cx: &Ctx, s: &Spanned<RawSignal>, i: usize) -> Result<Signal, Scenario
     };
     let allowed: &[&str] = match r.kind.get_ref().as_str() {
         "constant" => &["value"],
-        "sine" | "cosine" => &["amplitude", "freq", "phase", "offset"],
-        "growing-sine" => &["amplitude", "rate", "freq"],
+        "sine" | "cosine" => &["amplitude", "freq_rad_s", "phase_rad", "offset"],
+        "growing-sine" => &["amplitude", "rate_1_s", "freq_rad_s"],
         "ramp" => &["slope", "offset"],
         "sum" => &["terms"],
         other => {
@@ -726,10 +731,10 @@ fn signal(cx: &Ctx, s: &Spanned<RawSignal>, i: usize) -> Result<Signal, Scenario
     for (name, present) in [
         ("value", r.value.is_some()),
         ("amplitude", r.amplitude.is_some()),
-        ("freq", r.freq.is_some()),
-        ("phase", r.phase.is_some()),
+        ("freq_rad_s", r.freq_rad_s.is_some()),
+        ("phase_rad", r.phase_rad.is_some()),
         ("offset", r.offset.is_some()),
-        ("rate", r.rate.is_some()),
+        ("rate_1_s", r.rate_1_s.is_some()),
         ("slope", r.slope.is_some()),
         ("terms", r.terms.is_some()),
     ] {
@@ -755,8 +760,8 @@ fn signal(cx: &Ctx, s: &Spanned<RawSignal>, i: usize) -> Result<Signal, Scenario
             };
             Signal::Sine {
                 amplitude: need(&r.amplitude, "amplitude")?,
-                freq: need(&r.freq, "freq")?,
-                phase: or0(&r.phase, "phase")? + shift,
+                freq: need(&r.freq_rad_s, "freq_rad_s")?,
+                phase: or0(&r.phase_rad, "phase_rad")? + shift,
                 offset: or0(&r.offset, "offset")?,
             }
         }
@@ -777,8 +782,8 @@ fn signal(cx: &Ctx, s: &Spanned<RawSignal>, i: usize) -> Result<Signal, Scenario
         },
         "growing-sine" => Signal::GrowingSine {
             amplitude: need(&r.amplitude, "amplitude")?,
-            rate: need(&r.rate, "rate")?,
-            freq: need(&r.freq, "freq")?,
+            rate: need(&r.rate_1_s, "rate_1_s")?,
+            freq: need(&r.freq_rad_s, "freq_rad_s")?,
         },
         _ => Signal::Ramp {
             slope: need(&r.slope, "slope")?,

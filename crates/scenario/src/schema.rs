@@ -94,7 +94,7 @@ pub struct RawController {
     /// Projection tolerance ε (ν in Chapter 4).
     pub eps: Option<Spanned<f64>>,
     /// First-order filter bandwidth k (rad/s).
-    pub bandwidth: Option<Spanned<f64>>,
+    pub bandwidth_rad_s: Option<Spanned<f64>>,
     /// A general filter C(s) = num/den, overriding `bandwidth`.
     pub filter: Option<Spanned<RawFilter>>,
     /// λ (or Λ per channel) of the sliding variable (Lagrangian plants).
@@ -122,9 +122,9 @@ pub struct RawFilter {
 #[serde(deny_unknown_fields)]
 pub struct RawDelay {
     /// Input delay ε (s).
-    pub input: Option<Spanned<f64>>,
+    pub input_s: Option<Spanned<f64>>,
     /// Predictor delay (s).
-    pub predictor: Option<Spanned<f64>>,
+    pub predictor_s: Option<Spanned<f64>>,
 }
 
 /// `[reference]`: either `values` (constant) or `channels`.
@@ -152,13 +152,13 @@ pub struct RawSignal {
     /// Amplitude.
     pub amplitude: Option<Spanned<f64>>,
     /// Angular frequency (rad/s).
-    pub freq: Option<Spanned<f64>>,
+    pub freq_rad_s: Option<Spanned<f64>>,
     /// Phase (rad).
-    pub phase: Option<Spanned<f64>>,
+    pub phase_rad: Option<Spanned<f64>>,
     /// Offset.
     pub offset: Option<Spanned<f64>>,
     /// Growth rate (1/s).
-    pub rate: Option<Spanned<f64>>,
+    pub rate_1_s: Option<Spanned<f64>>,
     /// Slope (unit/s).
     pub slope: Option<Spanned<f64>>,
 }
@@ -170,7 +170,7 @@ pub struct RawNoise {
     /// Half-width of the uniform noise.
     pub amplitude: Option<Spanned<f64>>,
     /// Hold interval (s).
-    pub hold: Option<Spanned<f64>>,
+    pub hold_s: Option<Spanned<f64>>,
     /// Seed.
     pub seed: Option<Spanned<i64>>,
 }
@@ -180,19 +180,19 @@ pub struct RawNoise {
 #[serde(deny_unknown_fields)]
 pub struct RawSimulation {
     /// Horizon (s).
-    pub horizon: Option<Spanned<f64>>,
+    pub horizon_s: Option<Spanned<f64>>,
     /// Output interval (s).
-    pub dt_out: Option<Spanned<f64>>,
+    pub dt_out_s: Option<Spanned<f64>>,
     /// Relative tolerance.
     pub rtol: Option<Spanned<f64>>,
     /// Absolute tolerance.
     pub atol: Option<Spanned<f64>>,
     /// Largest step (s).
-    pub h_max: Option<Spanned<f64>>,
+    pub h_max_s: Option<Spanned<f64>>,
     /// Divergence bound on the monitored norm.
     pub divergence_bound: Option<Spanned<f64>>,
     /// Fixed RK4 step (s) instead of adaptive Dormand–Prince.
-    pub fixed_step: Option<Spanned<f64>>,
+    pub fixed_step_s: Option<Spanned<f64>>,
     /// Adaptive solver: `auto`, `dormand-prince`, `rosenbrock-w` or `rodas4`.
     pub solver: Option<Spanned<String>>,
     /// Step budget.

@@ -58,8 +58,8 @@ fn ship_arm_from_its_energies_closes_the_same_loop_as_the_built_in() {
         "controller.kind=\"pd\"",
         "controller.kp=400.0",
         "controller.kd=40.0",
-        "simulation.horizon=5.0",
-        "simulation.fixed_step=2e-4",
+        "simulation.horizon_s=5.0",
+        "simulation.fixed_step_s=2e-4",
     ];
     let eq = with(SHIP_ARM, &set);
     let built_in = load("ship-sine", &set.map(String::from)).unwrap();
@@ -70,9 +70,9 @@ fn ship_arm_from_its_energies_closes_the_same_loop_as_the_built_in() {
 
     // the adaptive loop of Fig 2.5 (Γ = 1e6) over its first 30 ms
     let set = [
-        "simulation.horizon=0.03",
-        "simulation.dt_out=0.001",
-        "simulation.fixed_step=5e-5",
+        "simulation.horizon_s=0.03",
+        "simulation.dt_out_s=0.001",
+        "simulation.fixed_step_s=5e-5",
     ];
     let (a, b) = (
         run(&with(SHIP_ARM, &set)),
@@ -93,8 +93,8 @@ fn the_fast_adaptation_transient_amplifies_rounding_level_differences() {
     // 1 s; so does any pair of implementations that round differently.
     let set = |q1: &str| {
         [
-            "simulation.horizon=1.0".to_string(),
-            "simulation.fixed_step=5e-5".to_string(),
+            "simulation.horizon_s=1.0".to_string(),
+            "simulation.fixed_step_s=5e-5".to_string(),
             format!("plant.initial_q=[{q1}, 0.5, 0.5]"),
         ]
     };
@@ -106,7 +106,7 @@ fn the_fast_adaptation_transient_amplifies_rounding_level_differences() {
 
 #[test]
 fn cart_pole_runs_under_the_adaptive_controller_and_reports_its_model() {
-    let sc = with(CART_POLE, &["simulation.horizon=5.0"]);
+    let sc = with(CART_POLE, &["simulation.horizon_s=5.0"]);
     let res = run(&sc);
     assert!(res.outcome.is_completed(), "{}", res.outcome);
     let y = &res.trajectory.y[0];
@@ -180,7 +180,7 @@ a_m = [[-1.0, 0.0], [0.0, -2.0]]
 [reference]
 values = [1.0]
 [simulation]
-horizon = 2.0
+horizon_s = 2.0
 "#;
     let sc = parse("ss.toml", text).unwrap();
     let d = sc.plant.output_matrix().unwrap();

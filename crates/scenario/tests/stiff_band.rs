@@ -9,7 +9,7 @@ fn run(solver: &str) -> lacs_sim::SimResult {
         "ship-sine",
         &[
             format!("simulation.solver={solver}"),
-            "simulation.horizon=2.0".into(),
+            "simulation.horizon_s=2.0".into(),
         ],
     )
     .unwrap();

@@ -9,9 +9,9 @@ model = "ch4-3d"
 [controller]
 gamma = 1e5
 a_m = -2.0
-bandwidth = 10.0
+bandwidth_rad_s = 10.0
 [delay]
-input = 0.04
+input_s = 0.04
 [reference]
 values = [1.0, 1.0, 1.0]
 "#;
@@ -53,7 +53,10 @@ fn syntax_error_has_line_and_column() {
 
 #[test]
 fn unknown_key_is_rejected_with_its_name_and_line() {
-    let text = BASE.replace("bandwidth = 10.0", "bandwidth = 10.0\ngama = 3.0");
+    let text = BASE.replace(
+        "bandwidth_rad_s = 10.0",
+        "bandwidth_rad_s = 10.0\ngama = 3.0",
+    );
     let e = err(&text);
     assert_eq!(e.key, "controller.gama");
     assert_eq!(e.line, line_of(&text, "gama"));
@@ -87,17 +90,17 @@ fn non_hurwitz_a_m_and_a_sp_are_rejected() {
 #[test]
 fn negative_delay_gamma_and_bounds_are_rejected() {
     for (from, to, key) in [
-        ("input = 0.04", "input = -0.01", "delay.input"),
+        ("input_s = 0.04", "input_s = -0.01", "delay.input_s"),
         ("gamma = 1e5", "gamma = 0.0", "controller.gamma"),
         ("gamma = 1e5", "gamma = nan", "controller.gamma"),
         (
-            "bandwidth = 10.0",
-            "bandwidth = 10.0\ntheta_b = -1.0",
+            "bandwidth_rad_s = 10.0",
+            "bandwidth_rad_s = 10.0\ntheta_b = -1.0",
             "controller.theta_b",
         ),
         (
-            "bandwidth = 10.0",
-            "bandwidth = 10.0\neps = 200.0",
+            "bandwidth_rad_s = 10.0",
+            "bandwidth_rad_s = 10.0\neps = 200.0",
             "controller.eps",
         ),
     ] {
@@ -110,10 +113,10 @@ fn negative_delay_gamma_and_bounds_are_rejected() {
 
 #[test]
 fn horizon_must_be_positive() {
-    let text = format!("{BASE}\n[simulation]\nhorizon = 0.0\n");
+    let text = format!("{BASE}\n[simulation]\nhorizon_s = 0.0\n");
     let e = err(&text);
-    assert_eq!(e.key, "simulation.horizon");
-    assert_eq!(e.line, line_of(&text, "horizon = 0.0"));
+    assert_eq!(e.key, "simulation.horizon_s");
+    assert_eq!(e.line, line_of(&text, "horizon_s = 0.0"));
 }
 
 #[test]
@@ -126,7 +129,7 @@ fn unknown_model_lists_the_known_ones() {
 #[test]
 fn improper_filter_is_rejected() {
     let text = BASE.replace(
-        "bandwidth = 10.0",
+        "bandwidth_rad_s = 10.0",
         "filter = { num = [1.0, 0.0], den = [1.0, 1.0] }",
     );
     assert_eq!(err(&text).key, "controller.filter");
@@ -136,10 +139,10 @@ fn improper_filter_is_rejected() {
 fn signal_channels_are_checked() {
     let text = BASE.replace(
         "values = [1.0, 1.0, 1.0]",
-        "channels = [{ kind = \"sine\", amplitude = 1.0, freq = 0.4 }, { kind = \"cosine\", amplitude = 1.0, freq = 0.4 }, { kind = \"sine\", amplitude = 1.0 }]",
+        "channels = [{ kind = \"sine\", amplitude = 1.0, freq_rad_s = 0.4 }, { kind = \"cosine\", amplitude = 1.0, freq_rad_s = 0.4 }, { kind = \"sine\", amplitude = 1.0 }]",
     );
     let e = err(&text);
-    assert_eq!(e.key, "reference.channels[2].freq");
+    assert_eq!(e.key, "reference.channels[2].freq_rad_s");
     let text = BASE.replace("values = [1.0, 1.0, 1.0]", "channels = [{ kind = \"square\" }, { kind = \"constant\", value = 1.0 }, { kind = \"constant\", value = 1.0 }]");
     assert_eq!(err(&text).key, "reference.channels[0].kind");
 }
@@ -148,13 +151,13 @@ fn signal_channels_are_checked() {
 fn overrides_apply_and_bad_overrides_are_located() {
     let sc = load(
         "ch4-3d",
-        &["controller.gamma=1e6".into(), "delay.input=0.05".into()],
+        &["controller.gamma=1e6".into(), "delay.input_s=0.05".into()],
     )
     .unwrap();
     assert_eq!(sc.controller.gamma, 1e6);
     assert_eq!(sc.input_delay_s, 0.05);
-    let e = load("ch4-3d", &["delay.input=-1".into()]).unwrap_err();
-    assert_eq!(e.key, "delay.input");
+    let e = load("ch4-3d", &["delay.input_s=-1".into()]).unwrap_err();
+    assert_eq!(e.key, "delay.input_s");
     assert!(e.source_name.contains("--set"));
     let e = load("ch4-3d", &["controller.gammma=3".into()]).unwrap_err();
     assert_eq!(e.key, "controller.gammma");
