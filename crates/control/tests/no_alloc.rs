@@ -1,35 +1,12 @@
 //! The per-right-hand-side methods allocate nothing: counted with a wrapping global allocator.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use lacs_alloc_count::{CountingAllocator, allocations};
 
 use lacs_control::{AdaptiveController, AdaptiveParams, LowPassFilter, Variant};
 use nalgebra::{DMatrix, DVector};
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards every call to the system allocator unchanged; only counts allocations.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn control_and_derivative_do_not_allocate() {
@@ -41,9 +18,9 @@ fn control_and_derivative_do_not_allocate() {
     p.variant = Variant::ModelReference;
     let model_ref = AdaptiveController::new(p).unwrap();
     // The counter is live: an allocation is seen.
-    let probe_before = ALLOCATIONS.load(Ordering::SeqCst);
+    let probe_before = allocations();
     let probe = std::hint::black_box(vec![1u8; 16]);
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > probe_before);
+    assert!(allocations() > probe_before);
     drop(probe);
     let r = [0.2, -0.1, 0.1];
     let y_d = [1.0, 1.0, 1.0];
@@ -54,13 +31,13 @@ fn control_and_derivative_do_not_allocate() {
         let mut xc = vec![0.01; c.state_dim()];
         xc[3] = 99.95;
         let mut dxc = vec![0.0; c.state_dim()];
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = allocations();
         for _ in 0..100 {
             c.control(&xc, 0.5, &y_d, &mut u);
             c.derivative(&xc, &r, 0.5, &u, &y_d, &mut dxc);
             c.prediction_error(&xc, &r, &mut err);
         }
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        let after = allocations();
         assert_eq!(after, before, "allocations during evaluation");
         assert!(dxc.iter().all(|v| v.is_finite()));
     }

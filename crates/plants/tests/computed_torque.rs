@@ -4,8 +4,7 @@
 //! states away from the origin, with the platform forces acting (t > 0). It allocates nothing
 //! per call.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use lacs_alloc_count::{CountingAllocator, allocations};
 
 use lacs_plants::chapter4::{Chapter4Plant, Example, LinearPart};
 use lacs_plants::error::PlantError;
@@ -16,29 +15,8 @@ use lacs_plants::ship_arms::ShipArms;
 use lacs_plants::urdf_arm::{Platform, UrdfArm};
 use lacs_plants::{Channel, Measurement, Plant};
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `System.alloc` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 fn plants() -> Vec<Box<dyn Plant>> {
     let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm3.urdf");
@@ -66,8 +44,6 @@ fn accel_indices(p: &dyn Plant) -> Vec<usize> {
     }
 }
 
-// One test function only, for the allocation count: the harness runs tests on threads, and another
-// test's allocations would be counted here.
 #[test]
 fn computed_torque_inverts_the_dynamics_without_allocating() {
     abstract_plants_offer_no_model_and_lengths_are_checked();
@@ -100,11 +76,11 @@ fn computed_torque_inverts_the_dynamics_without_allocating() {
         let x: Vec<f64> = (0..nx).map(|i| 0.05 * i as f64).collect();
         let accel = vec![0.5; idx.len()];
         p.model_torque(0.0, &x, &accel, &mut u).unwrap();
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = allocations();
         for k in 0..100 {
             p.model_torque(0.01 * k as f64, &x, &accel, &mut u).unwrap();
         }
-        let n = ALLOCATIONS.load(Ordering::SeqCst) - before;
+        let n = allocations() - before;
         assert_eq!(n, 0, "{} allocated in model_torque", p.name());
     }
 }

@@ -4,8 +4,8 @@
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use lacs_alloc_count::CountingAllocator;
+use lacs_alloc_count::allocations as allocated;
 
 use common::specs;
 use lacs_plants::Plant;
@@ -16,29 +16,8 @@ use lacs_plants::ship_arm::ShipArm;
 use lacs_plants::ship_arms::ShipArms;
 use lacs_plants::urdf_arm::{Platform, UrdfArm};
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `System.alloc` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 /// Allocations made by 100 rhs calls at varying t after one warm-up call.
 fn allocations(plant: &dyn Plant) -> usize {
@@ -48,17 +27,15 @@ fn allocations(plant: &dyn Plant) -> usize {
     let u: Vec<f64> = (0..plant.input_dim()).map(|i| 1.0 + i as f64).collect();
     let mut dx = vec![0.0; plant.state_dim()];
     plant.rhs(0.0, &x, &u, &mut dx);
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocated();
     for k in 0..100 {
         plant.rhs(0.01 * k as f64, &x, &u, &mut dx);
     }
-    let n = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    let n = allocated() - before;
     assert!(dx.iter().all(|v| v.is_finite()), "{}", plant.name());
     n
 }
 
-// One test function only: the harness runs tests on threads, and another test's allocations
-// would be counted here.
 #[test]
 fn rhs_allocates_nothing_per_call() {
     let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm3.urdf");
@@ -80,23 +57,19 @@ fn rhs_allocates_nothing_per_call() {
     let mut u = [0.0; 3];
     ship.model_torque(0.0, &x, &[1.0, 2.0, 3.0], &mut u)
         .unwrap();
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocated();
     for k in 0..100 {
         ship.model_torque(0.01 * k as f64, &x, &[1.0, 2.0, 3.0], &mut u)
             .unwrap();
     }
-    assert_eq!(
-        ALLOCATIONS.load(Ordering::SeqCst) - before,
-        0,
-        "model_torque allocated"
-    );
+    assert_eq!(allocated() - before, 0, "model_torque allocated");
 
     let ch4 = StateSpacePlant::new(&specs::state_space("ch4_3d.toml")).unwrap();
     assert_eq!(allocations(&ch4), 0, "{} allocated in rhs", ch4.name());
     let mut jac = nalgebra::DMatrix::zeros(3, 3);
     ch4.state_jacobian(0.0, &[0.1, 0.2, 0.3], &[1.0, 2.0, 3.0], &mut jac)
         .unwrap();
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocated();
     for k in 0..100 {
         ch4.state_jacobian(
             0.01 * k as f64,
@@ -106,9 +79,5 @@ fn rhs_allocates_nothing_per_call() {
         )
         .unwrap();
     }
-    assert_eq!(
-        ALLOCATIONS.load(Ordering::SeqCst) - before,
-        0,
-        "state_jacobian allocated"
-    );
+    assert_eq!(allocated() - before, 0, "state_jacobian allocated");
 }

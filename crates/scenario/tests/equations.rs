@@ -207,3 +207,55 @@ fn chapter_4_system_from_equations_closes_the_same_loop_as_the_built_in() {
         "state-space equations vs built-in differ by {d:.2e}"
     );
 }
+
+#[test]
+fn the_cart_pole_example_conserves_energy_uncontrolled() {
+    // the example without pivot friction, u = 0, from a tilted pole with the cart moving:
+    // T + U of the derived model stays constant (RK4, h = 1e-4 s, 10 s)
+    let sc = with(CART_POLE, &["plant.parameters.c_th=0.0"]);
+    let plant = sc.plant.build().unwrap();
+    let energy = |x: &[f64]| {
+        let ins = plant.inspect(&x[..2], &x[2..]).unwrap();
+        ins.kinetic_energy + ins.potential_energy
+    };
+    let mut x = vec![0.0, 0.8, 0.3, -0.5];
+    let e0 = energy(&x);
+    let (h, u) = (1e-4, [0.0]);
+    let f = |x: &[f64]| {
+        let mut dx = vec![0.0; 4];
+        plant.rhs(0.0, x, &u, &mut dx);
+        dx
+    };
+    let mut worst = 0.0f64;
+    let mut swing = 0.0f64;
+    for _ in 0..100_000 {
+        let k1 = f(&x);
+        let k2 = f(&x
+            .iter()
+            .zip(&k1)
+            .map(|(a, k)| a + 0.5 * h * k)
+            .collect::<Vec<_>>());
+        let k3 = f(&x
+            .iter()
+            .zip(&k2)
+            .map(|(a, k)| a + 0.5 * h * k)
+            .collect::<Vec<_>>());
+        let k4 = f(&x
+            .iter()
+            .zip(&k3)
+            .map(|(a, k)| a + h * k)
+            .collect::<Vec<_>>());
+        for i in 0..4 {
+            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        worst = worst.max((energy(&x) - e0).abs());
+        swing = swing.max(x[1].abs());
+    }
+    let scale = e0.abs();
+    assert!(
+        worst / scale < 1e-8,
+        "energy drift {:.2e} of {scale:.3} J",
+        worst
+    );
+    assert!(swing > 0.7, "the pole swings (max |θ| = {swing})");
+}
