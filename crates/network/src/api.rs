@@ -1,5 +1,5 @@
-//! The entry points the command line and the reproduction studies call: graph facts, stability
-//! conditions, scenario loading and running.
+//! The entry points the command line and the reproduction studies call: stability conditions,
+//! building and running the loop of a validated scenario.
 
 use std::time::Instant;
 
@@ -11,23 +11,12 @@ use serde::Serialize;
 
 use crate::conditions::{ConditionInputs, Conditions, conditions};
 use crate::error::NetworkError;
-use crate::graph::GraphInfo;
 use crate::links::Links;
 use crate::metrics::{NetworkMetrics, network_metrics};
 use crate::network_loop::{NetworkConfig, NetworkLoop, RobotMap};
 use crate::run::{NetworkRun, simulate};
-use crate::scenario::{NetworkScenario, PlantModel, load_graph};
+use crate::scenario::{NetworkScenario, PlantModel};
 use crate::testbed::ArmsOnPlatform;
-
-/// Facts of a graph preset (`fig6-3a`, `fig7-1a`, `fig7-1b`), graph file or network scenario
-/// file (`lacs graph info`).
-///
-/// # Errors
-/// [`NetworkError::Scenario`] for an unknown preset or a bad file (with line and key),
-/// [`NetworkError::Numerics`] if the eigenvalue iteration fails.
-pub fn graph_info(preset_or_path: &str) -> Result<GraphInfo, NetworkError> {
-    load_graph(preset_or_path)?.info()
-}
 
 /// The Razumikhin and Lyapunov–Krasovskii conditions for a scenario's graph, A_m, k and T
 /// (`lacs network conditions`). A time-varying delay is checked at its upper bound; per-edge
@@ -92,7 +81,7 @@ pub struct NetworkResult {
 /// for sizes that disagree.
 pub fn build_network_loop(scenario: &NetworkScenario) -> Result<NetworkLoop, NetworkError> {
     let (plant, x0): (Box<dyn Plant>, Vec<f64>) = match scenario.plant {
-        PlantModel::ShipArms => {
+        PlantModel::Ship4Arms => {
             let mut params = ShipArmsParams::table_6_1();
             params.q0 = scenario.q0.iter().map(|q| [q[0], q[1], q[2]]).collect();
             let p = ShipArms::new(params)

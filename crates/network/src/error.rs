@@ -1,7 +1,6 @@
 //! Error values of the network crate.
 
 use lacs_control::ControlError;
-use lacs_scenario::ScenarioError;
 
 /// Everything that can go wrong when building, checking or running a network.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -29,13 +28,4 @@ pub enum NetworkError {
     /// An eigenvalue or Lyapunov computation failed.
     #[error("numerics: {0}")]
     Numerics(String),
-    /// A scenario or graph file that cannot be used, with its location.
-    #[error("{0}")]
-    Scenario(Box<ScenarioError>),
-}
-
-impl From<ScenarioError> for NetworkError {
-    fn from(e: ScenarioError) -> Self {
-        NetworkError::Scenario(Box::new(e))
-    }
 }

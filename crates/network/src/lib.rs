@@ -4,7 +4,8 @@
 //! (synchronisation (6.2), (6.13), (6.19)–(6.24); the alternate design (6.123); consensus
 //! (7.1); leader–follower (7.35)), their stability conditions (Razumikhin (6.55),
 //! Lyapunov–Krasovskii (6.67)–(6.70); the filter-bandwidth condition of the consensus reference
-//! loop (7.3)–(7.5), [`bandwidth`]), metrics, and network scenario files with presets.
+//! loop (7.3)–(7.5), [`bandwidth`]), metrics, and the validated scenario they run
+//! ([`NetworkScenario`], plain data; the files and presets are read by `lacs_scenario`).
 //!
 //! Each robot runs its own `lacs_control::AdaptiveController` (predictor, projection laws,
 //! filter); the whole team and its platform form one DDE integrated by `lacs_dde`, whose dense
@@ -13,8 +14,8 @@
 //! conditions are written here; eigenvalues go to `faer` through `lacs_lti`, the Lyapunov
 //! equation to `lacs_control`.
 //!
-//! Entry points for the command line: [`graph_info`], [`network_conditions`],
-//! [`load_network_scenario`], [`run_network`].
+//! Entry points for the command line: [`Digraph::info`], [`network_conditions`],
+//! [`run_network`].
 #![warn(missing_docs)]
 
 pub mod api;
@@ -32,13 +33,11 @@ pub mod scenario;
 pub mod testbed;
 
 pub use api::{
-    NetworkResult, build_network_loop, build_network_loop_on, graph_info, network_conditions,
-    run_network, run_network_loop,
+    NetworkResult, build_network_loop, build_network_loop_on, network_conditions, run_network,
+    run_network_loop,
 };
 pub use conditions::Conditions;
 pub use error::NetworkError;
 pub use graph::{Digraph, Edge, GraphInfo};
 pub use metrics::NetworkMetrics;
-pub use scenario::{
-    NETWORK_PRESETS, NetworkScenario, is_network_source, load_network_scenario, network_source_text,
-};
+pub use scenario::{NetworkScenario, PlantModel, Tuning};

@@ -43,8 +43,11 @@ pub struct NetworkMetrics {
     pub follower_lag_s: Option<Vec<Option<f64>>>,
     /// Per joint, |q_leader − q_d| at the end of the run (leader mode).
     pub leader_final_error: Option<Vec<f64>>,
-    /// Largest |u| over robots, joints and samples (N m).
-    pub max_abs_u: f64,
+    /// Per control input (robot-major: robot 1's joints, then robot 2's, …), the largest |u|
+    /// over the samples (N m).
+    pub max_abs_u: Vec<f64>,
+    /// Time the run reached (s): the horizon, or where it stopped early.
+    pub final_time_s: f64,
 }
 
 /// The time shift τ ∈ [0, max_lag_s] for which `follower(t)` best matches `leader(t − τ)`
@@ -209,8 +212,8 @@ pub fn network_metrics(
         .u
         .iter()
         .flatten()
-        .flatten()
-        .fold(0.0, |m: f64, v| m.max(v.abs()));
+        .map(|u| u.iter().fold(0.0, |m: f64, v| m.max(v.abs())))
+        .collect();
     NetworkMetrics {
         sync_error,
         tracking_rmsd_pct,
@@ -223,6 +226,7 @@ pub fn network_metrics(
         follower_lag_s,
         leader_final_error,
         max_abs_u,
+        final_time_s: run.t.last().copied().unwrap_or(0.0),
     }
 }
 

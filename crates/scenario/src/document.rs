@@ -24,7 +24,7 @@ pub(crate) struct Document<'t> {
 /// Parses `text` and splits off the keys of `[plant]` that its model's catalog entry owns. A
 /// key owned only by other models is refused here, naming the models that take it.
 pub(crate) fn read<'t>(cx: &Ctx<'t>) -> Result<Document<'t>, ScenarioError> {
-    let mut root = DeTable::parse(cx.text).map_err(|e| toml_error(cx, &e, ""))?;
+    let mut root = parse(cx)?;
     let mut owned = DeTable::new();
     let mut entry = None;
     let mut model_span = 0..0;
@@ -72,6 +72,11 @@ pub(crate) fn read<'t>(cx: &Ctx<'t>) -> Result<Document<'t>, ScenarioError> {
         model_span,
         owned: Spanned::new(owned_span, owned),
     })
+}
+
+/// Parses `text` into a spanned tree (no plant keys split off: network files).
+pub(crate) fn parse<'t>(cx: &Ctx<'t>) -> Result<Spanned<DeTable<'t>>, ScenarioError> {
+    DeTable::parse(cx.text).map_err(|e| toml_error(cx, &e, ""))
 }
 
 /// Deserializes a spanned table into `T`; `prefix` is the table's dotted key, for the error.

@@ -1,27 +1,124 @@
-//! Scenario files: the TOML schema, validation with located errors, built-in presets, `--set`
-//! overrides, and the wiring of a validated scenario into a closed loop.
+//! Scenario files, one reader for every kind: single-robot files (Chapter 4 systems, robots,
+//! plants from equations) and network files (Chapters 6–7). The TOML schema, validation with
+//! located errors (one validator per section, shared by both kinds: [`sections`]), built-in
+//! presets, `--set` overrides, and the wiring of a validated single-robot scenario into a closed
+//! loop.
 //!
 //! ```
 //! let sc = lacs_scenario::load("ch4-3d", &[]).unwrap();
 //! assert_eq!(sc.controller.gamma, 1e5);
+//! let net = lacs_scenario::load_network("net-sync", &[]).unwrap();
+//! assert_eq!(net.tuning.bandwidth_rad_s, 20.0);
+//! assert_eq!(lacs_scenario::kind_of("net-sync"), lacs_scenario::Kind::Network);
 //! ```
 
 pub mod catalog;
 mod ctx;
 mod document;
 pub mod error;
+pub mod network;
 pub mod presets;
 pub mod scenario;
 pub mod schema;
+pub mod sections;
 
 pub use error::ScenarioError;
+pub use lacs_network::NetworkScenario;
 pub use scenario::{BuildError, ControllerKind, ControllerSpec, FilterSpec, PlantSpec, Scenario};
+
+/// The kind of a scenario file: it decides which sections and keys the file takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// One plant and one controller: Chapter 4 systems, robots, plants from equations.
+    Robot,
+    /// A team of arms over a communication graph (`mode` and `[graph]`).
+    Network,
+}
+
+impl Kind {
+    /// The kind in words, as errors name it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Robot => "single-robot",
+            Kind::Network => "network",
+        }
+    }
+}
+
+/// A validated scenario of either kind.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Loaded {
+    /// A single-robot scenario.
+    Robot(Box<Scenario>),
+    /// A network scenario.
+    Network(Box<NetworkScenario>),
+}
+
+/// The kind of a preset or file: network presets, and TOML files with a top-level `mode` key
+/// or `[graph]` table, are networks; everything else (including a missing file or text that is
+/// not TOML, which the single-robot reader then reports) is read as a single-robot file.
+pub fn kind_of(preset_or_path: &str) -> Kind {
+    if presets::NETWORK_PRESETS
+        .iter()
+        .any(|p| p.name == preset_or_path)
+    {
+        return Kind::Network;
+    }
+    if presets::PRESETS.iter().any(|p| p.name == preset_or_path) {
+        return Kind::Robot;
+    }
+    let Ok(text) = std::fs::read_to_string(preset_or_path) else {
+        return Kind::Robot;
+    };
+    kind_of_text(&text)
+}
+
+/// The kind of scenario text (see [`kind_of`]).
+fn kind_of_text(text: &str) -> Kind {
+    match toml::from_str::<toml::Table>(text) {
+        Ok(t) if t.get("graph").is_some_and(toml::Value::is_table) || t.contains_key("mode") => {
+            Kind::Network
+        }
+        _ => Kind::Robot,
+    }
+}
+
+/// Loads a preset or file of either kind, applies `key.path=value` overrides, and validates it
+/// with the reader of its kind ([`kind_of`]).
+pub fn load_any(preset_or_path: &str, overrides: &[String]) -> Result<Loaded, ScenarioError> {
+    Ok(match kind_of(preset_or_path) {
+        Kind::Robot => Loaded::Robot(Box::new(load(preset_or_path, overrides)?)),
+        Kind::Network => Loaded::Network(Box::new(load_network(preset_or_path, overrides)?)),
+    })
+}
+
+/// Parses and validates network scenario text; `source_name` names it in errors
+/// ([`network::parse`]).
+pub fn parse_network(source_name: &str, text: &str) -> Result<NetworkScenario, ScenarioError> {
+    network::parse(source_name, text)
+}
+
+/// Loads a network preset or file, applies `key.path=value` overrides, and validates.
+///
+/// With overrides, errors point into the effective document (its name says so).
+pub fn load_network(
+    preset_or_path: &str,
+    overrides: &[String],
+) -> Result<NetworkScenario, ScenarioError> {
+    let (source, text) = source_text(preset_or_path)?;
+    if overrides.is_empty() {
+        return network::parse(&source, &text);
+    }
+    let effective = apply_overrides(&source, &text, overrides)?;
+    network::parse(&format!("{source} (with --set overrides)"), &effective)
+}
 
 use catalog::PlantInput;
 use ctx::Ctx;
 use schema::RawScenario;
 
-/// Parses and validates scenario text. `source_name` names the file (or preset) in errors.
+/// Parses and validates single-robot scenario text. `source_name` names the file (or preset) in
+/// errors.
 ///
 /// The plant's own keys go to its catalog entry; every other section has one validator.
 pub fn parse(source_name: &str, text: &str) -> Result<Scenario, ScenarioError> {
@@ -51,7 +148,8 @@ pub fn parse(source_name: &str, text: &str) -> Result<Scenario, ScenarioError> {
     scenario::validate(&raw, plant, &cx)
 }
 
-/// Loads a preset name or a file path, applies `key.path=value` overrides, and validates.
+/// Loads a single-robot preset name or file path, applies `key.path=value` overrides, and
+/// validates.
 ///
 /// With overrides the document is re-serialised after they are applied, and errors point into
 /// that effective document (its name says so); without, they point into the file itself.
@@ -64,14 +162,14 @@ pub fn load(preset_or_path: &str, overrides: &[String]) -> Result<Scenario, Scen
     parse(&format!("{source} (with --set overrides)"), &effective)
 }
 
-/// The TOML text of a preset or file, with the name to use in errors.
+/// The TOML text of a preset (of either kind) or file, with the name to use in errors.
 pub fn source_text(preset_or_path: &str) -> Result<(String, String), ScenarioError> {
     if let Some(p) = presets::find(preset_or_path) {
         return Ok((format!("preset:{}", p.name), p.toml.to_string()));
     }
     let path = std::path::Path::new(preset_or_path);
     if !path.exists() {
-        let names: Vec<&str> = presets::PRESETS.iter().map(|p| p.name).collect();
+        let names: Vec<&str> = presets::all().map(|p| p.name).collect();
         return Err(ScenarioError::at(
             preset_or_path,
             "",
@@ -132,9 +230,14 @@ pub fn apply_overrides(
 
 /// The scenario's TOML as `lacs scenario show` prints it: the text itself, with every physical
 /// parameter of the plant the text leaves at its default written out in `[plant]` (with its
-/// unit and meaning), so a copied preset shows everything that can be changed.
+/// unit and meaning), so a copied preset shows everything that can be changed. A network
+/// scenario is validated and printed as written.
 pub fn show(preset_or_path: &str) -> Result<String, ScenarioError> {
     let (source, text) = source_text(preset_or_path)?;
+    if kind_of_text(&text) == Kind::Network {
+        network::parse(&source, &text)?;
+        return Ok(text);
+    }
     let sc = parse(&source, &text)?;
     let cx = Ctx {
         source: &source,

@@ -1,5 +1,6 @@
 //! Built-in scenarios, compiled into the binary as TOML text (so `lacs scenario show` prints
-//! exactly what `lacs run` accepts).
+//! exactly what `lacs run` accepts): single-robot presets and network presets, both read by the
+//! one reader of this crate.
 
 /// A built-in scenario.
 #[derive(Debug, Clone, Copy)]
@@ -10,7 +11,7 @@ pub struct Preset {
     pub toml: &'static str,
 }
 
-/// Every built-in scenario.
+/// Every built-in single-robot scenario.
 pub const PRESETS: &[Preset] = &[
     Preset {
         name: "ch4-3d",
@@ -46,7 +47,32 @@ pub const PRESETS: &[Preset] = &[
     },
 ];
 
-/// The preset of that name.
+/// Every built-in network scenario (Fig 6.4, Fig 7.2, Fig 7.3, Fig 7.4).
+pub const NETWORK_PRESETS: &[Preset] = &[
+    Preset {
+        name: "net-sync",
+        toml: include_str!("../presets/net-sync.toml"),
+    },
+    Preset {
+        name: "net-consensus",
+        toml: include_str!("../presets/net-consensus.toml"),
+    },
+    Preset {
+        name: "net-leader-const",
+        toml: include_str!("../presets/net-leader-const.toml"),
+    },
+    Preset {
+        name: "net-leader-sine",
+        toml: include_str!("../presets/net-leader-sine.toml"),
+    },
+];
+
+/// The preset of that name, single-robot or network.
 pub fn find(name: &str) -> Option<&'static Preset> {
-    PRESETS.iter().find(|p| p.name == name)
+    all().find(|p| p.name == name)
+}
+
+/// Every preset: the single-robot ones, then the network ones.
+pub fn all() -> impl Iterator<Item = &'static Preset> {
+    PRESETS.iter().chain(NETWORK_PRESETS)
 }

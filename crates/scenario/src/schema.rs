@@ -69,7 +69,8 @@ pub struct RawPlant {
     pub input_form: Option<Spanned<String>>,
 }
 
-/// `[controller]`.
+/// `[controller]` (network files take the adaptive tuning common to both kinds: `gamma`,
+/// `a_m`, `bandwidth_rad_s`, `lambda`, `theta_b`, `sigma_b`, `eps`).
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawController {
@@ -117,7 +118,8 @@ pub struct RawFilter {
     pub den: Spanned<Vec<f64>>,
 }
 
-/// `[delay]`.
+/// `[delay]`: the input and predictor delays of one robot, or the communication delay of a
+/// network (each file kind refuses the other's keys).
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawDelay {
@@ -125,9 +127,16 @@ pub struct RawDelay {
     pub input_s: Option<Spanned<f64>>,
     /// Predictor delay (s).
     pub predictor_s: Option<Spanned<f64>>,
+    /// Networks: the common communication delay T of every edge without its own (s).
+    pub communication_s: Option<Spanned<f64>>,
+    /// Networks: amplitude a of T(t) = T + a sin(ωt) (s).
+    pub amplitude_s: Option<Spanned<f64>>,
+    /// Networks: ω of T(t) (rad/s).
+    pub freq_rad_s: Option<Spanned<f64>>,
 }
 
-/// `[reference]`: either `values` (constant) or `channels`.
+/// `[reference]`: either `values` (constant) or `channels` (network files: one `constant`,
+/// `sine` or `cosine` channel per joint, no `alpha`).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawReference {
@@ -175,7 +184,7 @@ pub struct RawNoise {
     pub seed: Option<Spanned<i64>>,
 }
 
-/// `[simulation]`.
+/// `[simulation]` (network files take all but `h_max_s` and `fixed_step_s`).
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawSimulation {

@@ -9,7 +9,8 @@ use lacs_dde::{DdeProblem, History};
 mod common;
 use common::Constant;
 use lacs_network::network_loop::NetworkLoop;
-use lacs_network::{build_network_loop, load_network_scenario};
+use lacs_network::{build_network_loop};
+use lacs_scenario::{load_network};
 
 /// Which estimate blocks of an arm the state puts in the band with an outward update.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -136,7 +137,7 @@ fn block_max(jac: &[f64], dim: usize, rows: &[usize], cols: &[usize]) -> f64 {
 }
 
 fn scenario_loop(preset: &str) -> NetworkLoop {
-    let sc = load_network_scenario(preset, &["plant.model=\"test-arms\"".into()]).unwrap();
+    let sc = load_network(preset, &["plant.model=\"test-arms\"".into()]).unwrap();
     build_network_loop(&sc).unwrap()
 }
 

@@ -1,7 +1,8 @@
 //! Network scenario validation (errors with line and key) and the four presets of SPEC 3.
 
-use lacs_network::scenario::parse_network_scenario;
-use lacs_network::{NETWORK_PRESETS, graph_info, load_network_scenario, network_conditions};
+use lacs_scenario::parse_network;
+use lacs_network::{network_conditions};
+use lacs_scenario::{load_network, presets::NETWORK_PRESETS, network::load_graph};
 
 const BASE: &str = r#"mode = "sync"
 [graph]
@@ -17,7 +18,7 @@ q_d = [1.0, 1.2, 1.5]
 #[test]
 fn every_preset_loads_and_reports_conditions() {
     for p in NETWORK_PRESETS {
-        let sc = load_network_scenario(p.name, &[]).unwrap_or_else(|e| panic!("{e}"));
+        let sc = load_network(p.name, &[]).unwrap_or_else(|e| panic!("{e}"));
         let c = network_conditions(&sc).unwrap();
         assert!(c.razumikhin_ideal.threshold > 0.0);
     }
@@ -30,7 +31,7 @@ fn sync_on_a_graph_that_is_not_strongly_connected_is_refused_with_line_and_key()
         "[[1, 2], [2, 3], [3, 4], [4, 1]]",
         "[[1, 2], [2, 3], [3, 4]]",
     );
-    let e = parse_network_scenario("bad.toml", &text).unwrap_err();
+    let e = parse_network("bad.toml", &text).unwrap_err();
     assert_eq!((e.line, e.key.as_str()), (3, "graph.edges"), "{e}");
     assert!(e.message.contains("strongly connected"), "{e}");
 }
@@ -39,7 +40,7 @@ fn sync_on_a_graph_that_is_not_strongly_connected_is_refused_with_line_and_key()
 #[test]
 fn leader_index_out_of_range_is_refused_with_line_and_key() {
     let text = BASE.replace("mode = \"sync\"", "mode = \"leader\"") + "[leader]\nindex = 5\n";
-    let e = parse_network_scenario("bad.toml", &text).unwrap_err();
+    let e = parse_network("bad.toml", &text).unwrap_err();
     assert_eq!((e.line, e.key.as_str()), (11, "leader.index"), "{e}");
     assert!(e.message.contains("out of range"), "{e}");
 }
@@ -48,10 +49,10 @@ fn leader_index_out_of_range_is_refused_with_line_and_key() {
 #[test]
 fn negative_delays_are_refused_with_line_and_key() {
     let e =
-        parse_network_scenario("bad.toml", &BASE.replace("t_s = 1.0", "t_s = -0.5")).unwrap_err();
+        parse_network("bad.toml", &BASE.replace("t_s = 1.0", "t_s = -0.5")).unwrap_err();
     assert_eq!((e.line, e.key.as_str()), (5, "delay.t_s"), "{e}");
     let text = BASE.replace("[4, 1]]", "{ from = 4, to = 1, delay_s = -1.0 }]");
-    let e = parse_network_scenario("bad.toml", &text).unwrap_err();
+    let e = parse_network("bad.toml", &text).unwrap_err();
     assert_eq!(
         (e.line, e.key.as_str()),
         (3, "graph.edges[3].delay_s"),
@@ -61,14 +62,14 @@ fn negative_delays_are_refused_with_line_and_key() {
         "t_s = 1.0",
         "t_s = 1.0\namplitude_s = 1.5\nfreq_rad_s = 1.0",
     );
-    let e = parse_network_scenario("bad.toml", &text).unwrap_err();
+    let e = parse_network("bad.toml", &text).unwrap_err();
     assert_eq!((e.line, e.key.as_str()), (6, "delay.amplitude_s"), "{e}");
 }
 
 /// Unknown keys are refused (deny_unknown_fields), naming the key.
 #[test]
 fn unknown_keys_are_refused() {
-    let e = parse_network_scenario("bad.toml", &BASE.replace("t_s = 1.0", "t = 1.0")).unwrap_err();
+    let e = parse_network("bad.toml", &BASE.replace("t_s = 1.0", "t = 1.0")).unwrap_err();
     assert_eq!(e.key, "t", "{e}");
     assert_eq!(e.line, 5, "{e}");
 }
@@ -76,7 +77,7 @@ fn unknown_keys_are_refused() {
 /// `graph info` on the preset and on a user file.
 #[test]
 fn graph_info_on_presets_and_files() {
-    let info = graph_info("fig7-1a").unwrap();
+    let info = load_graph("fig7-1a").unwrap().info().unwrap();
     assert!(info.strongly_connected && !info.balanced);
     let dir = std::env::temp_dir().join(format!("lacs-network-graph-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -86,12 +87,12 @@ fn graph_info_on_presets_and_files() {
         "edges = [[1, 2], [2, 1], { from = 2, to = 3, delay_s = 0.3 }]\n",
     )
     .unwrap();
-    let info = graph_info(path.to_str().unwrap()).unwrap();
+    let info = load_graph(path.to_str().unwrap()).unwrap().info().unwrap();
     assert_eq!(info.nodes, 3);
     assert!(!info.strongly_connected && info.has_spanning_tree);
     assert_eq!(info.roots, vec![1, 2]);
     std::fs::write(&path, "edges = [[1, 2], [2, 1]]\nnodes = 1\n").unwrap();
-    let e = graph_info(path.to_str().unwrap()).unwrap_err();
+    let e = load_graph(path.to_str().unwrap()).unwrap_err();
     assert!(e.to_string().contains(":2:"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -101,7 +102,7 @@ fn graph_info_on_presets_and_files() {
 #[test]
 fn solver_defaults_to_auto_and_accepts_the_four_names() {
     use lacs_dde::Method;
-    let sc = parse_network_scenario("ok.toml", BASE).unwrap();
+    let sc = parse_network("ok.toml", BASE).unwrap();
     assert_eq!(sc.simulation.method, Method::Auto);
     for (name, method) in [
         ("auto", Method::Auto),
@@ -110,11 +111,11 @@ fn solver_defaults_to_auto_and_accepts_the_four_names() {
         ("rodas4", Method::Rodas4),
     ] {
         let text = format!("{BASE}[simulation]\nsolver = \"{name}\"\n");
-        let sc = parse_network_scenario("ok.toml", &text).unwrap();
+        let sc = parse_network("ok.toml", &text).unwrap();
         assert_eq!(sc.simulation.method, method, "{name}");
     }
     let text = format!("{BASE}[simulation]\nsolver = \"rk45\"\n");
-    let e = parse_network_scenario("bad.toml", &text).unwrap_err();
+    let e = parse_network("bad.toml", &text).unwrap_err();
     assert_eq!((e.line, e.key.as_str()), (11, "simulation.solver"), "{e}");
     assert!(e.message.contains("rosenbrock-w"), "{e}");
 }

@@ -1,4 +1,4 @@
-//! Helpers shared by the network integration tests.
+//! Helpers shared by the network integration tests of the scenario reader.
 
 use lacs_dde::History;
 

@@ -7,11 +7,12 @@ use lacs_dde::DdeProblem;
 mod common;
 use common::Constant;
 use lacs_network::testbed::{ArmsOnPlatform, PlatformMotion, SimpleArm};
-use lacs_network::{build_network_loop_on, load_network_scenario};
+use lacs_network::{build_network_loop_on};
+use lacs_scenario::{load_network};
 use lacs_plants::Plant;
 
 fn consensus_loop(preset: &str) -> lacs_network::network_loop::NetworkLoop {
-    let sc = load_network_scenario(preset, &["delay.t_s=1.0".into()]).unwrap();
+    let sc = load_network(preset, &["delay.t_s=1.0".into()]).unwrap();
     let plant = ArmsOnPlatform::new(
         vec![SimpleArm::double_integrator(3); 4],
         PlatformMotion::still(),

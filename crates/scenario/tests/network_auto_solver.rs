@@ -2,14 +2,15 @@
 //! 5 s): it hands the projection-band steps to the Rosenbrock–W method, needs fewer
 //! right-hand-side evaluations than Dormand–Prince, and gives the same joint angles and metrics.
 
-use lacs_network::{NetworkResult, load_network_scenario, run_network};
+use lacs_network::{NetworkResult, run_network};
+use lacs_scenario::{load_network};
 
 fn run(solver: &str) -> NetworkResult {
     let sets = vec![
         "simulation.horizon_s=5.0".to_string(),
         format!("simulation.solver=\"{solver}\""),
     ];
-    run_network(&load_network_scenario("net-sync", &sets).unwrap()).unwrap()
+    run_network(&load_network("net-sync", &sets).unwrap()).unwrap()
 }
 
 #[test]

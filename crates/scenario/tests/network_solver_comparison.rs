@@ -10,7 +10,8 @@ use lacs_dde::{DdeProblem, History, Method, Options, solve};
 mod common;
 use common::Constant;
 use lacs_network::network_loop::NetworkLoop;
-use lacs_network::{NetworkResult, build_network_loop, load_network_scenario, run_network};
+use lacs_network::{NetworkResult, build_network_loop, run_network};
+use lacs_scenario::{load_network};
 
 /// Scalar metrics of a run, named, for the comparison (empty entries skipped).
 fn scalars(res: &NetworkResult) -> Vec<(String, f64)> {
@@ -92,7 +93,7 @@ fn dormand_prince_and_auto_on_every_preset() {
             let run = |solver: &str| {
                 let mut s = sets.clone();
                 s.push(format!("simulation.solver=\"{solver}\""));
-                run_network(&load_network_scenario(preset, &s).unwrap()).unwrap()
+                run_network(&load_network(preset, &s).unwrap()).unwrap()
             };
             let dp = run("dormand-prince");
             let auto = run("auto");
@@ -136,7 +137,7 @@ fn converges_over(horizon: f64) {
             format!("simulation.atol={}", 1e-2 * rtol),
             format!("simulation.solver=\"{solver}\""),
         ];
-        run_network(&load_network_scenario("net-sync", &sets).unwrap()).unwrap()
+        run_network(&load_network("net-sync", &sets).unwrap()).unwrap()
     };
     let reference = run("dormand-prince", 1e-9);
     println!("{}", line("dormand-prince 1e-9", &reference));
@@ -222,7 +223,7 @@ fn band_occupancy_of_the_dormand_prince_steps() {
     ] {
         let mut s = sets.clone();
         s.push("simulation.solver=\"dormand-prince\"".into());
-        let sc = load_network_scenario("net-sync", &s).unwrap();
+        let sc = load_network("net-sync", &s).unwrap();
         let inner = build_network_loop(&sc).unwrap();
         let entries = inner.stiff_blocks().iter().map(|b| b.len() * b.len()).sum();
         let mut p = BandCount {

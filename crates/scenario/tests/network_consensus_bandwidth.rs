@@ -7,7 +7,8 @@ use lacs_network::bandwidth::{
 };
 use lacs_network::graph::Digraph;
 use lacs_network::testbed::{ArmsOnPlatform, PlatformMotion, SimpleArm};
-use lacs_network::{NetworkResult, build_network_loop_on, load_network_scenario, run_network_loop};
+use lacs_network::{NetworkResult, build_network_loop_on, run_network_loop};
+use lacs_scenario::{load_network};
 use lacs_plants::Plant;
 use nalgebra::DMatrix;
 
@@ -66,7 +67,7 @@ fn fig7_1a_threshold_is_set_by_the_real_laplacian_mode() {
 /// The Sec 6.9 consensus controller (Γ = 1e5, k = 20 rad/s, fig7-1a) on four banks of unit-free
 /// double integrators I q̈ = u, platform still, from the Table 6.1 angles.
 fn double_integrators(inertia: f64, delay_s: f64, horizon_s: f64) -> NetworkResult {
-    let sc = load_network_scenario(
+    let sc = load_network(
         "net-consensus",
         &[
             format!("delay.t_s={delay_s}"),
@@ -146,7 +147,7 @@ fn too_slow_a_filter_makes_the_consensus_grow() {
 /// k = 20 rad/s and stable at the text's "20 (Hz)" = 2π·20 rad/s; it needs k ≈ 34 rad/s.
 #[test]
 fn ship_arms_need_more_than_20_rad_s() {
-    let sc = load_network_scenario("net-consensus", &[]).unwrap();
+    let sc = load_network("net-consensus", &[]).unwrap();
     let w = table_6_1_inverse_inertia(&sc.q0).unwrap();
     let a_m = DMatrix::from_fn(3, 3, |i, j| sc.tuning.a_m[i][j]);
     let l = fig7_1a();
@@ -171,7 +172,7 @@ fn ship_arms_need_more_than_20_rad_s() {
 #[test]
 fn scenario_reference_matches_the_hand_built_loop() {
     use lacs_network::bandwidth::scenario_reference;
-    let sc = load_network_scenario("net-consensus", &[]).unwrap();
+    let sc = load_network("net-consensus", &[]).unwrap();
     let w = table_6_1_inverse_inertia(&sc.q0).unwrap();
     let a_m = DMatrix::from_fn(3, 3, |i, j| sc.tuning.a_m[i][j]);
     let by_hand = ConsensusReference::new(&fig7_1a(), &w, &a_m, 20.0)
@@ -180,14 +181,14 @@ fn scenario_reference_matches_the_hand_built_loop() {
         .unwrap();
     let from_scenario = scenario_reference(&sc, 20.0).unwrap().abscissa().unwrap();
     assert_eq!(by_hand, from_scenario);
-    let leader = load_network_scenario("net-leader-const", &[]).unwrap();
+    let leader = load_network("net-leader-const", &[]).unwrap();
     let spectrum = scenario_reference(&leader, 125.0)
         .unwrap()
         .spectrum()
         .unwrap();
     assert_eq!(spectrum.len(), 36);
     assert!(spectrum.iter().all(|z| z[0].hypot(z[1]) > 1e-6));
-    let sync = load_network_scenario("net-sync", &[]).unwrap();
+    let sync = load_network("net-sync", &[]).unwrap();
     assert!(scenario_reference(&sync, 20.0).is_err());
 }
 
@@ -196,7 +197,7 @@ fn scenario_reference_matches_the_hand_built_loop() {
 /// 0.23 for arms 1–4, the largest 3.4, far from the ideal ω = I.
 #[test]
 fn table_6_1_inverse_inertia_eigenvalues_at_the_initial_angles() {
-    let sc = load_network_scenario("net-consensus", &[]).unwrap();
+    let sc = load_network("net-consensus", &[]).unwrap();
     let w = table_6_1_inverse_inertia(&sc.q0).unwrap();
     let mut smallest = Vec::new();
     let mut largest: f64 = 0.0;

@@ -1,0 +1,86 @@
+//! `[delay]`: the input and predictor delays of one robot, or the communication delay of a
+//! network (constant T, or T + a sin(ωt)); each kind refuses the other's keys.
+
+use super::refuse;
+use crate::Kind;
+use crate::ctx::Ctx;
+use crate::error::ScenarioError;
+use crate::schema::RawDelay;
+use lacs_network::links::LinkDelay;
+use toml::Spanned;
+
+/// The input delay ε and the predictor delay (s) of a single-robot file.
+pub(crate) fn robot(
+    cx: &Ctx,
+    raw: Option<&Spanned<RawDelay>>,
+) -> Result<(f64, f64), ScenarioError> {
+    let Some(d) = raw.map(Spanned::get_ref) else {
+        return Ok((0.0, 0.0));
+    };
+    refuse(
+        cx,
+        Kind::Robot,
+        &[
+            (d.communication_s.as_ref().map(Spanned::span), "delay.communication_s"),
+            (d.amplitude_s.as_ref().map(Spanned::span), "delay.amplitude_s"),
+            (d.freq_rad_s.as_ref().map(Spanned::span), "delay.freq_rad_s"),
+        ],
+    )?;
+    Ok((
+        cx.opt(&d.input_s, "delay.input_s", 0.0, Ctx::non_negative)?,
+        cx.opt(&d.predictor_s, "delay.predictor_s", 0.0, Ctx::non_negative)?,
+    ))
+}
+
+/// The delay of every network edge without its own.
+pub(crate) fn network(
+    cx: &Ctx,
+    raw: Option<&Spanned<RawDelay>>,
+) -> Result<LinkDelay, ScenarioError> {
+    let Some(d) = raw.map(Spanned::get_ref) else {
+        return Ok(LinkDelay::Constant(0.0));
+    };
+    refuse(
+        cx,
+        Kind::Network,
+        &[
+            (d.input_s.as_ref().map(Spanned::span), "delay.input_s"),
+            (d.predictor_s.as_ref().map(Spanned::span), "delay.predictor_s"),
+        ],
+    )?;
+    let t = cx.opt(
+        &d.communication_s,
+        "delay.communication_s",
+        0.0,
+        Ctx::non_negative,
+    )?;
+    let Some(a) = &d.amplitude_s else {
+        return Ok(LinkDelay::Constant(t));
+    };
+    let amp = *a.get_ref();
+    if !(amp.is_finite() && amp.abs() <= t) {
+        return Err(cx.err(
+            a.span(),
+            "delay.amplitude_s",
+            format!(
+                "|a| = {} s must not exceed T = {t} s, or T(t) turns negative",
+                amp.abs()
+            ),
+        ));
+    }
+    let freq = match &d.freq_rad_s {
+        Some(f) => cx.finite(f, "delay.freq_rad_s")?,
+        None => {
+            return Err(cx.err(
+                a.span(),
+                "delay.freq_rad_s",
+                "a time-varying delay needs `freq_rad_s`",
+            ));
+        }
+    };
+    Ok(LinkDelay::Sinusoidal {
+        mean_s: t,
+        amplitude_s: amp,
+        freq_rad_s: freq,
+    })
+}
