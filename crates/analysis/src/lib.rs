@@ -13,7 +13,10 @@ pub mod sweep;
 
 pub use critical_delay::{CriticalDelay, CriticalDelayOptions, critical_delay};
 pub use metrics::{RunMetrics, run_metrics};
-pub use run::{IntegratorSummary, OutcomeSummary, RunRecord, run};
+pub use run::{
+    DelaySummary, IntegratorSummary, NetworkSummary, OutcomeSummary, RunRecord, RunSummary,
+    network_summary, run,
+};
 pub use sweep::{
     Metric, MetricSpec, Param, Progress, RunOptions, Shard, Sweep, SweepError, SweepReport,
     SweepSpec, merge,

@@ -2,6 +2,12 @@
 //! integrate it, compute the metrics. The CLI's `lacs run`, `reproduce`, sweeps and
 //! critical-delay searches all go through [`run`], so a run means the same thing everywhere.
 //!
+//! Single-robot and network runs report in one JSON schema ([`RunSummary`]): `scenario`,
+//! `kind`, `plant`, `status`, `outcome`, `delay` (keyed as the file's `[delay]` section),
+//! `network` (mode and graph, network runs only), `metrics` (`max_abs_u` one entry per control
+//! input) and `integrator`; no wall-clock times, so a run's `metrics.json` has the same bytes
+//! every time.
+//!
 //! ```
 //! let sc = lacs_scenario::load("ch4-3d", &["simulation.horizon_s=1".to_string()]).unwrap();
 //! let record = lacs_analysis::run(&sc).unwrap();
@@ -10,6 +16,9 @@
 //! ```
 
 use crate::metrics::{RunMetrics, run_metrics};
+use lacs_dde::{Method, Stats};
+use lacs_network::links::LinkDelay;
+use lacs_network::{NetworkMetrics, NetworkResult, NetworkScenario};
 use lacs_scenario::{BuildError, Scenario};
 use lacs_sim::{Outcome, SimResult, simulate};
 use serde::Serialize;
@@ -54,6 +63,110 @@ impl OutcomeSummary {
     }
 }
 
+/// The delays of a run, keyed as the file's `[delay]` section names them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum DelaySummary {
+    /// A single-robot run.
+    Robot {
+        /// Input delay ε (s).
+        input_s: f64,
+        /// Predictor delay (s).
+        predictor_s: f64,
+    },
+    /// A network run.
+    Network {
+        /// Common communication delay T of every edge without its own (s).
+        communication_s: f64,
+        /// Amplitude a of T(t) = T + a sin(ωt) (s), `null` for a constant delay.
+        amplitude_s: Option<f64>,
+        /// ω of T(t) (rad/s), `null` for a constant delay.
+        freq_rad_s: Option<f64>,
+        /// The largest delay any link sees (s): T + |a|, or a larger per-edge delay.
+        max_link_s: f64,
+    },
+}
+
+/// The communication structure of a network run, as it appears in JSON.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NetworkSummary {
+    /// `mode` of the file: `sync`, `sync-alternate`, `consensus` or `leader`.
+    pub mode: &'static str,
+    /// The graph's name (a preset name or the file it came from).
+    pub graph: String,
+}
+
+/// The `metrics.json` document of a run of either kind (the same for `lacs run --json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary<M: Serialize> {
+    /// The scenario's name.
+    pub scenario: String,
+    /// `robot` or `network`.
+    pub kind: &'static str,
+    /// The plant model (`[plant] model`).
+    pub plant: String,
+    /// [`Outcome::status`].
+    pub status: &'static str,
+    /// How the run ended.
+    pub outcome: OutcomeSummary,
+    /// The delays it ran with.
+    pub delay: DelaySummary,
+    /// Mode and graph (network runs only; absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub network: Option<NetworkSummary>,
+    /// The metrics of its kind (single-robot: Sec 2.5.2; network: SPEC 3).
+    pub metrics: M,
+    /// Integrator work.
+    pub integrator: IntegratorSummary,
+}
+
+/// The summary of a network run of scenario `sc`.
+pub fn network_summary(
+    res: &NetworkResult,
+    sc: &NetworkScenario,
+) -> RunSummary<NetworkMetrics> {
+    let (communication_s, amplitude_s, freq_rad_s) = match sc.delay {
+        LinkDelay::Constant(t) => (t, None, None),
+        LinkDelay::Sinusoidal {
+            mean_s,
+            amplitude_s,
+            freq_rad_s,
+        } => (mean_s, Some(amplitude_s), Some(freq_rad_s)),
+    };
+    let upper = sc.delay.upper_bound();
+    let outcome = &res.run.outcome;
+    RunSummary {
+        scenario: sc.name.clone(),
+        kind: "network",
+        plant: sc.plant.name().to_string(),
+        status: outcome.status(),
+        outcome: OutcomeSummary::of(outcome),
+        delay: DelaySummary::Network {
+            communication_s,
+            amplitude_s,
+            freq_rad_s,
+            max_link_s: sc.graph.max_edge_delay().map_or(upper, |d| d.max(upper)),
+        },
+        network: Some(NetworkSummary {
+            mode: sc.mode.name(),
+            graph: sc.graph.name().to_string(),
+        }),
+        metrics: res.metrics.clone(),
+        integrator: IntegratorSummary::of(method_name(sc.simulation.method), &res.run.stats, None),
+    }
+}
+
+/// A method's name as `simulation.solver` spells it (`rk4` for a fixed step).
+fn method_name(m: Method) -> &'static str {
+    match m {
+        Method::Rk4 { .. } => "rk4",
+        Method::DormandPrince45 => "dormand-prince",
+        Method::RosenbrockW => "rosenbrock-w",
+        Method::Rodas4 => "rodas4",
+        Method::Auto => "auto",
+    }
+}
+
 /// Integrator work of a run, as it appears in JSON.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct IntegratorSummary {
@@ -69,8 +182,23 @@ pub struct IntegratorSummary {
     pub jacobians: usize,
     /// Hand-overs between Dormand–Prince and the W-method.
     pub switches: usize,
-    /// See [`RunRecord::adaptation_loop_rad_s`].
+    /// See [`RunRecord::adaptation_loop_rad_s`] (`null` for baselines and network runs).
     pub adaptation_loop_rad_s: Option<f64>,
+}
+
+impl IntegratorSummary {
+    /// The block of a run by `solver` that did `stats`.
+    pub fn of(solver: &'static str, stats: &Stats, adaptation_loop_rad_s: Option<f64>) -> Self {
+        Self {
+            solver,
+            accepted_steps: stats.accepted,
+            rejected_steps: stats.rejected,
+            rhs_evaluations: stats.rhs_evals,
+            jacobians: stats.jacobians,
+            switches: stats.switches,
+            adaptation_loop_rad_s,
+        }
+    }
 }
 
 /// Builds the scenario's closed loop, integrates it over the horizon and computes its metrics.
@@ -109,31 +237,34 @@ impl RunRecord {
 
     /// The integrator block for JSON; `sc` is the scenario that was run.
     pub fn integrator_summary(&self, sc: &Scenario) -> IntegratorSummary {
-        let s = &self.result.stats;
-        IntegratorSummary {
-            solver: match sc.simulation.fixed_step {
-                Some(_) => "rk4",
-                None => sc.simulation.solver.name(),
+        let solver = match sc.simulation.fixed_step {
+            Some(_) => "rk4",
+            None => sc.simulation.solver.name(),
+        };
+        IntegratorSummary::of(solver, &self.result.stats, self.adaptation_loop_rad_s)
+    }
+
+    /// The run's summary ([`RunSummary`]); `sc` is the scenario that was run.
+    pub fn summary(&self, sc: &Scenario) -> RunSummary<RunMetrics> {
+        RunSummary {
+            scenario: self.scenario.clone(),
+            kind: "robot",
+            plant: sc.plant.model().to_string(),
+            status: self.outcome().status(),
+            outcome: self.outcome_summary(),
+            delay: DelaySummary::Robot {
+                input_s: sc.input_delay_s,
+                predictor_s: sc.predictor_delay_s,
             },
-            accepted_steps: s.accepted,
-            rejected_steps: s.rejected,
-            rhs_evaluations: s.rhs_evals,
-            jacobians: s.jacobians,
-            switches: s.switches,
-            adaptation_loop_rad_s: self.adaptation_loop_rad_s,
+            network: None,
+            metrics: self.metrics.clone(),
+            integrator: self.integrator_summary(sc),
         }
     }
 
-    /// The run's `metrics.json` document (the same for `lacs run --json`): scenario, status,
-    /// outcome, delay, metrics and integrator work. Deterministic: no wall-clock times.
+    /// The run's `metrics.json` document (the same for `lacs run --json`), [`RunRecord::summary`]
+    /// as JSON. Deterministic: no wall-clock times.
     pub fn summary_json(&self, sc: &Scenario) -> serde_json::Value {
-        serde_json::json!({
-            "scenario": self.scenario,
-            "status": self.outcome().status(),
-            "outcome": self.outcome_summary(),
-            "input_delay_s": sc.input_delay_s,
-            "metrics": self.metrics,
-            "integrator": self.integrator_summary(sc),
-        })
+        serde_json::to_value(self.summary(sc)).unwrap_or_default()
     }
 }

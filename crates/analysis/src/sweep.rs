@@ -814,6 +814,11 @@ impl Sweep {
                 )));
             }
         }
+        if lacs_scenario::kind_of(scenario) == lacs_scenario::Kind::Network {
+            return Err(SweepError::Definition(format!(
+                "`{scenario}` is a network scenario; sweeps take single-robot scenarios"
+            )));
+        }
         let (source_name, text) =
             lacs_scenario::source_text(scenario).map_err(|e| SweepError::Scenario(Box::new(e)))?;
         let base = if base_overrides.is_empty() {

@@ -7,16 +7,20 @@ use lacs_report::output::OutputDir;
 use lacs_report::render_svg;
 use lacs_reproduce::artifacts::{run_figures, trajectory_csv};
 use lacs_reproduce::{Status, StudyContext};
-use lacs_scenario::presets::PRESETS;
+use lacs_scenario::Kind;
+use lacs_scenario::presets::{NETWORK_PRESETS, PRESETS};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
 /// `lacs run`.
 pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) -> Result<u8> {
-    if crate::network_cmd::is_network(scenario) {
-        return crate::network_cmd::run(scenario, out, as_json, ov);
-    }
-    let sc = lacs_scenario::load(scenario, &ov.to_set_list())?;
+    let sc = match lacs_scenario::kind_of(scenario) {
+        Kind::Network => {
+            let sc = lacs_scenario::load_network(scenario, &crate::network_cmd::overrides(ov)?)?;
+            return crate::network_cmd::run(&sc, out, as_json);
+        }
+        Kind::Robot => lacs_scenario::load(scenario, &ov.to_set_list())?,
+    };
     let start = std::time::Instant::now();
     let record = lacs_analysis::run(&sc).context("building the closed loop")?;
     let wall = start.elapsed().as_secs_f64();
@@ -83,23 +87,15 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
     })
 }
 
-/// The `description = "…"` line of a preset's TOML text.
-fn description_of(toml_text: &str) -> &str {
-    toml_text
-        .lines()
-        .find_map(|l| l.strip_prefix("description = \""))
-        .and_then(|d| d.strip_suffix('"'))
-        .unwrap_or("")
-}
-
 /// `lacs scenarios`: single-robot and network presets, then the plant models of the catalog.
 pub fn list_scenarios() -> Result<u8> {
     for p in PRESETS {
         let sc = lacs_scenario::parse(&format!("preset:{}", p.name), p.toml)?;
         println!("{:<22} {}", p.name, sc.description);
     }
-    for p in lacs_network::NETWORK_PRESETS {
-        println!("{:<22} {}", p.name, description_of(p.toml));
+    for p in NETWORK_PRESETS {
+        let sc = lacs_scenario::parse_network(&format!("preset:{}", p.name), p.toml)?;
+        println!("{:<22} {}", p.name, sc.description);
     }
     println!(
         "\nplant models ([plant] model = …; `lacs scenario show <preset>` prints every parameter):"
@@ -110,26 +106,9 @@ pub fn list_scenarios() -> Result<u8> {
     Ok(0)
 }
 
-/// `lacs scenario show`.
+/// `lacs scenario show` (either kind).
 pub fn show_scenario(name: &str) -> Result<u8> {
-    if !crate::network_cmd::is_network(name) {
-        print!("{}", lacs_scenario::show(name)?);
-        return Ok(0);
-    }
-    let text = lacs_network::NETWORK_PRESETS
-        .iter()
-        .find(|p| p.name == name)
-        .map(|p| p.toml.to_string())
-        .or_else(|| std::fs::read_to_string(name).ok())
-        .with_context(|| {
-            let names: Vec<&str> = PRESETS
-                .iter()
-                .map(|p| p.name)
-                .chain(lacs_network::NETWORK_PRESETS.iter().map(|p| p.name))
-                .collect();
-            format!("no preset `{name}` (presets: {})", names.join(", "))
-        })?;
-    print!("{text}");
+    print!("{}", lacs_scenario::show(name)?);
     Ok(0)
 }
 

@@ -4,12 +4,9 @@
 use crate::{EXIT_DIVERGED, Overrides};
 use anyhow::{Result, bail};
 use clap::Subcommand;
-use lacs_analysis::OutcomeSummary;
-use lacs_network::network_loop::Mode;
-use lacs_network::{
-    Conditions, GraphInfo, NetworkResult, graph_info, is_network_source, load_network_scenario,
-    network_conditions, run_network,
-};
+use lacs_analysis::network_summary;
+use lacs_network::{Conditions, GraphInfo, NetworkScenario, network_conditions, run_network};
+use lacs_scenario::network::load_graph;
 use lacs_report::output::OutputDir;
 use lacs_report::render_svg;
 use lacs_reproduce::chapter6_7::{network_run_figures, network_trajectory_csv};
@@ -84,12 +81,6 @@ pub fn dispatch(cmd: NetworkCommand) -> Result<u8> {
     }
 }
 
-/// True when `lacs run` should hand `scenario` to [`run`]: a network preset, or a TOML file
-/// with a top-level `[graph]` table.
-pub fn is_network(scenario: &str) -> bool {
-    is_network_source(scenario)
-}
-
 fn yes_no(b: bool) -> &'static str {
     if b { "yes" } else { "no" }
 }
@@ -100,7 +91,7 @@ fn vec_text(v: &[f64]) -> String {
 }
 
 fn info(graph: &str, as_json: bool) -> Result<u8> {
-    let g: GraphInfo = graph_info(graph)?;
+    let g: GraphInfo = load_graph(graph)?.info()?;
     if as_json {
         println!("{}", serde_json::to_string(&g)?);
         return Ok(0);
@@ -144,7 +135,7 @@ fn info(graph: &str, as_json: bool) -> Result<u8> {
 }
 
 fn conditions(scenario: &str, as_json: bool, set: &[String]) -> Result<u8> {
-    let sc = load_network_scenario(scenario, set)?;
+    let sc = lacs_scenario::load_network(scenario, set)?;
     let c: Conditions = network_conditions(&sc)?;
     if as_json {
         println!(
@@ -192,10 +183,10 @@ fn conditions(scenario: &str, as_json: bool, set: &[String]) -> Result<u8> {
 }
 
 /// `lacs run` flags as network-scenario overrides; flags a network has no use for are refused.
-fn network_overrides(ov: &Overrides) -> Result<Vec<String>> {
+pub fn overrides(ov: &Overrides) -> Result<Vec<String>> {
     if ov.input_delay.is_some() {
         bail!(
-            "--input-delay: network scenarios have no input delay; set the link delay with --set delay.t_s=…"
+            "--input-delay: network scenarios have no input delay; set the link delay with --set delay.communication_s=…"
         );
     }
     if ov.seed.is_some() {
@@ -215,52 +206,17 @@ fn network_overrides(ov: &Overrides) -> Result<Vec<String>> {
     Ok(v)
 }
 
-fn mode_name(mode: Mode) -> &'static str {
-    match mode {
-        Mode::Sync => "sync",
-        Mode::SyncAlternate => "sync-alternate",
-        Mode::Consensus => "consensus",
-        Mode::Leader { .. } => "leader",
-    }
-}
-
-fn report(res: &NetworkResult, delay_s: f64, graph: &str, mode: &str) -> serde_json::Value {
-    let outcome = &res.run.outcome;
-    json!({
-        "scenario": res.name,
-        "plant": res.plant,
-        "mode": mode,
-        "graph": graph,
-        "delay_s": delay_s,
-        "status": outcome.status(),
-        "outcome": OutcomeSummary::of(outcome),
-        "final_time_s": res.run.t.last().copied().unwrap_or(0.0),
-        "metrics": res.metrics,
-        "integrator": {
-            "accepted_steps": res.accepted_steps,
-            "rejected_steps": res.rejected_steps,
-            "rhs_evaluations": res.rhs_evals,
-        },
-        "wall_time_s": res.wall_time_s,
-    })
-}
-
 fn opt_vec(v: &Option<Vec<f64>>) -> String {
     v.as_deref().map_or("—".into(), vec_text)
 }
 
-/// `lacs run` of a network scenario: writes trajectory.csv, metrics.json and SVG plots; exit 0
-/// when the horizon is reached, 1 when the run stopped early (diverged, step-size collapse or
-/// step cap — results up to the stop are still written), 2 for bad input.
-pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) -> Result<u8> {
-    let sets = network_overrides(ov)?;
-    let sc = load_network_scenario(scenario, &sets)?;
-    let res = run_network(&sc)?;
-    let delay_s = sc
-        .graph
-        .max_edge_delay()
-        .map_or(sc.delay.upper_bound(), |d| d.max(sc.delay.upper_bound()));
-    let rep = report(&res, delay_s, sc.graph.name(), mode_name(sc.mode));
+/// `lacs run` of a validated network scenario: writes trajectory.csv, metrics.json and SVG
+/// plots; exit 0 when the horizon is reached, 1 when the run stopped early (diverged, step-size
+/// collapse or step cap — results up to the stop are still written).
+pub fn run(sc: &NetworkScenario, out: Option<PathBuf>, as_json: bool) -> Result<u8> {
+    let res = run_network(sc)?;
+    let rep = serde_json::to_value(network_summary(&res, sc))?;
+    let delay_s = rep["delay"]["max_link_s"].as_f64().unwrap_or(0.0);
     let out_dir = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
     let dir = OutputDir::create(&out_dir)?;
     dir.write("trajectory.csv", network_trajectory_csv(&res)?.as_bytes())?;
@@ -313,7 +269,8 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
                 .collect();
             println!("  follower lag s          [{}]", l.join(", "));
         }
-        println!("  max |u|                 {:.3} N m", m.max_abs_u);
+        let u: Vec<String> = m.max_abs_u.iter().map(|x| format!("{x:.1}")).collect();
+        println!("  max |u| N m             [{}]", u.join(", "));
         println!(
             "  {} accepted / {} rejected steps, {} rhs evaluations, {:.2} s",
             res.accepted_steps, res.rejected_steps, res.rhs_evals, res.wall_time_s

@@ -92,7 +92,15 @@ fn run_net_consensus_json_has_one_consensus_value_per_joint_and_writes_artefacts
     let v = json(&o);
     assert_eq!(v["status"], "completed");
     assert!(v["outcome"]["at_s"].is_null());
-    assert_eq!(v["mode"], "consensus");
+    assert_eq!(v["network"]["mode"], "consensus");
+    assert_eq!(v["network"]["graph"], "fig7-1a");
+    assert_eq!(v["kind"], "network");
+    assert_eq!(v["plant"], "ship-4arms");
+    assert_eq!(v["delay"]["communication_s"], 1.0);
+    assert_eq!(v["delay"]["max_link_s"], 1.0);
+    assert_eq!(v["metrics"]["max_abs_u"].as_array().map(Vec::len), Some(12));
+    assert_eq!(v["integrator"]["solver"], "auto");
+    assert!(v.get("wall_time_s").is_none());
     let predicted = floats(&v["metrics"]["consensus_predicted"]);
     let reached = floats(&v["metrics"]["consensus_reached"]);
     assert_eq!((predicted.len(), reached.len()), (3, 3));
@@ -144,13 +152,13 @@ mode = "leader"
 [graph]
 preset = "fig7-1b"
 [delay]
-t_s = 1.0
+communication_s = 1.0
 [plant]
 model = "test-arms"
 [leader]
 index = 4
 [reference]
-q_d = [1.0, 1.2, 1.5]
+values = [1.0, 1.2, 1.5]
 [simulation]
 horizon_s = 0.2
 "#;
@@ -204,10 +212,10 @@ fn leader_out_of_range_exits_2_with_line_and_key() {
     );
 }
 
-/// A negative communication delay: exit 2 naming line 6 and `delay.t_s`.
+/// A negative communication delay: exit 2 naming line 6 and `delay.communication_s`.
 #[test]
 fn negative_delay_exits_2_with_line_and_key() {
-    assert_bad_input(&BAD_BASE.replace("t_s = 1.0", "t_s = -0.5"), 6, "delay.t_s");
+    assert_bad_input(&BAD_BASE.replace("communication_s = 1.0", "communication_s = -0.5"), 6, "delay.communication_s");
 }
 
 /// A negative per-edge delay: exit 2 naming the edge's line and key.
@@ -248,4 +256,40 @@ fn input_delay_flag_on_a_network_run_exits_2() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--input-delay"));
     assert!(!out.exists());
+}
+
+/// Single-robot and network runs report in one schema: the same top-level keys (networks add
+/// `network`), the same integrator block, `delay` keyed as each file's `[delay]` section, and
+/// `max_abs_u` one entry per control input.
+#[test]
+fn single_robot_and_network_runs_share_one_json_schema() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |preset: &str| {
+        let out = dir.path().join(preset);
+        let o = lacs(&[
+            "run",
+            preset,
+            "--horizon",
+            "0.2",
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_exit(&o, 0, preset);
+        json(&o)
+    };
+    let keys = |v: &serde_json::Value| -> Vec<String> {
+        let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        k.retain(|k| k != "network");
+        k
+    };
+    let (robot, net) = (run("ch4-3d"), run("net-sync"));
+    assert_eq!(keys(&robot), keys(&net));
+    assert_eq!(keys(&robot["integrator"]), keys(&net["integrator"]));
+    assert_eq!(robot["kind"], "robot");
+    assert_eq!(robot["delay"]["input_s"], 0.04);
+    assert_eq!(robot["delay"]["predictor_s"], 0.0);
+    assert_eq!(robot["metrics"]["max_abs_u"].as_array().map(Vec::len), Some(3));
+    assert_eq!(net["delay"]["communication_s"], 1.0);
+    assert!(robot.get("network").is_none());
 }

@@ -5,6 +5,10 @@
 //!
 //! The golden file was written from the outputs of the scenario reader and run path that
 //! preceded the plant catalog; a change that moves a number here changes what a preset does.
+//! When network runs took the single-robot metrics shape, their entries' `max_abs_u` (a list,
+//! one per control input, `arm1_u1` … `arm4_u3`) and `final_time_s` were derived from the
+//! recorded trajectory.csv (whose bytes the fingerprint pins): the largest |u| of each `arm_u`
+//! column, whose maximum is the scalar recorded before, and the last sample time.
 
 mod common;
 

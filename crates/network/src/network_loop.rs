@@ -58,6 +58,16 @@ pub enum Mode {
 }
 
 impl Mode {
+    /// The mode's name in scenario files (`mode = …`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Mode::Sync => "sync",
+            Mode::SyncAlternate => "sync-alternate",
+            Mode::Consensus => "consensus",
+            Mode::Leader { .. } => "leader",
+        }
+    }
+
     /// True for the two synchronisation designs (which use q_d and λ in every r_i).
     pub fn is_sync(&self) -> bool {
         matches!(self, Mode::Sync | Mode::SyncAlternate)

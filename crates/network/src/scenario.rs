@@ -21,6 +21,16 @@ pub enum PlantModel {
     TestArms,
 }
 
+impl PlantModel {
+    /// The model's name in scenario files (`[plant] model = …`).
+    pub fn name(self) -> &'static str {
+        match self {
+            PlantModel::Ship4Arms => "ship-4arms",
+            PlantModel::TestArms => "test-arms",
+        }
+    }
+}
+
 /// Controller tuning shared by every robot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tuning {

@@ -17,10 +17,7 @@ use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
 use lacs_network::bandwidth::{critical_bandwidth, scenario_reference};
 use lacs_network::metrics::{PAPER_CONSENSUS, PAPER_PREDICTION};
 use lacs_network::run::NetworkRun;
-use lacs_network::{
-    NetworkResult, NetworkScenario, graph_info, load_network_scenario, network_conditions,
-    run_network,
-};
+use lacs_network::{NetworkResult, NetworkScenario, network_conditions, run_network};
 use lacs_report::csv_out::write_columns;
 use lacs_report::{Figure, LineStyle, Panel, ReportError, Series};
 
@@ -152,7 +149,7 @@ pub fn network_run_figures(res: &NetworkResult, title: &str) -> Vec<(String, Fig
 }
 
 fn load(name: &str, sets: &[String]) -> Result<NetworkScenario, String> {
-    load_network_scenario(name, sets).map_err(|e| e.to_string())
+    lacs_scenario::load_network(name, sets).map_err(|e| e.to_string())
 }
 
 fn run(sc: &NetworkScenario) -> Result<NetworkResult, String> {
@@ -506,7 +503,10 @@ impl Study for Fig7_2 {
     fn run(&self, ctx: &StudyContext) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
-        let info = match graph_info("fig7-1a") {
+        let info = match lacs_scenario::network::load_graph("fig7-1a")
+            .map_err(|e| e.to_string())
+            .and_then(|g| g.info().map_err(|e| e.to_string()))
+        {
             Ok(i) => i,
             Err(e) => return StudyOutput::failed(study, "fig7.2-setup", &e.to_string()),
         };

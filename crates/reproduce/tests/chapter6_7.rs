@@ -1,7 +1,8 @@
 //! The Chapter 6–7 studies in quick mode (graph facts, the unbiased consensus prediction, the
 //! LMI trend against the bandwidth) and the artefacts of a network run.
 
-use lacs_network::{load_network_scenario, run_network};
+use lacs_network::run_network;
+use lacs_scenario::load_network;
 use lacs_reproduce::chapter6_7::{
     BandwidthTradeOff, Fig7_2, Fig7_3, network_run_figures, network_trajectory_csv,
 };
@@ -61,7 +62,7 @@ fn fig_7_3_quick_marks_its_claims_not_run() {
 /// arm, one row per sample; the figures are joints (q_d dashed), controls and tracking.
 #[test]
 fn network_run_artefacts_have_every_arm_and_joint() {
-    let sc = load_network_scenario(
+    let sc = load_network(
         "net-sync",
         &[
             "plant.model=\"test-arms\"".into(),

@@ -70,7 +70,7 @@ fn double_integrators(inertia: f64, delay_s: f64, horizon_s: f64) -> NetworkResu
     let sc = load_network(
         "net-consensus",
         &[
-            format!("delay.t_s={delay_s}"),
+            format!("delay.communication_s={delay_s}"),
             format!("simulation.horizon_s={horizon_s}"),
         ],
     )

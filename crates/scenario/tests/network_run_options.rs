@@ -12,11 +12,11 @@ const BASE: &str = r#"mode = "sync"
 [graph]
 edges = [[1, 2], [2, 3], [3, 4], [4, 1]]
 [delay]
-t_s = 1.0
+communication_s = 1.0
 [plant]
 model = "test-arms"
 [reference]
-q_d = [1.0, 1.2, 1.5]
+values = [1.0, 1.2, 1.5]
 [simulation]
 horizon_s = 2.0
 "#;

@@ -12,7 +12,7 @@ use lacs_scenario::{load_network};
 use lacs_plants::Plant;
 
 fn consensus_loop(preset: &str) -> lacs_network::network_loop::NetworkLoop {
-    let sc = load_network(preset, &["delay.t_s=1.0".into()]).unwrap();
+    let sc = load_network(preset, &["delay.communication_s=1.0".into()]).unwrap();
     let plant = ArmsOnPlatform::new(
         vec![SimpleArm::double_integrator(3); 4],
         PlatformMotion::still(),

@@ -8,11 +8,11 @@ const BASE: &str = r#"mode = "sync"
 [graph]
 edges = [[1, 2], [2, 3], [3, 4], [4, 1]]
 [delay]
-t_s = 1.0
+communication_s = 1.0
 [plant]
 model = "test-arms"
 [reference]
-q_d = [1.0, 1.2, 1.5]
+values = [1.0, 1.2, 1.5]
 "#;
 
 #[test]
@@ -49,8 +49,8 @@ fn leader_index_out_of_range_is_refused_with_line_and_key() {
 #[test]
 fn negative_delays_are_refused_with_line_and_key() {
     let e =
-        parse_network("bad.toml", &BASE.replace("t_s = 1.0", "t_s = -0.5")).unwrap_err();
-    assert_eq!((e.line, e.key.as_str()), (5, "delay.t_s"), "{e}");
+        parse_network("bad.toml", &BASE.replace("communication_s = 1.0", "communication_s = -0.5")).unwrap_err();
+    assert_eq!((e.line, e.key.as_str()), (5, "delay.communication_s"), "{e}");
     let text = BASE.replace("[4, 1]]", "{ from = 4, to = 1, delay_s = -1.0 }]");
     let e = parse_network("bad.toml", &text).unwrap_err();
     assert_eq!(
@@ -59,8 +59,8 @@ fn negative_delays_are_refused_with_line_and_key() {
         "{e}"
     );
     let text = BASE.replace(
-        "t_s = 1.0",
-        "t_s = 1.0\namplitude_s = 1.5\nfreq_rad_s = 1.0",
+        "communication_s = 1.0",
+        "communication_s = 1.0\namplitude_s = 1.5\nfreq_rad_s = 1.0",
     );
     let e = parse_network("bad.toml", &text).unwrap_err();
     assert_eq!((e.line, e.key.as_str()), (6, "delay.amplitude_s"), "{e}");
@@ -69,8 +69,8 @@ fn negative_delays_are_refused_with_line_and_key() {
 /// Unknown keys are refused (deny_unknown_fields), naming the key.
 #[test]
 fn unknown_keys_are_refused() {
-    let e = parse_network("bad.toml", &BASE.replace("t_s = 1.0", "t = 1.0")).unwrap_err();
-    assert_eq!(e.key, "t", "{e}");
+    let e = parse_network("bad.toml", &BASE.replace("communication_s = 1.0", "t = 1.0")).unwrap_err();
+    assert_eq!(e.key, "delay.t", "{e}");
     assert_eq!(e.line, 5, "{e}");
 }
 

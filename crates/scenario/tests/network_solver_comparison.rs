@@ -39,7 +39,10 @@ fn scalars(res: &NetworkResult) -> Vec<(String, f64)> {
             out.push((format!("follower_lag_s[{k}]"), *v));
         }
     }
-    out.push(("max_abs_u".into(), m.max_abs_u));
+    out.push((
+        "max_abs_u".into(),
+        m.max_abs_u.iter().copied().fold(0.0, f64::max),
+    ));
     out
 }
 
