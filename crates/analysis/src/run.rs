@@ -121,10 +121,7 @@ pub struct RunSummary<M: Serialize> {
 }
 
 /// The summary of a network run of scenario `sc`.
-pub fn network_summary(
-    res: &NetworkResult,
-    sc: &NetworkScenario,
-) -> RunSummary<NetworkMetrics> {
+pub fn network_summary(res: &NetworkResult, sc: &NetworkScenario) -> RunSummary<NetworkMetrics> {
     let (communication_s, amplitude_s, freq_rad_s) = match sc.delay {
         LinkDelay::Constant(t) => (t, None, None),
         LinkDelay::Sinusoidal {

@@ -6,10 +6,10 @@ use anyhow::{Result, bail};
 use clap::Subcommand;
 use lacs_analysis::network_summary;
 use lacs_network::{Conditions, GraphInfo, NetworkScenario, network_conditions, run_network};
-use lacs_scenario::network::load_graph;
 use lacs_report::output::OutputDir;
 use lacs_report::render_svg;
 use lacs_reproduce::chapter6_7::{network_run_figures, network_trajectory_csv};
+use lacs_scenario::network::load_graph;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 

@@ -215,7 +215,11 @@ fn leader_out_of_range_exits_2_with_line_and_key() {
 /// A negative communication delay: exit 2 naming line 6 and `delay.communication_s`.
 #[test]
 fn negative_delay_exits_2_with_line_and_key() {
-    assert_bad_input(&BAD_BASE.replace("communication_s = 1.0", "communication_s = -0.5"), 6, "delay.communication_s");
+    assert_bad_input(
+        &BAD_BASE.replace("communication_s = 1.0", "communication_s = -0.5"),
+        6,
+        "delay.communication_s",
+    );
 }
 
 /// A negative per-edge delay: exit 2 naming the edge's line and key.
@@ -289,7 +293,10 @@ fn single_robot_and_network_runs_share_one_json_schema() {
     assert_eq!(robot["kind"], "robot");
     assert_eq!(robot["delay"]["input_s"], 0.04);
     assert_eq!(robot["delay"]["predictor_s"], 0.0);
-    assert_eq!(robot["metrics"]["max_abs_u"].as_array().map(Vec::len), Some(3));
+    assert_eq!(
+        robot["metrics"]["max_abs_u"].as_array().map(Vec::len),
+        Some(3)
+    );
     assert_eq!(net["delay"]["communication_s"], 1.0);
     assert!(robot.get("network").is_none());
 }

@@ -2,11 +2,11 @@
 //! LMI trend against the bandwidth) and the artefacts of a network run.
 
 use lacs_network::run_network;
-use lacs_scenario::load_network;
 use lacs_reproduce::chapter6_7::{
     BandwidthTradeOff, Fig7_2, Fig7_3, network_run_figures, network_trajectory_csv,
 };
 use lacs_reproduce::{Status, Study, StudyContext};
+use lacs_scenario::load_network;
 
 const QUICK: StudyContext = StudyContext { quick: true };
 

@@ -1,7 +1,7 @@
 //! A validated scenario: everything needed to build and run one closed loop.
 
-pub use crate::catalog::PlantSpec;
 use crate::Kind;
+pub use crate::catalog::PlantSpec;
 use crate::ctx::Ctx;
 use crate::error::ScenarioError;
 use crate::schema::RawScenario;
@@ -12,9 +12,7 @@ use lacs_control::adaptive::{
 };
 use lacs_control::filter::LowPassFilter;
 use lacs_plants::Measurement;
-use lacs_sim::{
-    Baseline, ClosedLoop, HeldNoise, InputForm, LoopConfig, Reference, SimOptions,
-};
+use lacs_sim::{Baseline, ClosedLoop, HeldNoise, InputForm, LoopConfig, Reference, SimOptions};
 use nalgebra::DMatrix;
 
 /// The low-pass filter of every control channel.

@@ -3,7 +3,7 @@
 //! right-hand-side evaluations than Dormand–Prince, and gives the same joint angles and metrics.
 
 use lacs_network::{NetworkResult, run_network};
-use lacs_scenario::{load_network};
+use lacs_scenario::load_network;
 
 fn run(solver: &str) -> NetworkResult {
     let sets = vec![

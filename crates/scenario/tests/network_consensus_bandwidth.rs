@@ -8,8 +8,8 @@ use lacs_network::bandwidth::{
 use lacs_network::graph::Digraph;
 use lacs_network::testbed::{ArmsOnPlatform, PlatformMotion, SimpleArm};
 use lacs_network::{NetworkResult, build_network_loop_on, run_network_loop};
-use lacs_scenario::{load_network};
 use lacs_plants::Plant;
+use lacs_scenario::load_network;
 use nalgebra::DMatrix;
 
 /// A_m = −diag(15, 20, 10) of Sec 6.9.

@@ -8,9 +8,9 @@ use lacs_dde::{DdeProblem, History};
 
 mod common;
 use common::Constant;
+use lacs_network::build_network_loop;
 use lacs_network::network_loop::NetworkLoop;
-use lacs_network::{build_network_loop};
-use lacs_scenario::{load_network};
+use lacs_scenario::load_network;
 
 /// Which estimate blocks of an arm the state puts in the band with an outward update.
 #[derive(Clone, Copy, Debug, PartialEq)]

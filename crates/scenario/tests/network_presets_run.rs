@@ -1,8 +1,8 @@
 //! Runs the four SPEC 3 presets on the multibody ship arms (slow in debug builds: run with
 //! `cargo test -p lacs-network --release --test presets_run -- --ignored --nocapture`).
 
-use lacs_network::{run_network};
-use lacs_scenario::{load_network};
+use lacs_network::run_network;
+use lacs_scenario::load_network;
 
 #[test]
 #[ignore = "up to 10 s per preset in release (the k = 20 rad/s consensus runs grow until |q| > 10 rad)"]

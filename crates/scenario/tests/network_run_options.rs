@@ -1,7 +1,7 @@
 //! How `lacs run` recognises a network scenario, and the `simulation.max_steps` cap.
 
+use lacs_network::run_network;
 use lacs_scenario::parse_network;
-use lacs_network::{run_network};
 use lacs_scenario::{Kind, kind_of};
 
 fn is_network(preset_or_path: &str) -> bool {

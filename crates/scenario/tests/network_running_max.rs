@@ -6,10 +6,10 @@ use lacs_dde::DdeProblem;
 
 mod common;
 use common::Constant;
+use lacs_network::build_network_loop_on;
 use lacs_network::testbed::{ArmsOnPlatform, PlatformMotion, SimpleArm};
-use lacs_network::{build_network_loop_on};
-use lacs_scenario::{load_network};
 use lacs_plants::Plant;
+use lacs_scenario::load_network;
 
 fn consensus_loop(preset: &str) -> lacs_network::network_loop::NetworkLoop {
     let sc = load_network(preset, &["delay.communication_s=1.0".into()]).unwrap();

@@ -1,8 +1,8 @@
 //! Network scenario validation (errors with line and key) and the four presets of SPEC 3.
 
+use lacs_network::network_conditions;
 use lacs_scenario::parse_network;
-use lacs_network::{network_conditions};
-use lacs_scenario::{load_network, presets::NETWORK_PRESETS, network::load_graph};
+use lacs_scenario::{load_network, network::load_graph, presets::NETWORK_PRESETS};
 
 const BASE: &str = r#"mode = "sync"
 [graph]
@@ -48,9 +48,16 @@ fn leader_index_out_of_range_is_refused_with_line_and_key() {
 /// Negative delays, common or per edge, are refused with line and key.
 #[test]
 fn negative_delays_are_refused_with_line_and_key() {
-    let e =
-        parse_network("bad.toml", &BASE.replace("communication_s = 1.0", "communication_s = -0.5")).unwrap_err();
-    assert_eq!((e.line, e.key.as_str()), (5, "delay.communication_s"), "{e}");
+    let e = parse_network(
+        "bad.toml",
+        &BASE.replace("communication_s = 1.0", "communication_s = -0.5"),
+    )
+    .unwrap_err();
+    assert_eq!(
+        (e.line, e.key.as_str()),
+        (5, "delay.communication_s"),
+        "{e}"
+    );
     let text = BASE.replace("[4, 1]]", "{ from = 4, to = 1, delay_s = -1.0 }]");
     let e = parse_network("bad.toml", &text).unwrap_err();
     assert_eq!(
@@ -69,7 +76,11 @@ fn negative_delays_are_refused_with_line_and_key() {
 /// Unknown keys are refused (deny_unknown_fields), naming the key.
 #[test]
 fn unknown_keys_are_refused() {
-    let e = parse_network("bad.toml", &BASE.replace("communication_s = 1.0", "t = 1.0")).unwrap_err();
+    let e = parse_network(
+        "bad.toml",
+        &BASE.replace("communication_s = 1.0", "t = 1.0"),
+    )
+    .unwrap_err();
     assert_eq!(e.key, "delay.t", "{e}");
     assert_eq!(e.line, 5, "{e}");
 }
@@ -118,4 +129,62 @@ fn solver_defaults_to_auto_and_accepts_the_four_names() {
     let e = parse_network("bad.toml", &text).unwrap_err();
     assert_eq!((e.line, e.key.as_str()), (11, "simulation.solver"), "{e}");
     assert!(e.message.contains("rosenbrock-w"), "{e}");
+}
+
+/// The sections both kinds share go through one validator: a bad value gets the same message
+/// in a network file as in a single-robot file, and a key of the other kind is refused naming
+/// its line and key.
+#[test]
+fn shared_sections_have_one_validator_and_refuse_the_other_kinds_keys() {
+    let robot = lacs_scenario::source_text("ch4-3d").unwrap().1;
+    let robot_err = |from: &str, to: &str| {
+        assert!(robot.contains(from), "{from}");
+        lacs_scenario::parse("r.toml", &robot.replacen(from, to, 1)).unwrap_err()
+    };
+    let net_err = |extra: &str| parse_network("n.toml", &format!("{BASE}{extra}")).unwrap_err();
+    let n = net_err("[controller]\ngamma = -1.0\n");
+    let r = robot_err("gamma = 1e5", "gamma = -1.0");
+    assert_eq!(
+        (n.key.as_str(), n.message.as_str()),
+        ("controller.gamma", r.message.as_str())
+    );
+    let n = net_err("[simulation]\ndt_out_s = 0.0\n");
+    let r = robot_err("dt_out_s = 0.005", "dt_out_s = 0.0");
+    assert_eq!(
+        (n.key.as_str(), n.message.as_str()),
+        ("simulation.dt_out_s", r.message.as_str())
+    );
+    for (extra, key, line) in [
+        ("[controller]\nkind = \"pd\"\n", "controller.kind", 11),
+        (
+            "[controller]\nfilter = { num = [1.0], den = [1.0, 1.0] }\n",
+            "controller.filter",
+            11,
+        ),
+        (
+            "[simulation]\nfixed_step_s = 0.001\n",
+            "simulation.fixed_step_s",
+            11,
+        ),
+        ("[simulation]\nh_max_s = 0.01\n", "simulation.h_max_s", 11),
+    ] {
+        let e = net_err(extra);
+        assert_eq!((e.key.as_str(), e.line), (key, line), "{e}");
+        assert!(e.message.contains("does not apply to network files"), "{e}");
+    }
+    let e = parse_network(
+        "n.toml",
+        &BASE.replace(
+            "communication_s = 1.0",
+            "communication_s = 1.0\ninput_s = 0.1",
+        ),
+    )
+    .unwrap_err();
+    assert_eq!((e.key.as_str(), e.line), ("delay.input_s", 6), "{e}");
+    let e = robot_err("input_s = 0.04", "communication_s = 0.04");
+    assert_eq!(e.key, "delay.communication_s", "{e}");
+    assert!(
+        e.message.contains("does not apply to single-robot files"),
+        "{e}"
+    );
 }

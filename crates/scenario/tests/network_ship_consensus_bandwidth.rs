@@ -3,8 +3,8 @@
 //! "20 (Hz)" = 2π·20 rad/s they never exceed it. Slow (about 20 s in release): run with
 //! `cargo test -p lacs-network --release --test ship_consensus_bandwidth -- --ignored`.
 
-use lacs_network::{run_network};
-use lacs_scenario::{load_network};
+use lacs_network::run_network;
+use lacs_scenario::load_network;
 
 /// Largest |r_ik| over arms, joints and samples, and the largest at t = 0.
 fn r_max(bandwidth: f64) -> (f64, f64, bool) {

@@ -11,7 +11,7 @@ mod common;
 use common::Constant;
 use lacs_network::network_loop::NetworkLoop;
 use lacs_network::{NetworkResult, build_network_loop, run_network};
-use lacs_scenario::{load_network};
+use lacs_scenario::load_network;
 
 /// Scalar metrics of a run, named, for the comparison (empty entries skipped).
 fn scalars(res: &NetworkResult) -> Vec<(String, f64)> {

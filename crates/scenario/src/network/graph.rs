@@ -9,7 +9,11 @@ use lacs_network::graph::{Digraph, Edge, GRAPH_PRESETS};
 use toml::Spanned;
 
 /// The graph of a `[graph]` table (or graph file); `key` prefixes error keys.
-pub(crate) fn build_graph(cx: &Ctx, g: &Spanned<RawGraph>, key: &str) -> Result<Digraph, ScenarioError> {
+pub(crate) fn build_graph(
+    cx: &Ctx,
+    g: &Spanned<RawGraph>,
+    key: &str,
+) -> Result<Digraph, ScenarioError> {
     let raw = g.get_ref();
     let k = |s: &str| {
         if key.is_empty() {

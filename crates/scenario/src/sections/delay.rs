@@ -21,8 +21,14 @@ pub(crate) fn robot(
         cx,
         Kind::Robot,
         &[
-            (d.communication_s.as_ref().map(Spanned::span), "delay.communication_s"),
-            (d.amplitude_s.as_ref().map(Spanned::span), "delay.amplitude_s"),
+            (
+                d.communication_s.as_ref().map(Spanned::span),
+                "delay.communication_s",
+            ),
+            (
+                d.amplitude_s.as_ref().map(Spanned::span),
+                "delay.amplitude_s",
+            ),
             (d.freq_rad_s.as_ref().map(Spanned::span), "delay.freq_rad_s"),
         ],
     )?;
@@ -45,7 +51,10 @@ pub(crate) fn network(
         Kind::Network,
         &[
             (d.input_s.as_ref().map(Spanned::span), "delay.input_s"),
-            (d.predictor_s.as_ref().map(Spanned::span), "delay.predictor_s"),
+            (
+                d.predictor_s.as_ref().map(Spanned::span),
+                "delay.predictor_s",
+            ),
         ],
     )?;
     let t = cx.opt(

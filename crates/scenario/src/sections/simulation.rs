@@ -67,8 +67,18 @@ pub(crate) fn read(
         None => d.divergence_bound,
     };
     let sim = Simulation {
-        horizon_s: cx.opt(&s.horizon_s, "simulation.horizon_s", d.horizon_s, Ctx::positive)?,
-        dt_out_s: cx.opt(&s.dt_out_s, "simulation.dt_out_s", d.dt_out_s, Ctx::positive)?,
+        horizon_s: cx.opt(
+            &s.horizon_s,
+            "simulation.horizon_s",
+            d.horizon_s,
+            Ctx::positive,
+        )?,
+        dt_out_s: cx.opt(
+            &s.dt_out_s,
+            "simulation.dt_out_s",
+            d.dt_out_s,
+            Ctx::positive,
+        )?,
         rtol: cx.opt(&s.rtol, "simulation.rtol", d.rtol, Ctx::positive)?,
         atol: cx.opt(&s.atol, "simulation.atol", d.atol, Ctx::positive)?,
         h_max_s: cx.opt(&s.h_max_s, "simulation.h_max_s", d.h_max_s, Ctx::positive)?,
