@@ -1,6 +1,6 @@
 //! Scenario files, one reader for every kind: single-robot files (Chapter 4 systems, robots,
 //! plants from equations) and network files (Chapters 6–7). The TOML schema, validation with
-//! located errors (one validator per section, shared by both kinds: [`sections`]), built-in
+//! located errors (one validator per section, shared by both kinds), built-in
 //! presets, `--set` overrides, and the wiring of a validated single-robot scenario into a closed
 //! loop.
 //!
@@ -20,7 +20,7 @@ pub mod network;
 pub mod presets;
 pub mod scenario;
 pub mod schema;
-pub mod sections;
+mod sections;
 
 pub use error::ScenarioError;
 pub use lacs_network::NetworkScenario;

@@ -188,7 +188,7 @@ impl Scenario {
 }
 
 /// Validates a parsed single-robot file whose plant section the catalog entry `plant` has
-/// already read; every other section goes to its validator in [`crate::sections`].
+/// already read; every other section goes to its validator in `sections`.
 pub(crate) fn validate(
     raw: &RawScenario,
     plant: PlantSpec,

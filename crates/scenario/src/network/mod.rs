@@ -1,6 +1,6 @@
 //! Network scenario files (Chapters 6–7): `mode`, `[graph]`, `[leader]`, `[conditions]` and the
 //! network `[plant]` are read here; `[delay]`, `[controller]`, `[reference]` and `[simulation]`
-//! by the section validators single-robot files use ([`crate::sections`]). The result is the
+//! by the section validators single-robot files use. The result is the
 //! plain-data [`NetworkScenario`] that `lacs_network` runs.
 //!
 //! ```toml
