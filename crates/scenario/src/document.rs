@@ -19,6 +19,9 @@ pub(crate) struct Document<'t> {
     pub model_span: Range<usize>,
     /// The owned keys of that entry found in `[plant]`.
     pub owned: Spanned<DeTable<'t>>,
+    /// The sub-tables of `[controller]` named after a catalog controller
+    /// (`[controller.pd]`, …), each with the span of its name.
+    pub controller_tables: Vec<(String, Range<usize>, Spanned<DeValue<'t>>)>,
 }
 
 /// Parses `text` and splits off the keys of `[plant]` that its model's catalog entry owns. A
@@ -65,12 +68,28 @@ pub(crate) fn read<'t>(cx: &Ctx<'t>) -> Result<Document<'t>, ScenarioError> {
             }
         }
     }
+    let mut controller_tables = Vec::new();
+    if let Some(controller) = root.get_mut().get_mut("controller")
+        && let DeValue::Table(table) = controller.get_mut()
+    {
+        let names: Vec<String> = table
+            .keys()
+            .map(|k| k.get_ref().to_string())
+            .filter(|k| crate::controllers::is_table(k))
+            .collect();
+        for name in names {
+            if let Some((k, v)) = table.remove_entry(name.as_str()) {
+                controller_tables.push((name, k.span(), v));
+            }
+        }
+    }
     let owned_span = root.span();
     Ok(Document {
         rest: root,
         entry,
         model_span,
         owned: Spanned::new(owned_span, owned),
+        controller_tables,
     })
 }
 
@@ -86,6 +105,15 @@ pub(crate) fn typed<'t, T: Deserialize<'t>>(
     prefix: &str,
 ) -> Result<T, ScenarioError> {
     T::deserialize(toml::de::Deserializer::from(table)).map_err(|e| toml_error(cx, &e, prefix))
+}
+
+/// Deserializes a spanned value (a sub-table) into `T`; `prefix` is its dotted key.
+pub(crate) fn typed_value<'t, T: Deserialize<'t>>(
+    cx: &Ctx<'t>,
+    value: Spanned<DeValue<'t>>,
+    prefix: &str,
+) -> Result<T, ScenarioError> {
+    T::deserialize(toml::de::ValueDeserializer::from(value)).map_err(|e| toml_error(cx, &e, prefix))
 }
 
 /// A located error from the TOML parser or serde, with the key it concerns.

@@ -13,6 +13,7 @@
 //! ```
 
 pub mod catalog;
+pub mod controllers;
 mod ctx;
 mod document;
 pub mod error;
@@ -145,7 +146,7 @@ pub fn parse(source_name: &str, text: &str) -> Result<Scenario, ScenarioError> {
         cx: &cx,
         table: doc.owned,
     })?;
-    scenario::validate(&raw, plant, &cx)
+    scenario::validate(&raw, plant, doc.controller_tables, &cx)
 }
 
 /// Loads a single-robot preset name or file path, applies `key.path=value` overrides, and

@@ -189,10 +189,15 @@ impl Scenario {
 
 /// Validates a parsed single-robot file whose plant section the catalog entry `plant` has
 /// already read; every other section goes to its validator in `sections`.
-pub(crate) fn validate(
+pub(crate) fn validate<'t>(
     raw: &RawScenario,
     plant: PlantSpec,
-    cx: &Ctx,
+    controller_tables: Vec<(
+        String,
+        std::ops::Range<usize>,
+        toml::Spanned<toml::de::DeValue<'t>>,
+    )>,
+    cx: &Ctx<'t>,
 ) -> Result<Scenario, ScenarioError> {
     let p = raw.plant.get_ref();
     let model = p.model.get_ref().as_str();
@@ -269,6 +274,7 @@ pub(crate) fn validate(
             measurement: &measurement,
             inputs: m,
         },
+        controller_tables,
     )?;
 
     let (input_delay_s, predictor_delay_s) = delay::robot(cx, raw.delay.as_ref())?;

@@ -74,12 +74,9 @@ pub struct RawPlant {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawController {
-    /// `adaptive` (default), `pd` or `computed-torque`.
+    /// A controller of [`crate::controllers::CONTROLLERS`]: `adaptive` (default), `pd` or
+    /// `computed-torque`; the others read their own table `[controller.<kind>]`.
     pub kind: Option<Spanned<String>>,
-    /// Baselines: K_p per channel (or one value).
-    pub kp: Option<Spanned<RawVector>>,
-    /// Baselines: K_d per channel (or one value).
-    pub kd: Option<Spanned<RawVector>>,
     /// `filtered` or `model-reference`.
     pub variant: Option<Spanned<String>>,
     /// Γ.

@@ -96,3 +96,54 @@ fn the_docs_list_the_catalog() {
         "docs/scenario.md is out of date: paste the output of `lacs model list --markdown` between its catalog markers"
     );
 }
+
+#[test]
+fn each_controller_reads_its_own_table() {
+    let pd = load(
+        "ship-sine",
+        &[
+            "controller.kind=\"pd\"".into(),
+            "controller.pd.kp=[60.0, 40.0, 30.0]".into(),
+            "controller.pd.kd=20.0".into(),
+        ],
+    )
+    .unwrap();
+    match &pd.controller.kind {
+        lacs_scenario::ControllerKind::Baseline(b) => {
+            assert_eq!(b.kp, [60.0, 40.0, 30.0]);
+            assert_eq!(b.kd, [20.0; 3]);
+        }
+        other => panic!("{other:?}"),
+    }
+    // computed torque defaults its gains from A_m = −diag(30, 20, 15) and λ = 2
+    let ct = load("ship-sine", &["controller.kind=\"computed-torque\"".into()]).unwrap();
+    match &ct.controller.kind {
+        lacs_scenario::ControllerKind::Baseline(b) => {
+            assert_eq!(b.kp, [60.0, 40.0, 30.0]);
+            assert_eq!(b.kd, [32.0, 22.0, 17.0]);
+        }
+        other => panic!("{other:?}"),
+    }
+    // the PD baseline without its gains, a table of another controller, an unknown kind
+    let e = load("ship-sine", &["controller.kind=\"pd\"".into()]).unwrap_err();
+    assert_eq!(e.key, "controller.pd.kp");
+    let e = load("ship-sine", &["controller.pd.kp=1.0".into()]).unwrap_err();
+    assert_eq!(e.key, "controller.pd");
+    assert!(e.message.contains("kind = \"pd\""), "{}", e.message);
+    let e = load("ship-sine", &["controller.kind=\"lqr\"".into()]).unwrap_err();
+    assert!(e.message.contains("computed-torque"), "{}", e.message);
+    let e = load(
+        "ship-sine",
+        &[
+            "controller.kind=\"pd\"".into(),
+            "controller.pd.kp=1.0".into(),
+            "controller.pd.kd=1.0".into(),
+            "controller.pd.ki=1.0".into(),
+        ],
+    )
+    .unwrap_err();
+    assert_eq!(e.key, "controller.pd.ki");
+    // a baseline needs a robot plant
+    let e = load("ch4-3d", &["controller.kind=\"computed-torque\"".into()]).unwrap_err();
+    assert_eq!(e.key, "controller.kind");
+}

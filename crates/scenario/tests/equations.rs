@@ -56,8 +56,8 @@ fn ship_arm_from_its_energies_closes_the_same_loop_as_the_built_in() {
     // a PD loop over 5 s, both plants under the same fixed-step RK4
     let set = [
         "controller.kind=\"pd\"",
-        "controller.kp=400.0",
-        "controller.kd=40.0",
+        "controller.pd.kp=400.0",
+        "controller.pd.kd=40.0",
         "simulation.horizon_s=5.0",
         "simulation.fixed_step_s=2e-4",
     ];

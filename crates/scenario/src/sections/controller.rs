@@ -1,10 +1,12 @@
 //! `[controller]`: the adaptive tuning both file kinds share (Γ, A_m, the filter, λ, θ_b, σ_b,
 //! ε — [`common`]), then what only single-robot files take (the variant, A_sp, the K_d y_d term,
-//! initial estimates and the PD / computed-torque baselines — [`robot`]); network files refuse
+//! initial estimates and the controller chosen by `kind` from [`crate::controllers`] —
+//! [`robot`]); network files refuse
 //! those keys ([`network`]).
 
 use super::refuse;
 use crate::Kind;
+use crate::controllers::{self, ControllerInput};
 use crate::ctx::Ctx;
 use crate::error::ScenarioError;
 use crate::scenario::{ControllerKind, ControllerSpec, FilterSpec};
@@ -13,11 +15,11 @@ use lacs_control::adaptive::Variant;
 use lacs_control::filter::LowPassFilter;
 use lacs_control::lyapunov::is_hurwitz;
 use lacs_network::Tuning;
-use lacs_plants::{Channel, Measurement};
-use lacs_sim::{Baseline, BaselineKind};
+use lacs_plants::Measurement;
 use nalgebra::DMatrix;
 use std::ops::Range;
 use toml::Spanned;
+use toml::de::DeValue;
 
 /// The adaptive tuning common to both kinds, validated.
 pub(crate) struct Common {
@@ -172,10 +174,11 @@ pub(crate) struct RobotPlant<'a> {
 }
 
 /// `[controller]` of a single-robot file.
-pub(crate) fn robot(
-    cx: &Ctx,
+pub(crate) fn robot<'t>(
+    cx: &Ctx<'t>,
     raw: Option<&Spanned<RawController>>,
     plant: &RobotPlant,
+    tables: Vec<(String, Range<usize>, Spanned<DeValue<'t>>)>,
 ) -> Result<ControllerSpec, ScenarioError> {
     let default_ctrl = RawController::default();
     let (c, c_span) = match raw {
@@ -273,7 +276,7 @@ pub(crate) fn robot(
             ));
         }
     }
-    let kind = controller_kind(cx, c, &c_span, plant.measurement, &a_m, &lambda)?;
+    let kind = controller_kind(cx, c, &c_span, tables, plant.measurement, &a_m, &lambda)?;
     Ok(ControllerSpec {
         kind,
         variant,
@@ -308,8 +311,6 @@ pub(crate) fn network(
         Kind::Network,
         &[
             (c.kind.as_ref().map(Spanned::span), "controller.kind"),
-            (c.kp.as_ref().map(Spanned::span), "controller.kp"),
-            (c.kd.as_ref().map(Spanned::span), "controller.kd"),
             (c.variant.as_ref().map(Spanned::span), "controller.variant"),
             (c.a_sp.as_ref().map(Spanned::span), "controller.a_sp"),
             (c.filter.as_ref().map(Spanned::span), "controller.filter"),
@@ -362,104 +363,46 @@ pub(crate) fn network(
     })
 }
 
-/// `[controller] kind`, `kp`, `kd`: the adaptive controller, or a baseline whose gains default
-/// (computed torque only) to the error poles of the adaptive design's reference system: with
-/// r = ė + λ e (2.49) and ṙ = a r (a the diagonal of A_m), e obeys (s + λ)(s − a) e = 0, so
-/// K_d = λ − a, K_p = −λ a; a rate channel (r = e_v) gets K_d = −a.
-fn controller_kind(
-    cx: &Ctx,
+/// `[controller] kind`: the catalog's controller of that name, reading its own table; a table
+/// of another controller is refused.
+fn controller_kind<'t>(
+    cx: &Ctx<'t>,
     c: &RawController,
     c_span: &Range<usize>,
+    tables: Vec<(String, Range<usize>, Spanned<DeValue<'t>>)>,
     measurement: &Measurement,
     a_m: &DMatrix<f64>,
     lambda: &[f64],
 ) -> Result<ControllerKind, ScenarioError> {
-    let kind = match &c.kind {
-        None => None,
-        Some(s) => match s.get_ref().as_str() {
-            "adaptive" => None,
-            "pd" => Some(BaselineKind::Pd),
-            "computed-torque" => Some(BaselineKind::ComputedTorque),
-            other => {
-                return Err(cx.err(
-                    s.span(),
-                    "controller.kind",
-                    format!("must be `adaptive`, `pd` or `computed-torque`, got `{other}`"),
-                ));
-            }
-        },
-    };
-    let Some(kind) = kind else {
-        for (v, key) in [(&c.kp, "controller.kp"), (&c.kd, "controller.kd")] {
-            if let Some(v) = v {
-                return Err(cx.err(
-                    v.span(),
-                    key,
-                    "applies to `kind = \"pd\"` or `kind = \"computed-torque\"` only",
-                ));
-            }
-        }
-        return Ok(ControllerKind::Adaptive);
-    };
-    let Measurement::Lagrangian { channels } = measurement else {
-        let span = c.kind.as_ref().map_or(c_span.clone(), |s| s.span());
+    let name = c.kind.as_ref().map_or("adaptive", |s| s.get_ref().as_str());
+    let kind_span = c.kind.as_ref().map_or(c_span.clone(), |s| s.span());
+    let Some(entry) = controllers::find(name) else {
+        let known: Vec<&str> = controllers::CONTROLLERS.iter().map(|e| e.kind).collect();
         return Err(cx.err(
-            span,
+            kind_span,
             "controller.kind",
-            format!(
-                "the `{}` baseline applies to robot plants only",
-                kind.name()
-            ),
+            format!("unknown controller `{name}`; known: {}", known.join(", ")),
         ));
     };
-    let n = channels.len();
-    let gains =
-        |v: &Option<Spanned<RawVector>>, key: &str| -> Result<Option<Vec<f64>>, ScenarioError> {
-            let Some(v) = v else { return Ok(None) };
-            let vals = per_channel(cx, v, key, n)?;
-            if let Some(bad) = vals.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
-                return Err(cx.err(
-                    v.span(),
-                    key,
-                    format!("entries must be finite and ≥ 0, got {bad}"),
-                ));
-            }
-            Ok(Some(vals))
-        };
-    let (kp, kd) = (
-        gains(&c.kp, "controller.kp")?,
-        gains(&c.kd, "controller.kd")?,
-    );
-    let (kp, kd) = match (kp, kd, kind) {
-        (Some(kp), Some(kd), _) => (kp, kd),
-        (kp, kd, BaselineKind::ComputedTorque) => {
-            let a: Vec<f64> = (0..n).map(|i| a_m[(i, i)]).collect();
-            let rate = |i: usize| matches!(channels[i], Channel::Rate { .. });
-            let kp = kp.unwrap_or_else(|| {
-                (0..n)
-                    .map(|i| if rate(i) { 0.0 } else { -lambda[i] * a[i] })
-                    .collect()
-            });
-            let kd = kd.unwrap_or_else(|| {
-                (0..n)
-                    .map(|i| if rate(i) { -a[i] } else { lambda[i] - a[i] })
-                    .collect()
-            });
-            (kp, kd)
-        }
-        (kp, _, BaselineKind::Pd) => {
-            let key = if kp.is_none() {
-                "controller.kp"
-            } else {
-                "controller.kd"
-            };
-            let span = c.kind.as_ref().map_or(c_span.clone(), |s| s.span());
+    let mut own = None;
+    for (table, span, value) in tables {
+        if table == entry.kind {
+            own = Some(value);
+        } else {
             return Err(cx.err(
                 span,
-                key,
-                "the PD baseline needs `kp` and `kd` (N m/rad and N m s/rad per channel)",
+                &format!("controller.{table}"),
+                format!("applies to `kind = \"{table}\"` only, not `{name}`"),
             ));
         }
-    };
-    Ok(ControllerKind::Baseline(Baseline { kind, kp, kd }))
+    }
+    (entry.read)(&ControllerInput {
+        cx,
+        kind: entry.kind,
+        kind_span,
+        table: own,
+        measurement,
+        a_m,
+        lambda,
+    })
 }
