@@ -107,7 +107,9 @@ pub use lacs_analysis::{OutcomeSummary, RunMetrics, RunRecord, critical_delay, r
 pub use lacs_plants::inspect::Inspection;
 pub use lacs_plants::{Channel, Measurement, Plant};
 pub use lacs_scenario::catalog::{CATALOG, PlantModel, PlantSpec};
-pub use lacs_scenario::{BuildError, Scenario, ScenarioError, load, parse};
-pub use lacs_sim::{Outcome, Reference, Signal, SimOptions, Trajectory};
+pub use lacs_scenario::{
+    BuildError, ControllerKind, CustomController, Scenario, ScenarioError, load, parse,
+};
+pub use lacs_sim::{Controller, Outcome, Reference, Signal, SimOptions, Trajectory};
 /// Matrices of the scenario (A_m, A_sp, ω).
 pub use nalgebra::DMatrix;

@@ -3,14 +3,6 @@
 /// Everything that can go wrong when building a plant or inspecting a model.
 #[derive(Debug, thiserror::Error)]
 pub enum PlantError {
-    /// [`crate::inspect::inspect`] was asked for a model it does not know.
-    #[error("unknown model `{name}` (known models: {known})")]
-    UnknownModel {
-        /// The name asked for.
-        name: String,
-        /// The known names, comma-separated.
-        known: String,
-    },
     /// A vector has the wrong length.
     #[error("{what}: expected {expected} values, got {got}")]
     Dimension {

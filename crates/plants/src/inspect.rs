@@ -1,23 +1,14 @@
-//! Model inspection: the Lagrangian terms of a named plant at a configuration, for
-//! `lacs model inspect <model> --q … --qd … --json`.
+//! Model inspection: the Lagrangian terms of a plant at a configuration ([`crate::Plant::inspect`]),
+//! for `lacs model inspect <model or scenario> --q … --qd … --json`.
 //!
-//! For a model and (q, q̇) in plant coordinate order it reports the coordinate names, the mass
+//! For a plant and (q, q̇) in plant coordinate order it reports the coordinate names, the mass
 //! matrix M(q), the bias h(q, q̇) = C(q, q̇) q̇ + G(q) with gravity as the only applied force
 //! (sea, suspension and buoyancy forces are excluded), the kinetic energy T = ½ q̇ᵀ M q̇ and the
 //! gravitational potential energy U = Σ m_i g z_i (zero at the world origin) — the quantities of
 //! M(q) q̈ + h(q, q̇) = τ ((2.92), (2.97)). For the rover these are the unconstrained (2.97): q̇
 //! holds all six coordinate rates and the no-side-slip constraint is not applied.
 
-use std::path::Path;
-
 use serde::Serialize;
-
-use crate::error::PlantError;
-use crate::fixed_arm::FixedArm;
-use crate::rover::Rover;
-use crate::ship_arm::ShipArm;
-use crate::ship_arms::ShipArms;
-use crate::urdf_arm::{Platform, UrdfArm};
 
 /// The Lagrangian terms of a model at one (q, q̇), in plant coordinate order.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -56,35 +47,4 @@ impl Energy {
     pub fn magnitude(&self) -> f64 {
         self.kinetic.abs() + self.gravity.abs() + self.platform.abs()
     }
-}
-
-/// The models [`inspect`] knows, with the paper's parameters: `ship-arm` (Sec 2.5.1), `rover`
-/// (Sec 2.6), `fixed-arm` (Sec 3.1) and `ship-4arms` (Table 6.1).
-pub fn model_names() -> &'static [&'static str] {
-    &["ship-arm", "rover", "fixed-arm", "ship-4arms"]
-}
-
-/// M(q), h(q, q̇), T and U of the named model (see [`model_names`]) at (q, q̇) in its plant
-/// coordinate order.
-pub fn inspect(name: &str, q: &[f64], qd: &[f64]) -> Result<Inspection, PlantError> {
-    match name {
-        "ship-arm" => ShipArm::paper().inspect(q, qd),
-        "rover" => Rover::paper().inspect(q, qd),
-        "fixed-arm" => FixedArm::paper().inspect(q, qd),
-        "ship-4arms" => ShipArms::table_6_1().inspect(q, qd),
-        _ => Err(PlantError::UnknownModel {
-            name: name.to_owned(),
-            known: model_names().join(", "),
-        }),
-    }
-}
-
-/// The same for a URDF arm mounted on `platform` (g = 9.81 m/s²).
-pub fn inspect_urdf(
-    path: impl AsRef<Path>,
-    platform: &Platform,
-    q: &[f64],
-    qd: &[f64],
-) -> Result<Inspection, PlantError> {
-    UrdfArm::from_file(path, platform, 9.81)?.inspect(q, qd)
 }

@@ -8,12 +8,26 @@ mod common;
 use common::Rng;
 use lacs_plants::error::PlantError;
 use lacs_plants::fixed_arm::FixedArm;
-use lacs_plants::inspect::{Inspection, inspect, model_names};
+use lacs_plants::inspect::Inspection;
 use lacs_plants::rover::Rover;
 use lacs_plants::ship_arm::ShipArm;
 use lacs_plants::ship_arms::ShipArms;
 use lacs_plants::{Channel, Measurement, Plant};
 use nalgebra::{DMatrix, DVector};
+
+/// The built-in robots with the paper's parameters.
+const MODELS: [&str; 4] = ["ship-arm", "rover", "fixed-arm", "ship-4arms"];
+
+/// M(q), h, T and U of a built-in robot with the paper's parameters.
+fn inspect(name: &str, q: &[f64], qd: &[f64]) -> Result<Inspection, PlantError> {
+    match name {
+        "ship-arm" => ShipArm::paper().inspect(q, qd),
+        "rover" => Rover::paper().inspect(q, qd),
+        "fixed-arm" => FixedArm::paper().inspect(q, qd),
+        "ship-4arms" => ShipArms::table_6_1().inspect(q, qd),
+        _ => unreachable!("{name}"),
+    }
+}
 
 fn nq(name: &str) -> usize {
     match name {
@@ -32,7 +46,7 @@ fn mat(i: &Inspection) -> DMatrix<f64> {
 #[test]
 fn mass_matrix_is_symmetric_positive_definite_at_random_states() {
     let mut rng = Rng::new(7);
-    for name in model_names() {
+    for name in MODELS {
         let n = nq(name);
         for _ in 0..25 {
             let q = rng.vec(n, -3.0, 3.0);
@@ -59,7 +73,7 @@ fn mass_matrix_is_symmetric_positive_definite_at_random_states() {
 fn gravity_part_of_h_is_the_gradient_of_the_potential() {
     // h(q, 0) = G(q) = ∂U/∂q (central differences, h = 1e-6).
     let mut rng = Rng::new(8);
-    for name in model_names() {
+    for name in MODELS {
         let n = nq(name);
         let q = rng.vec(n, -2.0, 2.0);
         let zero = vec![0.0; n];
@@ -299,12 +313,6 @@ fn inspect_reports_coordinates_in_spec_order() {
 
 #[test]
 fn inspect_errors_are_values_with_clear_messages() {
-    let e = inspect("boat", &[0.0], &[0.0]).unwrap_err();
-    assert!(matches!(e, PlantError::UnknownModel { .. }));
-    assert_eq!(
-        e.to_string(),
-        "unknown model `boat` (known models: ship-arm, rover, fixed-arm, ship-4arms)"
-    );
     let e = inspect("ship-arm", &[0.0; 5], &[0.0; 6]).unwrap_err();
     assert_eq!(e.to_string(), "q: expected 6 values, got 5");
     let e = inspect("rover", &[0.0; 6], &[0.0; 5]).unwrap_err();

@@ -9,7 +9,6 @@ mod common;
 use common::Rng;
 use lacs_multibody::{Data, ModelBuilder, Se3, WORLD, crba};
 use lacs_plants::error::PlantError;
-use lacs_plants::inspect::inspect_urdf;
 use lacs_plants::ship_arm::ShipArm;
 use lacs_plants::ship_arms::{ArmParams, arm_model};
 use lacs_plants::urdf_arm::{Platform, UrdfArm};
@@ -125,8 +124,14 @@ fn urdf_errors_name_the_file() {
         e.to_string(),
         "empty.urdf: the arm has no revolute or prismatic joint"
     );
-    let ins = inspect_urdf(URDF, &Platform::Fixed, &[0.0; 3], &[0.0; 3]).unwrap();
+    let ins = UrdfArm::from_file(URDF, &Platform::Fixed, 9.81)
+        .unwrap()
+        .inspect(&[0.0; 3], &[0.0; 3])
+        .unwrap();
     assert_eq!(ins.coordinates, ["q3", "q1", "q2"]);
-    let e = inspect_urdf(URDF, &Platform::Fixed, &[0.0; 2], &[0.0; 3]).unwrap_err();
+    let e = UrdfArm::from_file(URDF, &Platform::Fixed, 9.81)
+        .unwrap()
+        .inspect(&[0.0; 2], &[0.0; 3])
+        .unwrap_err();
     assert_eq!(e.to_string(), "q: expected 3 values, got 2");
 }

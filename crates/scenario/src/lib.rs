@@ -25,7 +25,9 @@ mod sections;
 
 pub use error::ScenarioError;
 pub use lacs_network::NetworkScenario;
-pub use scenario::{BuildError, ControllerKind, ControllerSpec, FilterSpec, PlantSpec, Scenario};
+pub use scenario::{
+    BuildError, ControllerKind, ControllerSpec, CustomController, FilterSpec, PlantSpec, Scenario,
+};
 
 /// The kind of a scenario file: it decides which sections and keys the file takes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -12,8 +12,11 @@ use lacs_control::adaptive::{
 };
 use lacs_control::filter::LowPassFilter;
 use lacs_plants::Measurement;
-use lacs_sim::{Baseline, ClosedLoop, HeldNoise, InputForm, LoopConfig, Reference, SimOptions};
+use lacs_sim::{
+    Baseline, ClosedLoop, Controller, HeldNoise, InputForm, LoopConfig, Reference, SimOptions,
+};
 use nalgebra::DMatrix;
+use std::sync::Arc;
 
 /// The low-pass filter of every control channel.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,6 +42,47 @@ pub enum ControllerKind {
     Adaptive,
     /// A PD or computed-torque baseline with these gains (robot plants only).
     Baseline(Baseline),
+    /// Any other controller: a named constructor of a fresh [`Controller`] per run (a
+    /// controller written in Rust, or one a catalog entry reads from its table).
+    Custom(CustomController),
+}
+
+/// A named constructor of a [`Controller`], see [`ControllerKind::Custom`].
+#[derive(Clone)]
+pub struct CustomController {
+    name: String,
+    build: Arc<dyn Fn() -> Box<dyn Controller> + Send + Sync>,
+}
+
+impl CustomController {
+    /// A controller called `name`, built by `build` for every run.
+    pub fn new(
+        name: impl Into<String>,
+        build: impl Fn() -> Box<dyn Controller> + Send + Sync + 'static,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            build: Arc::new(build),
+        }
+    }
+
+    /// Its name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+}
+
+impl std::fmt::Debug for CustomController {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "CustomController({})", self.name)
+    }
+}
+
+/// Two custom controllers are the same when they have the same name.
+impl PartialEq for CustomController {
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name
+    }
 }
 
 /// Controller tuning.
@@ -118,25 +162,28 @@ impl Scenario {
     pub fn build_loop(&self) -> Result<ClosedLoop, BuildError> {
         let c = &self.controller;
         let plant = self.plant.build().map_err(|e| BuildError(e.to_string()))?;
-        if let ControllerKind::Baseline(baseline) = &c.kind {
-            let config = LoopConfig {
-                input_delay_s: self.input_delay_s,
-                predictor_delay_s: self.predictor_delay_s,
-                lambda: c.lambda.clone(),
-                output_matrix: self.plant.output_matrix(),
-                reference: self.reference.clone(),
-                noise: self.noise.clone(),
-                input_form: self.input_form,
-            };
-            return ClosedLoop::new(
-                plant,
-                self.initial_state.clone(),
-                baseline.controller(),
-                config,
-            )
-            .map_err(|e| BuildError(e.to_string()));
-        }
-        let b = self.plant.input_matrix(plant.input_dim());
+        let config = LoopConfig {
+            input_delay_s: self.input_delay_s,
+            predictor_delay_s: self.predictor_delay_s,
+            lambda: c.lambda.clone(),
+            output_matrix: self.plant.output_matrix(),
+            reference: self.reference.clone(),
+            noise: self.noise.clone(),
+            input_form: self.input_form,
+        };
+        let controller = match &c.kind {
+            ControllerKind::Baseline(baseline) => baseline.controller(),
+            ControllerKind::Custom(custom) => (custom.build)(),
+            ControllerKind::Adaptive => Box::new(self.adaptive_controller(plant.input_dim())?),
+        };
+        ClosedLoop::new(plant, self.initial_state.clone(), controller, config)
+            .map_err(|e| BuildError(e.to_string()))
+    }
+
+    /// The adaptive controller (2.72)–(2.75) of this tuning for a plant with `inputs` inputs.
+    fn adaptive_controller(&self, inputs: usize) -> Result<AdaptiveController, BuildError> {
+        let c = &self.controller;
+        let b = self.plant.input_matrix(inputs);
         let m = b.ncols();
         let filters = (0..m)
             .map(|_| match &c.filter {
@@ -167,23 +214,7 @@ impl Scenario {
             theta0: c.theta0.clone(),
             sigma0: c.sigma0.clone(),
         };
-        let controller = AdaptiveController::new(params).map_err(|e| BuildError(e.to_string()))?;
-        let config = LoopConfig {
-            input_delay_s: self.input_delay_s,
-            predictor_delay_s: self.predictor_delay_s,
-            lambda: c.lambda.clone(),
-            output_matrix: self.plant.output_matrix(),
-            reference: self.reference.clone(),
-            noise: self.noise.clone(),
-            input_form: self.input_form,
-        };
-        ClosedLoop::new(
-            plant,
-            self.initial_state.clone(),
-            Box::new(controller),
-            config,
-        )
-        .map_err(|e| BuildError(e.to_string()))
+        AdaptiveController::new(params).map_err(|e| BuildError(e.to_string()))
     }
 }
 

@@ -147,3 +147,29 @@ fn each_controller_reads_its_own_table() {
     let e = load("ch4-3d", &["controller.kind=\"computed-torque\"".into()]).unwrap_err();
     assert_eq!(e.key, "controller.kind");
 }
+
+#[test]
+fn a_controller_built_in_code_closes_the_loop_like_its_catalog_twin() {
+    // the PD baseline plugged in as a custom controller gives the run of `kind = "pd"`
+    let set = [
+        "controller.kind=\"pd\"".to_string(),
+        "controller.pd.kp=400.0".into(),
+        "controller.pd.kd=40.0".into(),
+        "simulation.horizon_s=2.0".into(),
+    ];
+    let pd = load("ship-sine", &set).unwrap();
+    let lacs_scenario::ControllerKind::Baseline(baseline) = pd.controller.kind.clone() else {
+        panic!("pd is a baseline");
+    };
+    let mut custom = pd.clone();
+    custom.controller.kind = lacs_scenario::ControllerKind::Custom(
+        lacs_scenario::CustomController::new("my-pd", move || baseline.controller()),
+    );
+    let run = |sc: &lacs_scenario::Scenario| {
+        lacs_sim::simulate(&mut sc.build_loop().unwrap(), &sc.simulation)
+    };
+    let (a, b) = (run(&pd), run(&custom));
+    assert!(a.outcome.is_completed(), "{}", a.outcome);
+    assert_eq!(a.trajectory, b.trajectory);
+    assert_ne!(pd, custom, "a custom controller is not the catalog's");
+}
