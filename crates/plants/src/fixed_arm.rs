@@ -42,20 +42,24 @@ pub struct FixedArmParams {
     pub m_e: f64,
     /// Gravity g (m/s², along −w3).
     pub g: f64,
+    /// Link radii r1, r2, r3 (m): each link is a homogeneous solid cylinder (length / 5).
+    pub radii: [f64; 3],
 }
 
 impl FixedArmParams {
     /// The parameters of Sec 3.1.
     pub fn sec_3_1() -> Self {
+        let (l1, l2, l3) = (1.0, 0.8, 0.2);
         Self {
-            l1: 1.0,
-            l2: 0.8,
-            l3: 0.2,
+            l1,
+            l2,
+            l3,
             m1: 10.0,
             m2: 10.0,
             m3: 5.0,
             m_e: 5.0,
             g: 9.81,
+            radii: [l1 / 5.0, l2 / 5.0, l3 / 5.0],
         }
     }
 
@@ -69,6 +73,9 @@ impl FixedArmParams {
             ("m3", self.m3),
             ("m_e", self.m_e),
             ("g", self.g),
+            ("r1", self.radii[0]),
+            ("r2", self.radii[1]),
+            ("r3", self.radii[2]),
         ] {
             non_negative(n, v)?;
         }
@@ -99,10 +106,10 @@ pub fn fixed_arm_model(p: &FixedArmParams) -> Result<Model, PlantError> {
         a,
         Se3::identity(),
         Vector3::x(),
-        BodyInertia::solid_cylinder_z(p.m1, p.l1 / 5.0, p.l1),
+        BodyInertia::solid_cylinder_z(p.m1, p.radii[0], p.l1),
     )?;
     // Link 3 and the payload are rigidly fixed to link 2: merged into its body (one tree body).
-    let link3 = BodyInertia::solid_cylinder_z(p.m3, p.l3 / 5.0, p.l3);
+    let link3 = BodyInertia::solid_cylinder_z(p.m3, p.radii[2], p.l3);
     let link3 = BodyInertia::new(
         link3.mass,
         link3.com + Vector3::new(0.0, 0.0, p.l2),
@@ -114,7 +121,7 @@ pub fn fixed_arm_model(p: &FixedArmParams) -> Result<Model, PlantError> {
         link1,
         Se3::translation(Vector3::new(0.0, 0.0, p.l1)),
         Vector3::x(),
-        BodyInertia::solid_cylinder_z(p.m2, p.l2 / 5.0, p.l2)
+        BodyInertia::solid_cylinder_z(p.m2, p.radii[1], p.l2)
             .combined(&link3)
             .combined(&tip),
     )?;

@@ -148,17 +148,24 @@ pub struct RoverArmParams {
     pub m2: f64,
     /// Payload mass m_e (kg).
     pub m_e: f64,
+    /// Link 1 radius (m), a homogeneous solid cylinder (L1/5 in the paper's proportions).
+    pub r1: f64,
+    /// Link 2 radius (m) (L2/5).
+    pub r2: f64,
 }
 
 impl RoverArmParams {
-    /// L1 = 0.25, L2 = 0.2, m1 = 6, m2 = 5, m_e = 5 (Sec 2.6.2).
+    /// L1 = 0.25, L2 = 0.2, m1 = 6, m2 = 5, m_e = 5 (Sec 2.6.2), links of radius L/5.
     pub fn sec_2_6() -> Self {
+        let (l1, l2) = (0.25, 0.2);
         Self {
-            l1: 0.25,
-            l2: 0.2,
+            l1,
+            l2,
             m1: 6.0,
             m2: 5.0,
             m_e: 5.0,
+            r1: l1 / 5.0,
+            r2: l2 / 5.0,
         }
     }
 }
@@ -198,6 +205,8 @@ pub fn rover_arm_model(arm: &RoverArmParams) -> Result<Model, PlantError> {
     positive("arm.l2", arm.l2)?;
     non_negative("arm.m1", arm.m1)?;
     non_negative("arm.m2", arm.m2)?;
+    non_negative("arm.r1", arm.r1)?;
+    non_negative("arm.r2", arm.r2)?;
     non_negative("arm.m_e", arm.m_e)?;
     let mut b = ModelBuilder::new();
     let link1 = b.add_revolute(
@@ -205,16 +214,17 @@ pub fn rover_arm_model(arm: &RoverArmParams) -> Result<Model, PlantError> {
         WORLD,
         Se3::identity(),
         Vector3::y(),
-        BodyInertia::solid_cylinder_z(arm.m1, arm.l1 / 5.0, arm.l1),
+        BodyInertia::solid_cylinder_z(arm.m1, arm.r1, arm.l1),
     )?;
     b.add_revolute(
         "q2",
         link1,
         Se3::translation(Vector3::new(0.0, 0.0, arm.l1)),
         Vector3::y(),
-        BodyInertia::solid_cylinder_z(arm.m2, arm.l2 / 5.0, arm.l2).combined(
-            &BodyInertia::point_mass(arm.m_e, Vector3::new(0.0, 0.0, arm.l2)),
-        ),
+        BodyInertia::solid_cylinder_z(arm.m2, arm.r2, arm.l2).combined(&BodyInertia::point_mass(
+            arm.m_e,
+            Vector3::new(0.0, 0.0, arm.l2),
+        )),
     )?;
     Ok(b.build())
 }

@@ -138,18 +138,30 @@ pub struct ArmParams {
     pub m_e: f64,
     /// Offset d_A of joint A from the ship's centre of mass along b1 (m; may be negative).
     pub d_a: f64,
+    /// Link 1 radius (m): the link is a homogeneous solid cylinder (the paper's L1/5).
+    pub r1: f64,
+    /// Link 2 radius (m) (the paper's L2/5).
+    pub r2: f64,
 }
 
 impl ArmParams {
-    /// The arm of Sec 2.5.1: L1 = 0.25, L2 = 0.2, m1 = 6, m2 = 4, m_e = 5, d_A = 3.
+    /// The arm of Sec 2.5.1: L1 = 0.25, L2 = 0.2, m1 = 6, m2 = 4, m_e = 5, d_A = 3, links of
+    /// radius L/5.
     pub fn sec_2_5() -> Self {
+        Self::with_slender_links(0.25, 0.2, 6.0, 4.0, 5.0, 3.0)
+    }
+
+    /// An arm whose links have the paper's proportions, radius = length / 5.
+    pub fn with_slender_links(l1: f64, l2: f64, m1: f64, m2: f64, m_e: f64, d_a: f64) -> Self {
         Self {
-            l1: 0.25,
-            l2: 0.2,
-            m1: 6.0,
-            m2: 4.0,
-            m_e: 5.0,
-            d_a: 3.0,
+            l1,
+            l2,
+            m1,
+            m2,
+            m_e,
+            d_a,
+            r1: l1 / 5.0,
+            r2: l2 / 5.0,
         }
     }
 
@@ -161,6 +173,8 @@ impl ArmParams {
     fn validate(&self, prefix: &str) -> Result<(), PlantError> {
         positive(&format!("{prefix}l1"), self.l1)?;
         positive(&format!("{prefix}l2"), self.l2)?;
+        non_negative(&format!("{prefix}r1"), self.r1)?;
+        non_negative(&format!("{prefix}r2"), self.r2)?;
         non_negative(&format!("{prefix}m1"), self.m1)?;
         non_negative(&format!("{prefix}m2"), self.m2)?;
         non_negative(&format!("{prefix}m_e"), self.m_e)?;
@@ -187,7 +201,7 @@ pub fn arm_model(arm: &ArmParams) -> Result<Model, PlantError> {
         a,
         Se3::identity(),
         Vector3::x(),
-        BodyInertia::solid_cylinder_z(arm.m1, arm.l1 / 5.0, arm.l1),
+        BodyInertia::solid_cylinder_z(arm.m1, arm.r1, arm.l1),
     )?;
     // The payload is merged into link 2's body (one body fewer in every tree pass).
     b.add_revolute(
@@ -195,9 +209,10 @@ pub fn arm_model(arm: &ArmParams) -> Result<Model, PlantError> {
         link1,
         Se3::translation(Vector3::new(0.0, 0.0, arm.l1)),
         Vector3::x(),
-        BodyInertia::solid_cylinder_z(arm.m2, arm.l2 / 5.0, arm.l2).combined(
-            &BodyInertia::point_mass(arm.m_e, Vector3::new(0.0, 0.0, arm.l2)),
-        ),
+        BodyInertia::solid_cylinder_z(arm.m2, arm.r2, arm.l2).combined(&BodyInertia::point_mass(
+            arm.m_e,
+            Vector3::new(0.0, 0.0, arm.l2),
+        )),
     )?;
     Ok(b.build())
 }
@@ -226,14 +241,8 @@ impl ShipArmsParams {
     /// (11, 6, 5.5), (0.60, 0.50), [2, −0.2, −2], −3; (12, 8, 5), (0.55, 0.55), [−2, −0.7, 2], 5;
     /// (9, 7.5, 6), (0.65, 0.40), [0.4, 2, −0.6], 6; (10, 7, 6.5), (0.50, 0.45), [−1, −2, 0.9], −4.
     pub fn table_6_1() -> Self {
-        let arm = |m1, m2, m_e, l1, l2, d_a| ArmParams {
-            l1,
-            l2,
-            m1,
-            m2,
-            m_e,
-            d_a,
-        };
+        let arm =
+            |m1, m2, m_e, l1, l2, d_a| ArmParams::with_slender_links(l1, l2, m1, m2, m_e, d_a);
         Self {
             arms: vec![
                 arm(11.0, 6.0, 5.5, 0.60, 0.50, -3.0),

@@ -173,3 +173,32 @@ fn a_controller_built_in_code_closes_the_loop_like_its_catalog_twin() {
     assert_eq!(a.trajectory, b.trajectory);
     assert_ne!(pd, custom, "a custom controller is not the catalog's");
 }
+
+#[test]
+fn link_radii_set_the_inertia_and_follow_a_changed_length() {
+    let radius = |sc: &lacs_scenario::Scenario, key: &str| {
+        sc.plant
+            .parameters()
+            .into_iter()
+            .find(|p| p.key == key)
+            .map(|p| p.value.to_toml())
+            .unwrap()
+    };
+    let base = load("ship-sine", &[]).unwrap();
+    assert_eq!(radius(&base, "arm.r1"), "0.05");
+    // a longer link keeps the paper's proportion unless its radius is given
+    let long = load("ship-sine", &["plant.arm.l1=0.5".into()]).unwrap();
+    assert_eq!(radius(&long, "arm.r1"), "0.1");
+    let thick = load("ship-sine", &["plant.arm.r2=0.1".into()]).unwrap();
+    assert_eq!(radius(&thick, "arm.r2"), "0.1");
+    // a thicker link 2 has more inertia about its own axis (q3 turns it about its length
+    // when q1 = q2 = 0): M[2][2] grows by m2 (r'² − r²)/2
+    let q = [0.0; 6];
+    let m22 = |sc: &lacs_scenario::Scenario| {
+        sc.plant.build().unwrap().inspect(&q, &[0.0; 6]).unwrap().m[2][2]
+    };
+    let expected = 4.0 * (0.1f64.powi(2) - 0.04f64.powi(2)) / 2.0;
+    assert!(((m22(&thick) - m22(&base)) - expected).abs() < 1e-12);
+    let e = load("fixed-arm", &["plant.arm.r3=-0.1".into()]).unwrap_err();
+    assert_eq!(e.key, "plant.arm.r3");
+}

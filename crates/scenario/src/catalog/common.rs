@@ -62,6 +62,19 @@ pub(crate) fn sines_value(f: &TimeFunction) -> ParamValue {
     }
 }
 
+/// A link's radius (its links are homogeneous solid cylinders): the given value, else the
+/// default radius `r0` of the default length `l0`, scaled to a changed length `l` in the
+/// paper's proportion L/5.
+pub(crate) fn link_radius(
+    cx: &Ctx,
+    raw: &Option<Spanned<f64>>,
+    key: &str,
+    (l, l0, r0): (f64, f64, f64),
+) -> Result<f64, ScenarioError> {
+    let default = if l == l0 { r0 } else { l / 5.0 };
+    cx.opt(raw, key, default, Ctx::non_negative)
+}
+
 /// Gravity `g` over the default 9.81 m/s².
 pub(crate) fn gravity(cx: &Ctx, raw: &Option<Spanned<f64>>) -> Result<f64, ScenarioError> {
     cx.opt(raw, "plant.g", 9.81, Ctx::non_negative)

@@ -1,8 +1,9 @@
 //! `rover` (Sec 2.6: `[plant.arm]` and the suspended platform `[plant.rover]`) and `fixed-arm`
 //! (Sec 3.1: `[plant.arm]`).
 
-use super::common::{RawSine, checked, gravity, gravity_param, sines, sines_value};
+use super::common::{RawSine, checked, gravity, gravity_param, link_radius, sines, sines_value};
 use super::params::{Param, ParamValue};
+use super::ship::LINK_RADIUS;
 use super::{PlantInput, PlantModel, PlantSpec};
 use crate::ctx::Ctx;
 use crate::error::ScenarioError;
@@ -27,6 +28,8 @@ struct RawRoverArm {
     m1: Option<Spanned<f64>>,
     m2: Option<Spanned<f64>>,
     m_e: Option<Spanned<f64>>,
+    r1: Option<Spanned<f64>>,
+    r2: Option<Spanned<f64>>,
 }
 
 /// `[plant.rover]`: the platform, its suspension and wheels.
@@ -61,6 +64,9 @@ struct RawFixedArmTable {
     m2: Option<Spanned<f64>>,
     m3: Option<Spanned<f64>>,
     m_e: Option<Spanned<f64>>,
+    r1: Option<Spanned<f64>>,
+    r2: Option<Spanned<f64>>,
+    r3: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -171,8 +177,10 @@ impl PlantModel for RoverModel {
         let a = &self.0.arm;
         let mut p = vec![
             gravity_param(self.0.g),
-            Param::number("arm.l1", a.l1, "m", "link 1 length L1 (radius L1/5)"),
-            Param::number("arm.l2", a.l2, "m", "link 2 length L2 (radius L2/5)"),
+            Param::number("arm.l1", a.l1, "m", "link 1 length L1"),
+            Param::number("arm.l2", a.l2, "m", "link 2 length L2"),
+            Param::number("arm.r1", a.r1, "m", LINK_RADIUS),
+            Param::number("arm.r2", a.r2, "m", "link 2 radius (default L2/5)"),
             Param::number("arm.m1", a.m1, "kg", "link 1 mass m1"),
             Param::number("arm.m2", a.m2, "kg", "link 2 mass m2"),
             Param::number("arm.m_e", a.m_e, "kg", "payload mass m_e"),
@@ -204,6 +212,9 @@ impl PlantModel for FixedArmModel {
             Param::number("arm.m2", a.m2, "kg", "link 2 mass m2"),
             Param::number("arm.m3", a.m3, "kg", "link 3 mass m3"),
             Param::number("arm.m_e", a.m_e, "kg", "payload mass m_e"),
+            Param::number("arm.r1", a.radii[0], "m", LINK_RADIUS),
+            Param::number("arm.r2", a.radii[1], "m", "link 2 radius (default L2/5)"),
+            Param::number("arm.r3", a.radii[2], "m", "link 3 radius (default L3/5)"),
         ]
     }
     fn as_any(&self) -> &dyn Any {
@@ -220,12 +231,16 @@ pub(super) fn read_rover(input: &PlantInput) -> Result<PlantSpec, ScenarioError>
         Some(a) => {
             let r = a.get_ref();
             let k = |f: &str| format!("plant.arm.{f}");
+            let l1 = cx.opt(&r.l1, &k("l1"), d.arm.l1, Ctx::positive)?;
+            let l2 = cx.opt(&r.l2, &k("l2"), d.arm.l2, Ctx::positive)?;
             RoverArmParams {
-                l1: cx.opt(&r.l1, &k("l1"), d.arm.l1, Ctx::positive)?,
-                l2: cx.opt(&r.l2, &k("l2"), d.arm.l2, Ctx::positive)?,
+                l1,
+                l2,
                 m1: cx.opt(&r.m1, &k("m1"), d.arm.m1, Ctx::non_negative)?,
                 m2: cx.opt(&r.m2, &k("m2"), d.arm.m2, Ctx::non_negative)?,
                 m_e: cx.opt(&r.m_e, &k("m_e"), d.arm.m_e, Ctx::non_negative)?,
+                r1: link_radius(cx, &r.r1, &k("r1"), (l1, d.arm.l1, d.arm.r1))?,
+                r2: link_radius(cx, &r.r2, &k("r2"), (l2, d.arm.l2, d.arm.r2))?,
             }
         }
     };
@@ -255,6 +270,14 @@ pub(super) fn read_fixed_arm(input: &PlantInput) -> Result<PlantSpec, ScenarioEr
         p.m2 = cx.opt(&r.m2, &k("m2"), d.m2, Ctx::non_negative)?;
         p.m3 = cx.opt(&r.m3, &k("m3"), d.m3, Ctx::non_negative)?;
         p.m_e = cx.opt(&r.m_e, &k("m_e"), d.m_e, Ctx::non_negative)?;
+        let radius = |v, key: &str, i: usize, l: f64, l0: f64| {
+            link_radius(cx, v, &k(key), (l, l0, d.radii[i]))
+        };
+        p.radii = [
+            radius(&r.r1, "r1", 0, p.l1, d.l1)?,
+            radius(&r.r2, "r2", 1, p.l2, d.l2)?,
+            radius(&r.r3, "r3", 2, p.l3, d.l3)?,
+        ];
     }
     checked(input, FixedArmModel(p))
 }

@@ -2,7 +2,7 @@
 //! hull and the sea, shared by both (and by URDF arms on the ship), and the `[plant.arm]` /
 //! `[[plant.arms]]` tables of the 3-DOF arms.
 
-use super::common::{RawSine, checked, gravity, gravity_param, sines, sines_value};
+use super::common::{RawSine, checked, gravity, gravity_param, link_radius, sines, sines_value};
 use super::params::{Param, ParamValue};
 use super::{PlantInput, PlantModel, PlantSpec};
 use crate::ctx::Ctx;
@@ -48,6 +48,8 @@ pub(crate) struct RawArm {
     m2: Option<Spanned<f64>>,
     m_e: Option<Spanned<f64>>,
     d_a: Option<Spanned<f64>>,
+    r1: Option<Spanned<f64>>,
+    r2: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -110,9 +112,13 @@ fn arm(
 ) -> Result<ArmParams, ScenarioError> {
     let Some(r) = raw else { return Ok(default) };
     let k = |f: &str| format!("{key}.{f}");
+    let l1 = cx.opt(&r.l1, &k("l1"), default.l1, Ctx::positive)?;
+    let l2 = cx.opt(&r.l2, &k("l2"), default.l2, Ctx::positive)?;
     Ok(ArmParams {
-        l1: cx.opt(&r.l1, &k("l1"), default.l1, Ctx::positive)?,
-        l2: cx.opt(&r.l2, &k("l2"), default.l2, Ctx::positive)?,
+        r1: link_radius(cx, &r.r1, &k("r1"), (l1, default.l1, default.r1))?,
+        r2: link_radius(cx, &r.r2, &k("r2"), (l2, default.l2, default.r2))?,
+        l1,
+        l2,
         m1: cx.opt(&r.m1, &k("m1"), default.m1, Ctx::non_negative)?,
         m2: cx.opt(&r.m2, &k("m2"), default.m2, Ctx::non_negative)?,
         m_e: cx.opt(&r.m_e, &k("m_e"), default.m_e, Ctx::non_negative)?,
@@ -164,17 +170,17 @@ pub(crate) fn ship_params(s: &ShipParams) -> Vec<Param> {
     ]
 }
 
+/// The meaning of a link radius, shared by the arms of every plant.
+pub(crate) const LINK_RADIUS: &str = "link 1 radius: links are homogeneous solid cylinders (default L1/5, the paper's); a changed length scales it unless given";
+
 /// The parameters of an arm under `prefix` (`arm`, `arms[1]`).
 fn arm_params(prefix: &str, a: &ArmParams) -> Vec<Param> {
     let k = |f: &str| format!("{prefix}.{f}");
     vec![
-        Param::number(
-            k("l1"),
-            a.l1,
-            "m",
-            "link 1 length L1 (a solid cylinder of radius L1/5)",
-        ),
-        Param::number(k("l2"), a.l2, "m", "link 2 length L2 (radius L2/5)"),
+        Param::number(k("l1"), a.l1, "m", "link 1 length L1"),
+        Param::number(k("l2"), a.l2, "m", "link 2 length L2"),
+        Param::number(k("r1"), a.r1, "m", LINK_RADIUS),
+        Param::number(k("r2"), a.r2, "m", "link 2 radius (default L2/5)"),
         Param::number(k("m1"), a.m1, "kg", "link 1 mass m1"),
         Param::number(k("m2"), a.m2, "kg", "link 2 mass m2"),
         Param::number(k("m_e"), a.m_e, "kg", "payload mass m_e at the tip"),
