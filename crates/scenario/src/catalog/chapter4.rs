@@ -44,9 +44,6 @@ impl PlantModel for Chapter4Model {
         )))
     }
     fn parameters(&self) -> Vec<Param> {
-        let rows = (0..self.omega.nrows())
-            .map(|i| self.omega.row(i).iter().copied().collect())
-            .collect();
         vec![
             Param::new(
                 "linear_part",
@@ -60,7 +57,12 @@ impl PlantModel for Chapter4Model {
                 "",
                 "the plant's linear part: `design` (A_m) or `printed` (the text's A(t))",
             ),
-            Param::new("omega", ParamValue::Rows(rows), "", "input gain ω (4.1)"),
+            Param::new(
+                "omega",
+                ParamValue::rows(&self.omega),
+                "",
+                "input gain ω (4.1)",
+            ),
         ]
     }
     fn output_matrix(&self) -> Option<DMatrix<f64>> {

@@ -152,6 +152,14 @@ fn add_list(spans: &mut Spans, prefix: &str, v: &Names) {
     }
 }
 
+/// Named expressions (`definitions.px`, `forces.th`) as parameters.
+fn named_texts(table: &str, pairs: &[(String, String)], doc: &'static str) -> Vec<Param> {
+    pairs
+        .iter()
+        .map(|(k, v)| Param::new(format!("{table}.{k}"), ParamValue::Text(v.clone()), "", doc))
+        .collect()
+}
+
 /// The parameter list of an equation plant: its named constants.
 fn constants(params: &[(String, f64)]) -> Vec<Param> {
     params
@@ -218,22 +226,8 @@ impl PlantModel for LagrangianModel {
             ),
         ];
         p.extend(constants(&s.parameters));
-        p.extend(s.definitions.iter().map(|(k, v)| {
-            Param::new(
-                format!("definitions.{k}"),
-                ParamValue::Text(v.clone()),
-                "",
-                "definition",
-            )
-        }));
-        p.extend(s.forces.iter().map(|(k, v)| {
-            Param::new(
-                format!("forces.{k}"),
-                ParamValue::Text(v.clone()),
-                "",
-                "generalised force Q",
-            )
-        }));
+        p.extend(named_texts("definitions", &s.definitions, "definition"));
+        p.extend(named_texts("forces", &s.forces, "generalised force Q"));
         p
     }
     fn as_any(&self) -> &dyn Any {
@@ -281,24 +275,13 @@ impl PlantModel for StateSpaceModel {
             text_list("outputs", &s.outputs, "y = D x, linear in x"),
             Param::new(
                 "input_matrix",
-                ParamValue::Rows(
-                    (0..self.input_matrix.nrows())
-                        .map(|i| self.input_matrix.row(i).iter().copied().collect())
-                        .collect(),
-                ),
+                ParamValue::rows(&self.input_matrix),
                 "",
                 "the input matrix B the controller knows (4.70)",
             ),
         ];
         p.extend(constants(&s.parameters));
-        p.extend(s.definitions.iter().map(|(k, v)| {
-            Param::new(
-                format!("definitions.{k}"),
-                ParamValue::Text(v.clone()),
-                "",
-                "definition",
-            )
-        }));
+        p.extend(named_texts("definitions", &s.definitions, "definition"));
         p
     }
     fn output_matrix(&self) -> Option<DMatrix<f64>> {

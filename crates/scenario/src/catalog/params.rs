@@ -82,6 +82,15 @@ pub fn toml_number(v: f64) -> String {
 }
 
 impl ParamValue {
+    /// A matrix, row by row.
+    pub fn rows(m: &nalgebra::DMatrix<f64>) -> Self {
+        ParamValue::Rows(
+            (0..m.nrows())
+                .map(|i| m.row(i).iter().copied().collect())
+                .collect(),
+        )
+    }
+
     /// The value as TOML.
     pub fn to_toml(&self) -> String {
         let list = |v: &[f64]| {
