@@ -2,7 +2,7 @@
 //! located errors, and the checks of numbers, vectors and matrices.
 
 use crate::error::ScenarioError;
-use crate::schema::RawMatrix;
+use crate::schema::{RawMatrix, RawVector};
 use nalgebra::DMatrix;
 use std::ops::Range;
 use toml::Spanned;
@@ -122,5 +122,29 @@ impl Ctx<'_> {
             return Err(self.err(v.span(), key, "entries must be finite"));
         }
         Ok(m)
+    }
+
+    /// A vector given in full or as one number, for `n` channels.
+    pub(crate) fn per_channel(
+        &self,
+        v: &Spanned<RawVector>,
+        key: &str,
+        n: usize,
+    ) -> Result<Vec<f64>, ScenarioError> {
+        let vals = match v.get_ref() {
+            RawVector::Scalar(x) => vec![*x; n],
+            RawVector::Full(x) => x.clone(),
+        };
+        if vals.len() != n {
+            return Err(self.err(
+                v.span(),
+                key,
+                format!(
+                    "must have {n} entries (one per channel) or be one number, got {}",
+                    vals.len()
+                ),
+            ));
+        }
+        Ok(vals)
     }
 }

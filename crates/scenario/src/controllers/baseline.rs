@@ -43,20 +43,7 @@ fn gains(
 ) -> Result<Option<Vec<f64>>, ScenarioError> {
     let Some(v) = v else { return Ok(None) };
     let key = format!("controller.{}.{name}", input.kind);
-    let vals = match v.get_ref() {
-        RawVector::Scalar(x) => vec![*x; n],
-        RawVector::Full(x) => x.clone(),
-    };
-    if vals.len() != n {
-        return Err(input.cx.err(
-            v.span(),
-            &key,
-            format!(
-                "must have {n} entries (one per channel) or be one number, got {}",
-                vals.len()
-            ),
-        ));
-    }
+    let vals = input.cx.per_channel(v, &key, n)?;
     if let Some(bad) = vals.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
         return Err(input.cx.err(
             v.span(),

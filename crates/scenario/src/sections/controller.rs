@@ -10,7 +10,7 @@ use crate::controllers::{self, ControllerInput};
 use crate::ctx::Ctx;
 use crate::error::ScenarioError;
 use crate::scenario::{ControllerKind, ControllerSpec, FilterSpec};
-use crate::schema::{RawController, RawVector};
+use crate::schema::RawController;
 use lacs_control::adaptive::Variant;
 use lacs_control::filter::LowPassFilter;
 use lacs_control::lyapunov::is_hurwitz;
@@ -115,7 +115,7 @@ pub(crate) fn common(
     let lambda = match &c.lambda {
         None => vec![d.lambda; n],
         Some(v) => {
-            let vals = per_channel(cx, v, "controller.lambda", n)?;
+            let vals = cx.per_channel(v, "controller.lambda", n)?;
             if let Some(bad) = vals.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
                 return Err(cx.err(
                     v.span(),
@@ -135,30 +135,6 @@ pub(crate) fn common(
         filter,
         lambda,
     })
-}
-
-/// A vector given in full or as one number, for `n` channels.
-fn per_channel(
-    cx: &Ctx,
-    v: &Spanned<RawVector>,
-    key: &str,
-    n: usize,
-) -> Result<Vec<f64>, ScenarioError> {
-    let vals = match v.get_ref() {
-        RawVector::Scalar(x) => vec![*x; n],
-        RawVector::Full(x) => x.clone(),
-    };
-    if vals.len() != n {
-        return Err(cx.err(
-            v.span(),
-            key,
-            format!(
-                "must have {n} entries (one per channel) or be one number, got {}",
-                vals.len()
-            ),
-        ));
-    }
-    Ok(vals)
 }
 
 /// What the single-robot controller needs to know of its plant.
