@@ -792,6 +792,22 @@ impl Sweep {
         params: Vec<Param>,
         metric: MetricSpec,
     ) -> Result<Self, SweepError> {
+        let (source_name, text) =
+            lacs_scenario::source_text(scenario).map_err(|e| SweepError::Scenario(Box::new(e)))?;
+        Self::from_text(&source_name, &text, base_overrides, params, metric)
+    }
+
+    /// Prepares a sweep of the scenario TOML `text` (named `source_name` in errors, e.g.
+    /// `preset:ship-sine` or a file path) with `base_overrides` applied to every point; as
+    /// [`Sweep::new`] without reading a preset or file. Used by front ends that hold the text
+    /// already (the Python package ships it to the processes of a cluster).
+    pub fn from_text(
+        source_name: &str,
+        text: &str,
+        base_overrides: &[String],
+        params: Vec<Param>,
+        metric: MetricSpec,
+    ) -> Result<Self, SweepError> {
         if params.is_empty() {
             return Err(SweepError::Definition(
                 "a sweep needs at least one parameter".into(),
@@ -814,8 +830,7 @@ impl Sweep {
                 )));
             }
         }
-        let (source_name, text) =
-            lacs_scenario::source_text(scenario).map_err(|e| SweepError::Scenario(Box::new(e)))?;
+        let (source_name, text) = (source_name.to_string(), text.to_string());
         let base = if base_overrides.is_empty() {
             lacs_scenario::parse(&source_name, &text)
         } else {
@@ -841,6 +856,12 @@ impl Sweep {
     /// The spec.
     pub fn spec(&self) -> &SweepSpec {
         &self.spec
+    }
+
+    /// The scenario's source name and TOML text (before any override), as given to
+    /// [`Sweep::from_text`].
+    pub fn source(&self) -> (&str, &str) {
+        (&self.source_name, &self.text)
     }
 
     /// The validated scenario of grid point `index`.
@@ -1206,6 +1227,19 @@ fn write_results(
     spec: &SweepSpec,
     points: &BTreeMap<usize, Vec<Cell>>,
 ) -> Result<(), SweepError> {
+    let (csv, json) = results_files(spec, points)?;
+    write_atomic(dir, RESULTS_CSV, csv.as_bytes())?;
+    write_atomic(dir, RESULTS_JSON, &json)?;
+    Ok(())
+}
+
+/// The bytes of `results.csv` and `results.json` for the metric cells of the given points
+/// (as [`Sweep::evaluate`] returns them), rows in index order: what [`Sweep::run`] and [`merge`]
+/// write, for front ends that compute the points elsewhere (e.g. on a cluster engine).
+pub fn results_files(
+    spec: &SweepSpec,
+    points: &BTreeMap<usize, Vec<Cell>>,
+) -> Result<(String, Vec<u8>), SweepError> {
     let columns = spec.columns();
     let mut csv = String::new();
     for (j, c) in columns.iter().enumerate() {
@@ -1244,9 +1278,7 @@ fn write_results(
         columns: &columns,
         rows,
     };
-    write_atomic(dir, RESULTS_CSV, csv.as_bytes())?;
-    write_atomic(dir, RESULTS_JSON, &to_pretty_json(&json)?)?;
-    Ok(())
+    Ok((csv, to_pretty_json(&json)?))
 }
 
 /// What [`merge`] did.
