@@ -54,6 +54,39 @@ fn scenario_err(py: Python<'_>, e: &RustScenarioError) -> PyErr {
     err
 }
 
+/// The process id at import: a process forked from the importing one (e.g. by a
+/// `ProcessPoolExecutor`) inherits a Rust thread pool whose threads did not survive the fork.
+static IMPORT_PID: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
+
+/// The thread pool of a forked process, built on first use there.
+static FORK_POOL: std::sync::Mutex<Option<(u32, std::sync::Arc<rayon::ThreadPool>)>> =
+    std::sync::Mutex::new(None);
+
+/// Runs `f` on the global Rust thread pool, or, in a process forked after import, on a pool
+/// of its own (the inherited global pool has no threads left and would wait forever).
+fn on_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    let pid = std::process::id();
+    if IMPORT_PID.get().is_none_or(|&p| p == pid) {
+        return f();
+    }
+    let pool = {
+        let mut slot = FORK_POOL.lock().unwrap_or_else(|e| e.into_inner());
+        match &*slot {
+            Some((p, pool)) if *p == pid => pool.clone(),
+            _ => {
+                let pool = std::sync::Arc::new(
+                    rayon::ThreadPoolBuilder::new()
+                        .build()
+                        .expect("a thread pool for a forked process"),
+                );
+                *slot = Some((pid, pool.clone()));
+                pool
+            }
+        }
+    };
+    pool.install(f)
+}
+
 fn analysis_err(e: impl std::fmt::Display) -> PyErr {
     AnalysisError::new_err(e.to_string())
 }
@@ -416,7 +449,7 @@ fn run<'py>(
         sc.simulation.t_end = h;
     }
     let record = py
-        .detach(|| lacs::run(&sc))
+        .detach(|| on_pool(|| lacs::run(&sc)))
         .map_err(|e| analysis_err(e.0))?;
     let summary = to_json_text(&record.summary_json(&sc))?;
     let s = &record.result.stats;
@@ -485,7 +518,7 @@ fn critical_delay(
     };
     let sc = &scenario.scenario;
     let cd = py
-        .detach(|| lacs::critical_delay(sc, &opts))
+        .detach(|| on_pool(|| lacs::critical_delay(sc, &opts)))
         .map_err(analysis_err)?;
     to_json_text(&serde_json::json!({
         "scenario": sc.name,
@@ -624,14 +657,16 @@ fn sweep_evaluate(
         )));
     }
     py.detach(|| {
-        indices
-            .par_iter()
-            .map(|&i| {
-                let sc = sw.point_scenario(i)?;
-                let (cells, sims) = sw.evaluate(i, &sc)?;
-                Ok((serde_json::to_string(&cells).unwrap_or_default(), sims))
-            })
-            .collect::<Result<Vec<_>, lacs_analysis::sweep::SweepError>>()
+        on_pool(|| {
+            indices
+                .par_iter()
+                .map(|&i| {
+                    let sc = sw.point_scenario(i)?;
+                    let (cells, sims) = sw.evaluate(i, &sc)?;
+                    Ok((serde_json::to_string(&cells).unwrap_or_default(), sims))
+                })
+                .collect::<Result<Vec<_>, lacs_analysis::sweep::SweepError>>()
+        })
     })
     .map_err(analysis_err)
 }
@@ -662,13 +697,14 @@ fn sweep_assemble(definition: &str, cells: Vec<String>) -> PyResult<(String, Str
 /// Worker threads of the Rust thread pool.
 #[pyfunction]
 fn thread_count() -> usize {
-    rayon::current_num_threads()
+    on_pool(rayon::current_num_threads)
 }
 
 /// The native module.
 #[pymodule]
 fn _lacs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
+    let _ = IMPORT_PID.set(std::process::id());
     m.add("ScenarioError", py.get_type::<ScenarioError>())?;
     m.add("AnalysisError", py.get_type::<AnalysisError>())?;
     m.add_class::<PyScenario>()?;

@@ -1,0 +1,40 @@
+"""Analyses: the same documents as the CLI's --json."""
+
+import json
+
+import pytest
+
+import lacs
+
+
+def test_critical_delay_equals_the_cli(run_cli):
+    sc = lacs.Scenario.preset("ch4-3d")
+    py = lacs.critical_delay(sc, max_delay=0.2, bound=100, scan=10, tol=2e-3, horizon=5)
+    cli = json.loads(
+        run_cli("delay", "critical", "ch4-3d", "--max-delay", "0.2", "--bound", "100",
+                "--scan", "10", "--tol", "2e-3", "--horizon", "5", "--json")
+    )
+    assert py == cli
+    d = py["critical_delay_s"]
+    assert 0.02 < d < 0.2
+    assert py["result"]["first_unstable_s"] > d
+    assert py["result"]["simulations"] >= 10
+
+
+def test_critical_delay_the_interface_others_rely_on():
+    d = lacs.critical_delay(lacs.Scenario.preset("ch4-3d"), max_delay=0.2, bound=100)["critical_delay_s"]
+    assert 0.02 < d < 0.2
+
+
+def test_critical_delay_follows_overrides():
+    sc = lacs.Scenario.preset("ch4-3d")
+    a = lacs.critical_delay(sc, max_delay=0.2, bound=100, scan=8, tol=5e-3, horizon=5)
+    b = lacs.critical_delay(sc.with_(controller__bandwidth_rad_s=5.0), max_delay=0.2, bound=100,
+                            scan=8, tol=5e-3, horizon=5)
+    assert a["options"] == b["options"]
+    assert a["critical_delay_s"] != b["critical_delay_s"]
+
+
+def test_bad_options_raise_analysis_error():
+    with pytest.raises(lacs.AnalysisError):
+        lacs.critical_delay(lacs.Scenario.preset("ch4-3d"), max_delay=-1.0)
