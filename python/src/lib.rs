@@ -152,15 +152,15 @@ fn toml_text(v: &Bound<'_, PyAny>) -> PyResult<String> {
     if v.is_instance_of::<PyInt>() {
         return Ok(v.extract::<i64>()?.to_string());
     }
-    if v.is_instance_of::<PyFloat>() || v.hasattr("__float__")? && !v.is_instance_of::<PyString>() {
-        if let Ok(x) = v.extract::<f64>() {
-            if !x.is_finite() {
-                return Err(PyValueError::new_err(format!(
-                    "{x} cannot be written in a scenario"
-                )));
-            }
-            return Ok(format!("{x:?}"));
+    if (v.is_instance_of::<PyFloat>() || v.hasattr("__float__")? && !v.is_instance_of::<PyString>())
+        && let Ok(x) = v.extract::<f64>()
+    {
+        if !x.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "{x} cannot be written in a scenario"
+            )));
         }
+        return Ok(format!("{x:?}"));
     }
     if let Ok(s) = v.cast::<PyString>() {
         return Ok(s.to_cow()?.into_owned());
@@ -498,6 +498,7 @@ fn run<'py>(
 /// The critical input delay (Sec 2.5.5) as the JSON of `lacs delay critical --json`.
 #[pyfunction]
 #[pyo3(signature = (scenario, max_delay = 0.5, bound = 10.0, scan = 50, tol = 5e-4, horizon = 20.0, max_steps = SEARCH_MAX_STEPS))]
+#[allow(clippy::too_many_arguments)]
 fn critical_delay(
     py: Python<'_>,
     scenario: &PyScenario,
