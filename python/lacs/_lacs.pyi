@@ -1,0 +1,74 @@
+"""Type stubs of the native module `lacs._lacs` (PyO3). Use the `lacs` package's API instead."""
+
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+
+SEARCH_MAX_STEPS: int
+
+class ScenarioError(Exception):
+    """A scenario that cannot be read or validated, with its location."""
+
+    file: str
+    line: int
+    column: int
+    key: str
+    message: str
+    excerpt: str
+
+class AnalysisError(Exception):
+    """An analysis that could not be carried out."""
+
+class Scenario:
+    """A validated scenario (source text + overrides)."""
+
+    @staticmethod
+    def preset(name: str) -> "Scenario": ...
+    @staticmethod
+    def from_toml(path_or_text: str, name: Optional[str] = None) -> "Scenario": ...
+    def with_overrides(self, overrides: Dict[str, Any]) -> "Scenario": ...
+    def to_toml(self) -> str: ...
+    def get(self, key: str) -> Any: ...
+    def plant_parameters(self) -> Dict[str, Tuple[Any, str, str]]: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def description(self) -> str: ...
+    @property
+    def source_name(self) -> str: ...
+    @property
+    def source_text(self) -> str: ...
+    @property
+    def overrides(self) -> List[str]: ...
+    @property
+    def input_delay_s(self) -> float: ...
+
+def _scenario_from_parts(source_name: str, text: str, overrides: List[str]) -> Scenario: ...
+def presets() -> List[Tuple[str, str]]: ...
+def run(
+    scenario: Scenario, horizon_s: Optional[float]
+) -> Tuple[List[str], List[np.ndarray], str, Dict[str, int]]: ...
+def critical_delay(
+    scenario: Scenario,
+    max_delay: float = 0.5,
+    bound: float = 10.0,
+    scan: int = 50,
+    tol: float = 5e-4,
+    horizon: float = 20.0,
+    max_steps: int = ...,
+) -> str: ...
+def sweep_define(
+    scenario: Scenario,
+    params: List[Any],
+    metrics: List[str],
+    bound: float = 10.0,
+    horizon: Optional[float] = None,
+    tol: float = 5e-4,
+    max_delay: float = 0.5,
+    scan: int = 50,
+    max_steps: int = ...,
+) -> str: ...
+def sweep_shape(definition: str) -> Tuple[int, List[str]]: ...
+def sweep_evaluate(definition: str, indices: List[int]) -> List[Tuple[str, int]]: ...
+def sweep_assemble(definition: str, cells: List[str]) -> Tuple[str, str]: ...
+def thread_count() -> int: ...
