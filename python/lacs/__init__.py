@@ -34,6 +34,7 @@ __all__ = [
     "ScenarioError",
     "SweepResult",
     "critical_delay",
+    "lti_margin",
     "presets",
     "run",
     "sweep",
@@ -310,6 +311,26 @@ def critical_delay(
     return json.loads(
         _lacs.critical_delay(sc._native, max_delay, bound, scan, tol, horizon, max_steps)
     )
+
+
+def lti_margin(
+    scenario: Union[Scenario, str],
+    input_form: Optional[str] = None,
+    omega_min: float = 1e-2,
+    omega_max: float = 1e4,
+    points: int = 1200,
+    tau_max: float = 0.5,
+) -> Dict[str, Any]:
+    """The LTI estimate of the time-delay margin of Sec 3.2 for a fully actuated arm.
+
+    Returns the document of ``lacs analyze lti-margin --json``: ``omega_gc_rad_s``,
+    ``crossings_rad_s``, ``beta_sigma``, ``beta_sigma_db``, ``omega_beta_rad_s``, ``phi_m_rad``
+    (3.17), ``tau_m_s`` (3.18), ``nominally_stable``, ``nominal_rightmost_pole``,
+    ``lti_delay_margin_s`` (the exact margin of the same linear loop) and ``linearization``.
+    ``input_form`` is ``"torque"`` or ``"computed-torque"`` (default: the scenario's).
+    """
+    sc = _as_scenario(scenario)
+    return json.loads(_lacs.lti_margin(sc._native, input_form, omega_min, omega_max, points, tau_max))
 
 
 # sweeps ---------------------------------------------------------------------------------------

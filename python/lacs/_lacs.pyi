@@ -57,6 +57,14 @@ def critical_delay(
     horizon: float = 20.0,
     max_steps: int = ...,
 ) -> str: ...
+def lti_margin(
+    scenario: Scenario,
+    input_form: Optional[str] = None,
+    omega_min: float = 1e-2,
+    omega_max: float = 1e4,
+    points: int = 1200,
+    tau_max: float = 0.5,
+) -> str: ...
 def sweep_define(
     scenario: Scenario,
     params: List[Any],

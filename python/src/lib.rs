@@ -529,6 +529,82 @@ fn critical_delay(
     }))
 }
 
+/// The LTI estimate of the time-delay margin (Sec 3.2) as the JSON of
+/// `lacs analyze lti-margin --json` (without `output_dir`).
+#[pyfunction]
+#[pyo3(signature = (scenario, input_form = None, omega_min = 1e-2, omega_max = 1e4, points = 1200, tau_max = 0.5))]
+fn lti_margin(
+    py: Python<'_>,
+    scenario: &PyScenario,
+    input_form: Option<&str>,
+    omega_min: f64,
+    omega_max: f64,
+    points: usize,
+    tau_max: f64,
+) -> PyResult<String> {
+    use lacs_analysis::linearize::{InputForm, linearize_scenario, matrix_rows};
+    use lacs_analysis::lti_margin::{
+        DelayMarginOptions, LtiLoop, MarginOptions, lti_delay_margin, lti_margin,
+    };
+    let sc = &scenario.scenario;
+    let form = match input_form {
+        Some("torque") => InputForm::Torque,
+        Some("computed-torque") => InputForm::ComputedTorque,
+        Some(other) => {
+            return Err(AnalysisError::new_err(format!(
+                "input_form must be `torque` or `computed-torque`, got `{other}`"
+            )));
+        }
+        None => match sc.input_form {
+            lacs_sim::InputForm::Torque => InputForm::Torque,
+            lacs_sim::InputForm::InertiaWeighted => InputForm::ComputedTorque,
+        },
+    };
+    let report = py.detach(|| -> Result<serde_json::Value, String> {
+        let lin = linearize_scenario(sc, form)
+            .map_err(|e| format!("linearising the plant (Sec 3.2): {e}"))?;
+        let lp = LtiLoop::from_scenario(sc, form).map_err(|e| e.to_string())?;
+        let opts = MarginOptions {
+            omega_min_rad_s: omega_min,
+            omega_max_rad_s: omega_max,
+            n_grid: points,
+        };
+        let m = lti_margin(&lp, &opts).map_err(|e| e.to_string())?;
+        let exact = lti_delay_margin(
+            &lp,
+            &DelayMarginOptions {
+                tau_max_s: tau_max,
+                ..DelayMarginOptions::default()
+            },
+        )
+        .map_err(|e| e.to_string())?;
+        Ok(serde_json::json!({
+            "scenario": sc.name,
+            "input_form": match form { InputForm::Torque => "torque", InputForm::ComputedTorque => "computed-torque" },
+            "omega_gc_rad_s": m.omega_gc_rad_s,
+            "crossings_rad_s": m.crossings_rad_s,
+            "beta_sigma": m.beta_sigma,
+            "beta_sigma_db": m.beta_sigma_db,
+            "omega_beta_rad_s": m.omega_beta_rad_s,
+            "phi_m_rad": m.phi_m_rad,
+            "tau_m_s": m.tau_m_s,
+            "nominally_stable": m.nominally_stable,
+            "nominal_rightmost_pole": {"re": m.nominal_spectral_abscissa, "im": m.nominal_rightmost_im},
+            "lti_delay_margin_s": exact,
+            "linearization": {
+                "q_d": lin.q_d,
+                "torque_ss": lin.torque_ss,
+                "u_ss": lin.u_ss,
+                "l1": matrix_rows(&lin.l1),
+                "l2": matrix_rows(&lin.l2),
+                "l3": lin.l3,
+                "l_u": matrix_rows(&lin.l_u),
+            },
+        }))
+    });
+    to_json_text(&report.map_err(AnalysisError::new_err)?)
+}
+
 /// A sweep definition, as JSON text that any process can evaluate points of.
 #[derive(serde::Serialize, serde::Deserialize)]
 struct Definition {
@@ -713,6 +789,7 @@ fn _lacs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(critical_delay, m)?)?;
+    m.add_function(wrap_pyfunction!(lti_margin, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_define, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_shape, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_evaluate, m)?)?;

@@ -38,3 +38,14 @@ def test_critical_delay_follows_overrides():
 def test_bad_options_raise_analysis_error():
     with pytest.raises(lacs.AnalysisError):
         lacs.critical_delay(lacs.Scenario.preset("ch4-3d"), max_delay=-1.0)
+
+
+def test_lti_margin_equals_the_cli(run_cli):
+    py = lacs.lti_margin(lacs.Scenario.preset("fixed-arm"), points=300)
+    out = run_cli("analyze", "lti-margin", "fixed-arm", "--points", "300", "--json", ok_codes=(0, 1))
+    cli = json.loads(out)
+    cli.pop("output_dir", None)
+    assert py == cli
+    assert py["tau_m_s"] > 0 and py["omega_gc_rad_s"] > 0
+    with pytest.raises(lacs.AnalysisError, match="input_form"):
+        lacs.lti_margin(lacs.Scenario.preset("fixed-arm"), input_form="sideways")
