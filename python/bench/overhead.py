@@ -2,7 +2,9 @@
 
     python python/bench/overhead.py [--cli target/release/lacs] [--points 40]
 
-Overhead: the median of `lacs.run(sc)` from Python (result arrays and metrics included) against
+Overhead, in the call: each `lacs.run` call's wall time against the Rust run's own wall time
+measured inside the same call (the difference is argument/result conversion), median of the
+per-call percentages. Overhead against the CLI: the median of `lacs.run(sc)` from Python (result arrays and metrics included) against
 the median wall time per simulation of the same run inside the CLI (a one-point `lacs sweep` on
 one thread, which reports it in timing.json, with no Python anywhere). Speed-up: a sweep of
 `--points` simulations of ship-sine (5 s horizon) on a LocalCluster of 1 and of 2 worker
@@ -39,6 +41,16 @@ def main():
     sc = lacs.Scenario.preset("ship-sine")
     assert sc["simulation.horizon_s"] == 20.0
     py_med, py_all = median_time(lambda: lacs.run(sc), a.repeats)
+    # the same calls, each split into its Rust run and the Python around it
+    calls = []
+    for _ in range(a.repeats):
+        t0 = time.perf_counter()
+        r = lacs.run(sc)
+        calls.append((time.perf_counter() - t0, r.rust_wall_s))
+    per_call = sorted(100 * (total - inner) / inner for total, inner in calls)
+    print(json.dumps({"in_call_overhead_pct_median": statistics.median(per_call),
+                      "in_call_overhead_pct": per_call,
+                      "in_call_python_s": [total - inner for total, inner in calls]}, indent=1))
 
     # the same simulation inside Rust: a one-point sweep of the CLI on one thread reports its
     # wall time per simulation in timing.json (no Python anywhere)

@@ -203,6 +203,8 @@ class RunResult:
             ``peak_history_steps``, ``adaptation_loop_rad_s``).
         summary: the whole ``metrics.json`` document (``lacs run --json`` without
             ``output_dir``).
+        rust_wall_s: wall time (s) of the Rust run inside the call (the rest of the call's time
+            is the Python overhead: argument and result conversion).
 
     ``result["y1"]`` is one column; ``result.y``, ``result.y_d``, ``result.u``, ``result.r``
     are 2-D arrays of shape (samples, channels).
@@ -287,8 +289,10 @@ def run(scenario: Union[Scenario, str], horizon_s: Optional[float] = None) -> Ru
     error. The GIL is released while the simulation runs.
     """
     sc = _as_scenario(scenario)
-    columns, arrays, summary, stats = _lacs.run(sc._native, horizon_s)
-    return RunResult(columns, arrays, summary, stats)
+    columns, arrays, summary, stats, rust_wall_s = _lacs.run(sc._native, horizon_s)
+    result = RunResult(columns, arrays, summary, stats)
+    result.rust_wall_s = rust_wall_s
+    return result
 
 
 def critical_delay(

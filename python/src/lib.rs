@@ -429,9 +429,10 @@ fn presets() -> Vec<(String, String)> {
         .collect()
 }
 
-/// One closed-loop run: `(columns, arrays, summary_json, stats)` where `columns` are the
-/// `trajectory.csv` column names, `arrays` the matching NumPy arrays, `summary_json` the
-/// `metrics.json` document and `stats` the integrator's counters.
+/// One closed-loop run: `(columns, arrays, summary_json, stats, rust_wall_s)` where `columns`
+/// are the `trajectory.csv` column names, `arrays` the matching NumPy arrays, `summary_json` the
+/// `metrics.json` document, `stats` the integrator's counters and `rust_wall_s` the wall time
+/// of `lacs::run` itself (s), for measuring the overhead of the Python call around it.
 #[pyfunction]
 #[allow(clippy::type_complexity)]
 fn run<'py>(
@@ -443,14 +444,20 @@ fn run<'py>(
     Vec<Bound<'py, PyArray1<f64>>>,
     String,
     Bound<'py, PyDict>,
+    f64,
 )> {
     let mut sc = scenario.scenario.clone();
     if let Some(h) = horizon_s {
         sc.simulation.t_end = h;
     }
-    let record = py
-        .detach(|| on_pool(|| lacs::run(&sc)))
-        .map_err(|e| analysis_err(e.0))?;
+    let (record, rust_wall_s) = py.detach(|| {
+        on_pool(|| {
+            let start = std::time::Instant::now();
+            let r = lacs::run(&sc);
+            (r, start.elapsed().as_secs_f64())
+        })
+    });
+    let record = record.map_err(|e| analysis_err(e.0))?;
     let summary = to_json_text(&record.summary_json(&sc))?;
     let s = &record.result.stats;
     let stats = PyDict::new(py);
@@ -492,7 +499,7 @@ fn run<'py>(
         .into_iter()
         .map(|c| PyArray1::from_vec(py, c))
         .collect();
-    Ok((names, arrays, summary, stats))
+    Ok((names, arrays, summary, stats, rust_wall_s))
 }
 
 /// The critical input delay (Sec 2.5.5) as the JSON of `lacs delay critical --json`.
