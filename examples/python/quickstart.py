@@ -23,10 +23,11 @@
 # %%
 import os
 import pathlib
+import sys
 
 import matplotlib
 
-if not os.environ.get("DISPLAY") and "ipykernel" not in os.environ.get("_", ""):
+if "ipykernel" not in sys.modules:  # a script writes files; a notebook shows the figures inline
     matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
