@@ -549,9 +549,9 @@ fn lti_margin(
     points: usize,
     tau_max: f64,
 ) -> PyResult<String> {
-    use lacs_analysis::linearize::{InputForm, linearize_scenario, matrix_rows};
+    use lacs_analysis::linearize::{InputForm, linearize_scenario};
     use lacs_analysis::lti_margin::{
-        DelayMarginOptions, LtiLoop, MarginOptions, lti_delay_margin, lti_margin,
+        DelayMarginOptions, LtiLoop, MarginOptions, lti_delay_margin, lti_margin, margin_report,
     };
     let sc = &scenario.scenario;
     let form = match input_form {
@@ -585,29 +585,7 @@ fn lti_margin(
             },
         )
         .map_err(|e| e.to_string())?;
-        Ok(serde_json::json!({
-            "scenario": sc.name,
-            "input_form": match form { InputForm::Torque => "torque", InputForm::ComputedTorque => "computed-torque" },
-            "omega_gc_rad_s": m.omega_gc_rad_s,
-            "crossings_rad_s": m.crossings_rad_s,
-            "beta_sigma": m.beta_sigma,
-            "beta_sigma_db": m.beta_sigma_db,
-            "omega_beta_rad_s": m.omega_beta_rad_s,
-            "phi_m_rad": m.phi_m_rad,
-            "tau_m_s": m.tau_m_s,
-            "nominally_stable": m.nominally_stable,
-            "nominal_rightmost_pole": {"re": m.nominal_spectral_abscissa, "im": m.nominal_rightmost_im},
-            "lti_delay_margin_s": exact,
-            "linearization": {
-                "q_d": lin.q_d,
-                "torque_ss": lin.torque_ss,
-                "u_ss": lin.u_ss,
-                "l1": matrix_rows(&lin.l1),
-                "l2": matrix_rows(&lin.l2),
-                "l3": lin.l3,
-                "l_u": matrix_rows(&lin.l_u),
-            },
-        }))
+        Ok(margin_report(&sc.name, form, &lin, &m, exact))
     });
     to_json_text(&report.map_err(AnalysisError::new_err)?)
 }

@@ -19,7 +19,7 @@
 //! check on the conservative τ_m.
 
 use crate::linearize::{
-    InputForm, Linearization, LinearizeError, linearize_scenario, scenario_a_m,
+    InputForm, Linearization, LinearizeError, linearize_scenario, matrix_rows, scenario_a_m,
 };
 use lacs_control::adaptive::Variant;
 use lacs_lti::{
@@ -444,4 +444,42 @@ pub fn lti_delay_margin(
         lo = tau;
     }
     Ok(None)
+}
+
+/// The document `lacs analyze lti-margin --json` prints (and the Python package returns): the
+/// margin of (3.13)–(3.14), the exact delay margin of the linear loop and the linearisation it
+/// was computed on, for the scenario `scenario`.
+pub fn margin_report(
+    scenario: &str,
+    form: InputForm,
+    lin: &Linearization,
+    m: &LtiMargin,
+    lti_delay_margin_s: Option<f64>,
+) -> serde_json::Value {
+    serde_json::json!({
+        "scenario": scenario,
+        "input_form": match form {
+            InputForm::Torque => "torque",
+            InputForm::ComputedTorque => "computed-torque",
+        },
+        "omega_gc_rad_s": m.omega_gc_rad_s,
+        "crossings_rad_s": m.crossings_rad_s,
+        "beta_sigma": m.beta_sigma,
+        "beta_sigma_db": m.beta_sigma_db,
+        "omega_beta_rad_s": m.omega_beta_rad_s,
+        "phi_m_rad": m.phi_m_rad,
+        "tau_m_s": m.tau_m_s,
+        "nominally_stable": m.nominally_stable,
+        "nominal_rightmost_pole": {"re": m.nominal_spectral_abscissa, "im": m.nominal_rightmost_im},
+        "lti_delay_margin_s": lti_delay_margin_s,
+        "linearization": {
+            "q_d": lin.q_d,
+            "torque_ss": lin.torque_ss,
+            "u_ss": lin.u_ss,
+            "l1": matrix_rows(&lin.l1),
+            "l2": matrix_rows(&lin.l2),
+            "l3": lin.l3,
+            "l_u": matrix_rows(&lin.l_u),
+        },
+    })
 }

@@ -4,9 +4,10 @@
 
 use crate::{EXIT_DIVERGED, Overrides};
 use anyhow::Result;
-use lacs_analysis::linearize::{InputForm, linearize_scenario, matrix_rows};
+use lacs_analysis::linearize::{InputForm, linearize_scenario};
 use lacs_analysis::lti_margin::{
-    DelayMarginOptions, LtiLoop, MarginOptions, lti_delay_margin, lti_margin, sigma_curves,
+    DelayMarginOptions, LtiLoop, MarginOptions, lti_delay_margin, lti_margin, margin_report,
+    sigma_curves,
 };
 use lacs_report::csv_out::write_columns;
 use lacs_report::output::OutputDir;
@@ -82,29 +83,7 @@ pub fn run(args: LtiMarginArgs) -> Result<u8> {
             ..DelayMarginOptions::default()
         },
     )?;
-    let mut report = json!({
-        "scenario": sc.name,
-        "input_form": match form { InputForm::Torque => "torque", InputForm::ComputedTorque => "computed-torque" },
-        "omega_gc_rad_s": m.omega_gc_rad_s,
-        "crossings_rad_s": m.crossings_rad_s,
-        "beta_sigma": m.beta_sigma,
-        "beta_sigma_db": m.beta_sigma_db,
-        "omega_beta_rad_s": m.omega_beta_rad_s,
-        "phi_m_rad": m.phi_m_rad,
-        "tau_m_s": m.tau_m_s,
-        "nominally_stable": m.nominally_stable,
-        "nominal_rightmost_pole": {"re": m.nominal_spectral_abscissa, "im": m.nominal_rightmost_im},
-        "lti_delay_margin_s": exact,
-        "linearization": {
-            "q_d": lin.q_d,
-            "torque_ss": lin.torque_ss,
-            "u_ss": lin.u_ss,
-            "l1": matrix_rows(&lin.l1),
-            "l2": matrix_rows(&lin.l2),
-            "l3": lin.l3,
-            "l_u": matrix_rows(&lin.l_u),
-        },
-    });
+    let mut report = margin_report(&sc.name, form, &lin, &m, exact);
     if let Some(out) = &args.out {
         let grid: Vec<f64> = (0..400)
             .map(|k| {
