@@ -529,7 +529,7 @@ impl Study for Fig3_5 {
             (Err(e), _) | (_, Err(e)) => return StudyOutput::failed(study, "fig3.5-setup", &e),
         };
         let torque_note = format!(
-            "with the (3.3) torque decomposition u_T = M(q)(A_m r + u); the arm geometry is not printed (ours: crates/plants/src/fixed_arm.rs), so L2 and these values are ours, not the paper's; with u applied as torque (our simulated loop): ω_gc = {:.2} rad/s, β_σ = {:.2} dB, φ_m = {:.3} rad, τ_m = {:.4} s, but that linear loop is unstable without delay (rightmost pole {:.3} ± {:.3}i), so τ_m is no margin there",
+            "with the (3.3) torque decomposition u_T = M(q)(A_m r + u); the arm geometry is not printed (ours: crates/plants/src/fixed_arm.rs), so L2 and these values are ours, not the paper's; with u applied as plain torque instead (the simulated loop uses (3.3)): ω_gc = {:.2} rad/s, β_σ = {:.2} dB, φ_m = {:.3} rad, τ_m = {:.4} s, but that linear loop is unstable without delay (rightmost pole {:.3} ± {:.3}i), so τ_m is no margin there",
             tq.omega_gc_rad_s.unwrap_or(f64::NAN),
             tq.beta_sigma_db,
             tq.phi_m_rad,
