@@ -1,5 +1,5 @@
 //! `lacs analyze`: analyses of linear delay systems — characteristic roots (`spectrum`) and
-//! curves of critical delays by Hopf continuation (`hopf`).
+//! curves of critical delays by Hopf continuation (`hopf`) — and the bounds of the theorems.
 
 use anyhow::{Context, Result, bail};
 use lacs_analysis::dde_spectrum::{
@@ -28,6 +28,9 @@ pub enum AnalyzeAction {
     /// The Padé lower bound ε_l on the time-delay margin of a Chapter 4 example (Sec 4.5), with
     /// ε_us (4.59) and the critical bandwidth at ε = 0.
     PadeBound(crate::pade_cmd::PadeBoundArgs),
+    /// The computable bounds of Chapter 2 for a robot scenario: Lemma 2.3 (2.40) along its run,
+    /// the filter bounds (2.11), (2.16), (2.64) and the stability condition (2.65) on k.
+    Ch2Bounds(crate::ch2_bounds_cmd::Ch2BoundsArgs),
 }
 
 /// Arguments of `lacs analyze spectrum`.
@@ -109,6 +112,7 @@ pub fn run(action: AnalyzeAction) -> Result<u8> {
         AnalyzeAction::Hopf(args) => hopf(args),
         AnalyzeAction::LtiMargin(args) => crate::lti_margin_cmd::run(args),
         AnalyzeAction::PadeBound(args) => crate::pade_cmd::run(args),
+        AnalyzeAction::Ch2Bounds(args) => crate::ch2_bounds_cmd::run(args),
     }
 }
 

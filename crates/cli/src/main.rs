@@ -2,6 +2,7 @@
 //! analyse its delay robustness, and reproduce the dissertation's figures.
 
 mod analyze_cmd;
+mod ch2_bounds_cmd;
 mod commands;
 mod lti_margin_cmd;
 mod network_cmd;
