@@ -17,6 +17,10 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 
+mod analyses;
+mod network;
+mod plant;
+
 pyo3::create_exception!(
     _lacs,
     ScenarioError,
@@ -108,8 +112,19 @@ struct PyScenario {
     overrides: Vec<String>,
     /// Source text with the overrides applied.
     effective: String,
-    /// The validated scenario.
-    scenario: lacs::Scenario,
+    /// The validated scenario of its kind.
+    parsed: Parsed,
+    /// A plant written in Python that replaces the file's plant, with its initial state.
+    python_plant: Option<plant::PythonPlant>,
+}
+
+/// A validated scenario: single-robot or network.
+#[derive(Clone)]
+enum Parsed {
+    /// One plant, one controller.
+    Robot(Box<lacs::Scenario>),
+    /// Arms over a communication graph.
+    Network(Box<lacs_scenario::NetworkScenario>),
 }
 
 impl PyScenario {
@@ -119,23 +134,75 @@ impl PyScenario {
         text: String,
         overrides: Vec<String>,
     ) -> PyResult<Self> {
-        let (effective, scenario) = if overrides.is_empty() {
-            let sc = lacs::parse(&source_name, &text).map_err(|e| scenario_err(py, &e))?;
-            (text.clone(), sc)
+        let (effective, name) = if overrides.is_empty() {
+            (text.clone(), source_name.clone())
         } else {
             let eff = lacs_scenario::apply_overrides(&source_name, &text, &overrides)
                 .map_err(|e| scenario_err(py, &e))?;
-            let sc = lacs::parse(&format!("{source_name} (with --set overrides)"), &eff)
-                .map_err(|e| scenario_err(py, &e))?;
-            (eff, sc)
+            (eff, format!("{source_name} (with --set overrides)"))
+        };
+        let parsed = match lacs_scenario::kind_of_text(&text) {
+            lacs_scenario::Kind::Robot => Parsed::Robot(Box::new(
+                lacs::parse(&name, &effective).map_err(|e| scenario_err(py, &e))?,
+            )),
+            lacs_scenario::Kind::Network => Parsed::Network(Box::new(
+                lacs_scenario::parse_network(&name, &effective)
+                    .map_err(|e| scenario_err(py, &e))?,
+            )),
         };
         Ok(Self {
             source_name,
             text,
             overrides,
             effective,
-            scenario,
+            parsed,
+            python_plant: None,
         })
+    }
+
+    /// The single-robot scenario (with its Python plant, if any), or an error naming `what`
+    /// for a network scenario.
+    fn robot(&self, what: &str) -> PyResult<lacs::Scenario> {
+        match &self.parsed {
+            Parsed::Robot(sc) => {
+                let mut sc = sc.as_ref().clone();
+                if let Some(p) = &self.python_plant {
+                    p.install(&mut sc);
+                }
+                Ok(sc)
+            }
+            Parsed::Network(sc) => Err(AnalysisError::new_err(format!(
+                "{what} needs a single-robot scenario; `{}` is a network scenario",
+                sc.name
+            ))),
+        }
+    }
+
+    /// The network scenario, or an error naming `what` for a single-robot scenario.
+    fn network(&self, what: &str) -> PyResult<&lacs_scenario::NetworkScenario> {
+        match &self.parsed {
+            Parsed::Network(sc) => Ok(sc),
+            Parsed::Robot(sc) => Err(AnalysisError::new_err(format!(
+                "{what} needs a network scenario; `{}` is a single-robot scenario",
+                sc.name
+            ))),
+        }
+    }
+
+    /// The scenario's `name`.
+    fn scenario_name(&self) -> &str {
+        match &self.parsed {
+            Parsed::Robot(sc) => &sc.name,
+            Parsed::Network(sc) => &sc.name,
+        }
+    }
+
+    /// The plant parameters in effect (none for a network scenario or a Python plant).
+    fn plant_params(&self) -> Vec<lacs_scenario::catalog::params::Param> {
+        match (&self.parsed, &self.python_plant) {
+            (Parsed::Robot(sc), None) => sc.plant.parameters(),
+            _ => Vec::new(),
+        }
     }
 }
 
@@ -286,7 +353,35 @@ impl PyScenario {
             let key: String = k.extract()?;
             all.push(format!("{key}={}", toml_text(&v)?));
         }
-        Self::build(py, self.source_name.clone(), self.text.clone(), all)
+        let mut next = Self::build(py, self.source_name.clone(), self.text.clone(), all)?;
+        next.python_plant = self.python_plant.clone();
+        Ok(next)
+    }
+
+    /// A copy whose plant is `plant` (a `Plant` written in Python) started at `initial_state`;
+    /// the controller, reference, delays and simulation settings stay this scenario's.
+    fn with_plant(&self, plant: &plant::PyPlant, initial_state: Vec<f64>) -> PyResult<Self> {
+        let sc = self.robot("a Python plant")?;
+        let pp = plant.with_initial_state(initial_state)?;
+        pp.check_fits(&sc)?;
+        let mut next = self.clone();
+        next.python_plant = Some(pp);
+        Ok(next)
+    }
+
+    /// `"robot"` or `"network"`.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        match self.parsed {
+            Parsed::Robot(_) => "robot",
+            Parsed::Network(_) => "network",
+        }
+    }
+
+    /// The Python plant's name when the plant is written in Python, else `None`.
+    #[getter]
+    fn python_plant(&self) -> Option<String> {
+        self.python_plant.as_ref().map(|p| p.name().to_string())
     }
 
     /// The effective TOML text: the source text with the overrides applied.
@@ -309,7 +404,7 @@ impl PyScenario {
             return Ok(toml_to_py(py, v)?.unbind());
         }
         if let Some(rest) = key.strip_prefix("plant.") {
-            for p in self.scenario.plant.parameters() {
+            for p in self.plant_params() {
                 if p.key == rest {
                     return Ok(param_to_py(py, &p.value)?.unbind());
                 }
@@ -321,7 +416,7 @@ impl PyScenario {
     /// Every plant parameter in effect: `{ "plant.<key>": (value, unit, doc) }`.
     fn plant_parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for p in self.scenario.plant.parameters() {
+        for p in self.plant_params() {
             d.set_item(
                 format!("plant.{}", p.key),
                 (param_to_py(py, &p.value)?, p.unit, p.doc),
@@ -333,13 +428,16 @@ impl PyScenario {
     /// The scenario's `name`.
     #[getter]
     fn name(&self) -> String {
-        self.scenario.name.clone()
+        self.scenario_name().to_string()
     }
 
     /// The scenario's `description`.
     #[getter]
     fn description(&self) -> String {
-        self.scenario.description.clone()
+        match &self.parsed {
+            Parsed::Robot(sc) => sc.description.clone(),
+            Parsed::Network(sc) => sc.description.clone(),
+        }
     }
 
     /// `preset:<name>`, the file path, or the name given to `from_toml` for text.
@@ -360,10 +458,13 @@ impl PyScenario {
         self.overrides.clone()
     }
 
-    /// The input delay (s) in effect.
+    /// The input delay (s) in effect (0 for a network scenario, whose delays are its links').
     #[getter]
     fn input_delay_s(&self) -> f64 {
-        self.scenario.input_delay_s
+        match &self.parsed {
+            Parsed::Robot(sc) => sc.input_delay_s,
+            Parsed::Network(_) => 0.0,
+        }
     }
 
     /// Pickling: the source and overrides (re-validated on unpickling).
@@ -372,6 +473,12 @@ impl PyScenario {
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let me = slf.get();
+        if me.python_plant.is_some() {
+            return Err(pyo3::exceptions::PyTypeError::new_err(
+                "a scenario with a plant written in Python cannot be pickled (its callable stays \
+                 in this process); run it here, or write the plant in the scenario file",
+            ));
+        }
         let f = py.import("lacs._lacs")?.getattr("_scenario_from_parts")?;
         let args = PyTuple::new(
             py,
@@ -388,12 +495,13 @@ impl PyScenario {
         if self.overrides.is_empty() {
             format!(
                 "Scenario({:?} from {})",
-                self.scenario.name, self.source_name
+                self.scenario_name(),
+                self.source_name
             )
         } else {
             format!(
                 "Scenario({:?} from {} with {})",
-                self.scenario.name,
+                self.scenario_name(),
                 self.source_name,
                 self.overrides.join(" ")
             )
@@ -415,8 +523,7 @@ fn _scenario_from_parts(
 /// `[(name, description)]` of the built-in scenarios.
 #[pyfunction]
 fn presets() -> Vec<(String, String)> {
-    lacs_scenario::presets::PRESETS
-        .iter()
+    lacs_scenario::presets::all()
         .map(|p| {
             let d = p
                 .toml
@@ -429,24 +536,43 @@ fn presets() -> Vec<(String, String)> {
         .collect()
 }
 
-/// One closed-loop run: `(columns, arrays, summary_json, stats, rust_wall_s)` where `columns`
-/// are the `trajectory.csv` column names, `arrays` the matching NumPy arrays, `summary_json` the
-/// `metrics.json` document, `stats` the integrator's counters and `rust_wall_s` the wall time
-/// of `lacs::run` itself (s), for measuring the overhead of the Python call around it.
-#[pyfunction]
-#[allow(clippy::type_complexity)]
-fn run<'py>(
-    py: Python<'py>,
-    scenario: &PyScenario,
-    horizon_s: Option<f64>,
-) -> PyResult<(
+/// The integrator's counters as a dict (`accepted_steps`, `rejected_steps`, …).
+fn stats_dict<'py>(py: Python<'py>, s: &lacs_dde::Stats) -> PyResult<Bound<'py, PyDict>> {
+    let stats = PyDict::new(py);
+    stats.set_item("accepted_steps", s.accepted)?;
+    stats.set_item("rejected_steps", s.rejected)?;
+    stats.set_item("rhs_evaluations", s.rhs_evals)?;
+    stats.set_item("jacobians", s.jacobians)?;
+    stats.set_item("decompositions", s.decompositions)?;
+    stats.set_item("switches", s.switches)?;
+    stats.set_item("peak_history_steps", s.peak_history_steps)?;
+    Ok(stats)
+}
+
+/// What a run hands to Python: column names, their arrays, the summary JSON, the integrator's
+/// counters and the Rust run's wall time (s).
+type RunTuple<'py> = (
     Vec<String>,
     Vec<Bound<'py, PyArray1<f64>>>,
     String,
     Bound<'py, PyDict>,
     f64,
-)> {
-    let mut sc = scenario.scenario.clone();
+);
+
+/// One closed-loop run: `(columns, arrays, summary_json, stats, rust_wall_s)` where `columns`
+/// are the `trajectory.csv` column names, `arrays` the matching NumPy arrays, `summary_json` the
+/// `metrics.json` document, `stats` the integrator's counters and `rust_wall_s` the wall time
+/// of `lacs::run` itself (s), for measuring the overhead of the Python call around it.
+#[pyfunction]
+fn run<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    horizon_s: Option<f64>,
+) -> PyResult<RunTuple<'py>> {
+    if let Parsed::Network(net) = &scenario.parsed {
+        return network::run(py, net, horizon_s);
+    }
+    let mut sc = scenario.robot("run")?;
     if let Some(h) = horizon_s {
         sc.simulation.t_end = h;
     }
@@ -457,17 +583,12 @@ fn run<'py>(
             (r, start.elapsed().as_secs_f64())
         })
     });
+    if let Some(p) = &scenario.python_plant {
+        p.take_error()?;
+    }
     let record = record.map_err(|e| analysis_err(e.0))?;
     let summary = to_json_text(&record.summary_json(&sc))?;
-    let s = &record.result.stats;
-    let stats = PyDict::new(py);
-    stats.set_item("accepted_steps", s.accepted)?;
-    stats.set_item("rejected_steps", s.rejected)?;
-    stats.set_item("rhs_evaluations", s.rhs_evals)?;
-    stats.set_item("jacobians", s.jacobians)?;
-    stats.set_item("decompositions", s.decompositions)?;
-    stats.set_item("switches", s.switches)?;
-    stats.set_item("peak_history_steps", s.peak_history_steps)?;
+    let stats = stats_dict(py, &record.result.stats)?;
     let lacs::RunRecord {
         result,
         state_names,
@@ -524,10 +645,12 @@ fn critical_delay(
         horizon,
         max_steps,
     };
-    let sc = &scenario.scenario;
-    let cd = py
-        .detach(|| on_pool(|| lacs::critical_delay(sc, &opts)))
-        .map_err(analysis_err)?;
+    let sc = &scenario.robot("critical_delay")?;
+    let cd = py.detach(|| on_pool(|| lacs::critical_delay(sc, &opts)));
+    if let Some(p) = &scenario.python_plant {
+        p.take_error()?;
+    }
+    let cd = cd.map_err(analysis_err)?;
     to_json_text(&serde_json::json!({
         "scenario": sc.name,
         "options": opts,
@@ -553,7 +676,7 @@ fn lti_margin(
     use lacs_analysis::lti_margin::{
         DelayMarginOptions, LtiLoop, MarginOptions, lti_delay_margin, lti_margin, margin_report,
     };
-    let sc = &scenario.scenario;
+    let sc = &scenario.robot("lti_margin")?;
     let form = match input_form {
         Some("torque") => InputForm::Torque,
         Some("computed-torque") => InputForm::ComputedTorque,
@@ -663,6 +786,13 @@ fn sweep_define(
     scan: usize,
     max_steps: usize,
 ) -> PyResult<String> {
+    if scenario.python_plant.is_some() {
+        return Err(AnalysisError::new_err(
+            "a sweep rebuilds every point from the scenario text, which cannot hold a plant \
+             written in Python: loop over lacs.run, or write the plant in the scenario file",
+        ));
+    }
+    scenario.robot("sweep")?;
     let params = params
         .iter()
         .map(|p| param_of(&p))
@@ -780,6 +910,8 @@ fn _lacs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep_evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_assemble, m)?)?;
     m.add_function(wrap_pyfunction!(thread_count, m)?)?;
+    m.add_class::<plant::PyPlant>()?;
+    analyses::register(m)?;
     m.add("SEARCH_MAX_STEPS", SEARCH_MAX_STEPS)?;
     Ok(())
 }

@@ -2,11 +2,13 @@
 //! parallel, resumable, shardable parameter sweeps of both.
 
 pub mod critical_delay;
+pub mod dde_reports;
 pub mod dde_spectrum;
 pub mod linearize;
 pub mod lti_margin;
 pub mod metrics;
 pub mod pade_bound;
+pub mod pade_report;
 pub mod run;
 pub mod scalar_l1;
 pub mod sweep;

@@ -2,15 +2,13 @@
 //! curves of critical delays by Hopf continuation (`hopf`).
 
 use anyhow::{Context, Result, bail};
-use lacs_analysis::dde_spectrum::{
-    LinearSystem, delay_intervals, load_system, unstable_roots, unstable_roots_without_delay,
-};
-use lacs_lti::{Branch, HopfOptions, cuts_at, hopf_branches, rightmost_roots};
+use lacs_analysis::dde_reports::{HopfSettings, hopf_study, spectrum, spectrum_report};
+use lacs_analysis::dde_spectrum::{LinearSystem, load_system};
+use lacs_lti::Branch;
 use lacs_report::csv_out::{format_f64, write_columns};
 use lacs_report::output::OutputDir;
 use lacs_report::{Figure, render_svg};
 use lacs_reproduce::chapter3_hopf::{branches_panel, intervals_panel, roots_panel};
-use serde_json::json;
 use std::path::PathBuf;
 
 /// The `lacs analyze` subcommands.
@@ -105,7 +103,7 @@ pub struct HopfArgs {
 /// Runs one `lacs analyze` subcommand; returns the process exit code.
 pub fn run(action: AnalyzeAction) -> Result<u8> {
     match action {
-        AnalyzeAction::Spectrum(args) => spectrum(args),
+        AnalyzeAction::Spectrum(args) => spectrum_cmd(args),
         AnalyzeAction::Hopf(args) => hopf(args),
         AnalyzeAction::LtiMargin(args) => crate::lti_margin_cmd::run(args),
         AnalyzeAction::PadeBound(args) => crate::pade_cmd::run(args),
@@ -139,16 +137,12 @@ fn system_with(
     Ok(sys)
 }
 
-fn spectrum(args: SpectrumArgs) -> Result<u8> {
+fn spectrum_cmd(args: SpectrumArgs) -> Result<u8> {
     let mut sys = system_with(&args.system, args.gamma, args.omega, &args.set)?;
     if let Some(tau) = args.tau {
         sys.set_delay(tau)?;
     }
-    if args.count == 0 || !(2..=200).contains(&args.collocation) {
-        bail!("--count must be ≥ 1 and --collocation in 2..=200");
-    }
-    let dde = sys.dde()?;
-    let roots = rightmost_roots(&dde, args.count, args.collocation)?;
+    let roots = spectrum(&sys, args.count, args.collocation).context("--count / --collocation")?;
     if let Some(dir) = &args.out {
         let out = OutputDir::create(dir)?;
         let cols = vec![
@@ -173,11 +167,7 @@ fn spectrum(args: SpectrumArgs) -> Result<u8> {
         out.commit()?;
     }
     if args.json {
-        let list: Vec<_> = roots
-            .iter()
-            .map(|r| json!({"re": r.re, "im": r.im, "residual": r.residual}))
-            .collect();
-        println!("{}", json!({ "roots": list }));
+        println!("{}", spectrum_report(&roots));
     } else {
         println!("{} — rightmost characteristic roots", sys.name);
         println!(
@@ -236,67 +226,31 @@ fn parse_range(s: &str) -> Result<(f64, f64)> {
 
 fn hopf(args: HopfArgs) -> Result<u8> {
     let sys = system_with(&args.system, args.gamma, args.omega, &args.set)?;
-    let param = sys.param_index(&args.param)?;
-    sys.single_delay()?;
     let range = parse_range(&args.range)?;
-    if !(args.tau_max > 0.0 && args.tau_max.is_finite()) {
-        bail!("--tau-max must be positive, got {}", args.tau_max);
-    }
-    if args.seeds == 0 || args.roots == 0 {
-        bail!("--seeds and --roots must be ≥ 1");
-    }
-    if let Some(at) = args.at
-        && !(at >= range.0 && at <= range.1)
-    {
-        bail!("--at {at} lies outside --range {}", args.range);
-    }
-    // continue in log10 p when the window is positive and spans a decade or more
-    let log_param = range.0 > 0.0 && range.1 / range.0 >= 10.0;
-    let opts = HopfOptions {
-        log_param,
-        n_seeds: args.seeds,
-        n_roots: args.roots,
-        ..HopfOptions::default()
-    };
-    let branches = hopf_branches(
-        |p, tau| sys.dde_at(param, p, tau),
-        range,
-        args.tau_max,
-        &opts,
-    )?;
+    let study = hopf_study(
+        &sys,
+        &HopfSettings {
+            param: args.param.clone(),
+            range,
+            tau_max_s: args.tau_max,
+            seeds: args.seeds,
+            roots: args.roots,
+            at: args.at,
+        },
+    )
+    .context("--param / --range / --tau-max / --seeds / --roots / --at")?;
+    let (branches, folds, log_param) = (&study.branches, &study.folds, study.log_param);
     let name = &args.param;
-    let folds: Vec<(f64, f64)> = branches
-        .iter()
-        .flat_map(|b| b.folds.iter().map(|&k| (b.points[k].0, b.points[k].1)))
-        .collect();
-    let line = match args.at {
-        Some(at) => {
-            let cuts = cuts_at(&branches, at);
-            let at_zero = unstable_roots_without_delay(&sys.dde_at(param, at, 0.0))?;
-            let intervals = delay_intervals(&cuts, at_zero, args.tau_max);
-            // independent check: right-half-plane roots of the spectrum at each midpoint
-            let mut spectrum = Vec::with_capacity(intervals.len());
-            for iv in &intervals {
-                let mid = 0.5 * (iv.from_s + iv.to_s);
-                spectrum.push(unstable_roots(
-                    &sys.dde_at(param, at, mid),
-                    2 * args.roots,
-                    24,
-                )?);
-            }
-            Some((at, cuts, intervals, spectrum))
-        }
-        None => None,
-    };
+    let line = study.line.as_ref().map(|l| (l.at, &l.cuts, &l.intervals));
     let out = OutputDir::create(&args.out)?;
-    out.write("branches.csv", branches_csv(name, &branches).as_bytes())?;
+    out.write("branches.csv", branches_csv(name, branches).as_bytes())?;
     let mut panels = vec![branches_panel(
         &format!("Hopf curves of {}", sys.name),
         name,
         &[(String::new(), branches.clone())],
         log_param,
     )];
-    if let Some((at, _, intervals, _)) = &line {
+    if let Some((at, _, intervals)) = &line {
         panels.push(intervals_panel(
             &format!("delay intervals along {name} = {at}"),
             intervals,
@@ -308,36 +262,13 @@ fn hopf(args: HopfArgs) -> Result<u8> {
         panels,
     };
     out.write("branches.svg", render_svg(&fig)?.as_bytes())?;
-    let folds_json: Vec<_> = folds
-        .iter()
-        .map(|(p, tau)| json!({ name.as_str(): p, "tau": tau }))
-        .collect();
-    let mut summary = json!({ "folds": folds_json, "branches": branches.len() });
-    if let Some((at, cuts, intervals, spectrum)) = &line {
-        summary["at"] = json!(at);
-        summary["cuts"] = cuts
-            .iter()
-            .map(|c| json!({"tau": c.tau, "omega_hopf": c.omega, "crossing": c.crossing}))
-            .collect();
-        summary["intervals"] = serde_json::to_value(intervals)?;
-        summary["spectrum_unstable_roots"] = json!(spectrum);
-        let missed: Vec<String> = intervals
-            .iter()
-            .zip(spectrum)
-            .filter(|(iv, n)| iv.unstable_roots != **n)
-            .map(|(iv, n)| {
-                format!(
-                    "τ ∈ [{:.4}, {:.4}]: cuts give {}, the spectrum {n}",
-                    iv.from_s, iv.to_s, iv.unstable_roots
-                )
-            })
-            .collect();
-        if !missed.is_empty() {
-            eprintln!(
-                "warning: a Hopf curve was missed ({}); raise --seeds / --roots",
-                missed.join("; ")
-            );
-        }
+    let summary = study.report();
+    let missed = study.missed();
+    if !missed.is_empty() {
+        eprintln!(
+            "warning: a Hopf curve was missed ({}); raise --seeds / --roots",
+            missed.join("; ")
+        );
     }
     out.write(
         "hopf.json",
@@ -356,12 +287,12 @@ fn hopf(args: HopfArgs) -> Result<u8> {
             args.tau_max,
             folds.len()
         );
-        for (p, tau) in &folds {
+        for (p, tau) in folds {
             println!("  fold at {name} = {p:.4}, τ = {tau:.5} s");
         }
-        if let Some((at, cuts, intervals, _)) = &line {
+        if let Some((at, cuts, intervals)) = &line {
             println!("along {name} = {at}:");
-            for c in cuts {
+            for c in *cuts {
                 println!(
                     "  cut at τ = {:.5} s, Ω = {:.4} rad/s, {}",
                     c.tau,
@@ -373,7 +304,7 @@ fn hopf(args: HopfArgs) -> Result<u8> {
                     }
                 );
             }
-            for iv in intervals {
+            for iv in *intervals {
                 println!(
                     "  τ ∈ [{:.5}, {:.5}] s: {} ({} right-half-plane roots)",
                     iv.from_s,

@@ -5,7 +5,7 @@ use crate::{EXIT_DIVERGED, Overrides};
 use anyhow::{Result, bail};
 use clap::Subcommand;
 use lacs_analysis::network_summary;
-use lacs_network::{Conditions, GraphInfo, NetworkScenario, network_conditions, run_network};
+use lacs_network::{GraphInfo, NetworkScenario, conditions_report, run_network};
 use lacs_report::output::OutputDir;
 use lacs_report::render_svg;
 use lacs_reproduce::chapter6_7::{network_run_figures, network_trajectory_csv};
@@ -136,14 +136,12 @@ fn info(graph: &str, as_json: bool) -> Result<u8> {
 
 fn conditions(scenario: &str, as_json: bool, set: &[String]) -> Result<u8> {
     let sc = lacs_scenario::load_network(scenario, set)?;
-    let c: Conditions = network_conditions(&sc)?;
+    let report = conditions_report(&sc)?;
     if as_json {
-        println!(
-            "{}",
-            serde_json::to_string(&json!({"scenario": sc.name, "conditions": c}))?
-        );
+        println!("{}", serde_json::to_string(&report)?);
         return Ok(0);
     }
+    let c = &report.conditions;
     let verdict = |h: bool| if h { "holds" } else { "fails" };
     println!(
         "{}: graph {}, k = {} rad/s, T = {} s, ω ∈ [{}, {}], {:?} design",

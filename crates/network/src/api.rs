@@ -47,6 +47,27 @@ pub fn network_conditions(scenario: &NetworkScenario) -> Result<Conditions, Netw
     )
 }
 
+/// The document of `lacs network conditions --json`: the scenario's name and its
+/// [`Conditions`].
+#[derive(Debug, Clone, Serialize)]
+pub struct ConditionsReport {
+    /// Scenario name.
+    pub scenario: String,
+    /// The Razumikhin and Lyapunov–Krasovskii conditions.
+    pub conditions: Conditions,
+}
+
+/// [`network_conditions`] of a scenario with its name: one document for every front end.
+///
+/// # Errors
+/// As [`network_conditions`].
+pub fn conditions_report(scenario: &NetworkScenario) -> Result<ConditionsReport, NetworkError> {
+    Ok(ConditionsReport {
+        scenario: scenario.name.clone(),
+        conditions: network_conditions(scenario)?,
+    })
+}
+
 /// The outcome of [`run_network`]: what stopped the run, its cost and its metrics.
 #[derive(Debug, Clone, Serialize)]
 pub struct NetworkResult {

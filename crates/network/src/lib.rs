@@ -33,8 +33,8 @@ pub mod scenario;
 pub mod testbed;
 
 pub use api::{
-    NetworkResult, build_network_loop, build_network_loop_on, network_conditions, run_network,
-    run_network_loop,
+    ConditionsReport, NetworkResult, build_network_loop, build_network_loop_on, conditions_report,
+    network_conditions, run_network, run_network_loop,
 };
 pub use conditions::Conditions;
 pub use error::NetworkError;

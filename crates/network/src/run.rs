@@ -63,6 +63,25 @@ pub struct NetworkRun {
     pub q0: Vec<Vec<f64>>,
 }
 
+impl NetworkRun {
+    /// The run as named columns, in the order of the network `trajectory.csv`: `t_s`,
+    /// `q_d<j>`, then per arm i `arm<i>_q<j>`, `arm<i>_r<j>`, `arm<i>_u<j>` (1-based).
+    pub fn columns(&self) -> Vec<(String, &[f64])> {
+        let mut cols: Vec<(String, &[f64])> = vec![("t_s".to_string(), &self.t)];
+        for (k, c) in self.q_d.iter().enumerate() {
+            cols.push((format!("q_d{}", k + 1), c));
+        }
+        for i in 0..self.q.len() {
+            for (name, data) in [("q", &self.q[i]), ("r", &self.r[i]), ("u", &self.u[i])] {
+                for (k, c) in data.iter().enumerate() {
+                    cols.push((format!("arm{}_{name}{}", i + 1, k + 1), c));
+                }
+            }
+        }
+        cols
+    }
+}
+
 /// Linear interpolation of `y` sampled at uniform `t` (clamped at the ends).
 fn interp(t: &[f64], y: &[f64], s: f64) -> f64 {
     if t.is_empty() {

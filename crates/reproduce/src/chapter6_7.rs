@@ -48,21 +48,12 @@ const CONSENSUS_TOL_RAD: f64 = 0.05;
 /// # Errors
 /// [`ReportError`] if the columns disagree in length.
 pub fn network_trajectory_csv(res: &NetworkResult) -> Result<String, ReportError> {
-    let run = &res.run;
-    let mut header = vec!["t_s".to_string()];
-    let mut cols = vec![run.t.clone()];
-    for (k, c) in run.q_d.iter().enumerate() {
-        header.push(format!("q_d{}", k + 1));
-        cols.push(c.clone());
-    }
-    for i in 0..run.q.len() {
-        for (name, data) in [("q", &run.q[i]), ("r", &run.r[i]), ("u", &run.u[i])] {
-            for (k, c) in data.iter().enumerate() {
-                header.push(format!("arm{}_{name}{}", i + 1, k + 1));
-                cols.push(c.clone());
-            }
-        }
-    }
+    let (header, cols): (Vec<String>, Vec<Vec<f64>>) = res
+        .run
+        .columns()
+        .into_iter()
+        .map(|(name, c)| (name, c.to_vec()))
+        .unzip();
     write_columns(&header, &cols)
 }
 

@@ -77,7 +77,7 @@ pub fn kind_of(preset_or_path: &str) -> Kind {
 }
 
 /// The kind of scenario text (see [`kind_of`]).
-fn kind_of_text(text: &str) -> Kind {
+pub fn kind_of_text(text: &str) -> Kind {
     match toml::from_str::<toml::Table>(text) {
         Ok(t) if t.get("graph").is_some_and(toml::Value::is_table) || t.contains_key("mode") => {
             Kind::Network
