@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -29,14 +29,20 @@ from ._lacs import AnalysisError, ScenarioError
 
 __all__ = [
     "AnalysisError",
+    "Plant",
     "RunResult",
     "Scenario",
     "ScenarioError",
     "SweepResult",
     "critical_delay",
+    "graph_info",
+    "hopf",
     "lti_margin",
+    "network_conditions",
+    "pade_bound",
     "presets",
     "run",
+    "spectrum",
     "sweep",
     "thread_count",
 ]
@@ -73,8 +79,13 @@ class Scenario:
     equations). A bad file or value raises :class:`ScenarioError` with ``file``, ``line``,
     ``column``, ``key`` and ``message``.
 
+    A scenario is of one of two kinds (:attr:`kind`): ``"robot"`` (one plant, one
+    controller) or ``"network"`` (arms on one ship over a communication graph, e.g. the preset
+    ``net-sync``; a file with a top-level ``mode`` or a ``[graph]`` table). Both run with
+    :func:`run` and take overrides on any of their keys.
+
     Scenarios pickle (as their source text and overrides), so they can be sent to other
-    processes.
+    processes; a scenario with a plant written in Python (:meth:`with_plant`) does not.
     """
 
     __slots__ = ("_native",)
@@ -109,6 +120,28 @@ class Scenario:
         merged: Dict[str, Any] = dict(overrides or {})
         merged.update({_dotted(k): v for k, v in kw.items()})
         return Scenario(self._native.with_overrides(merged))
+
+    def with_plant(self, plant: "Plant", initial_state: Sequence[float]) -> "Scenario":
+        """A copy whose plant is ``plant`` (written in Python), started at ``initial_state``.
+
+        The controller, reference, delays and simulation settings stay this scenario's, so
+        start from a scenario whose controller has as many channels as the plant measures
+        (e.g. a file with an equation plant of the same shape). Overrides (:meth:`with_`) keep
+        the plant; sweeps and pickling refuse it (they rebuild scenarios from text).
+        """
+        if not isinstance(plant, Plant):
+            raise TypeError("plant must be a lacs.Plant (Plant.from_callable)")
+        return Scenario(self._native.with_plant(plant._native, [float(x) for x in initial_state]))
+
+    @property
+    def kind(self) -> str:
+        """``"robot"`` (one plant, one controller) or ``"network"`` (arms over a graph)."""
+        return self._native.kind
+
+    @property
+    def python_plant(self) -> Optional[str]:
+        """The name of the plant written in Python, if :meth:`with_plant` set one."""
+        return self._native.python_plant
 
     def to_toml(self) -> str:
         """The effective TOML text: the source text with the overrides applied."""
@@ -160,6 +193,11 @@ class Scenario:
         return self._native.input_delay_s
 
     def __reduce__(self):
+        if self.python_plant is not None:
+            raise TypeError(
+                "a scenario with a plant written in Python cannot be pickled (its callable stays "
+                "in this process); run it here, or write the plant in the scenario file"
+            )
         return (_scenario_from_parts, (self.source_name, self.source_text, self.overrides))
 
     def __eq__(self, other: object) -> bool:
@@ -167,6 +205,99 @@ class Scenario:
 
     def __hash__(self) -> int:
         return hash(self.to_toml())
+
+    def __repr__(self) -> str:
+        return repr(self._native)
+
+
+class Plant:
+    """A plant written in Python, ẋ = f(t, x, u), for :meth:`Scenario.with_plant`.
+
+    The equation plants of a scenario file (``model = "state-space"`` or ``"lagrangian"``,
+    see ``docs/scenario.md``) are the fast path: they are compiled once and run without Python.
+    A Python plant is for prototyping a model before writing it down as equations.
+    """
+
+    __slots__ = ("_native",)
+
+    def __init__(self, native: "_lacs.Plant") -> None:
+        """Wraps a native plant; use :meth:`from_callable`."""
+        self._native = native
+
+    @classmethod
+    def from_callable(
+        cls,
+        f: Callable[[float, np.ndarray, np.ndarray], Any],
+        n_states: int,
+        n_inputs: int,
+        *,
+        channels: Optional[Sequence[Union[Tuple[int, int], int]]] = None,
+        direct: Optional[int] = None,
+        state_names: Optional[Sequence[str]] = None,
+        name: str = "python",
+        output_matrix: Optional[Any] = None,
+        input_matrix: Optional[Any] = None,
+    ) -> "Plant":
+        """A plant whose right-hand side is ``f(t, x, u)``, returning ẋ (a NumPy array or any
+        sequence of ``n_states`` floats); ``x`` and ``u`` arrive as fresh NumPy arrays.
+
+        What the controller measures: ``channels`` for a Lagrangian plant, one entry per
+        control input — ``(q, qd)`` state indices of an actuated position and its velocity
+        (r = q̇ − q̇_d + λ (q − q_d), (2.49)) or ``v`` for a rate channel (r = v − v_d) — or
+        ``direct`` (r = x[:direct], the Chapter 4 form; the default, with all states). For a
+        plant in its tracking variable, ``output_matrix`` is D of y = D r (rows × channels;
+        with ``controller.reference_gain`` the K_d y_d term of (4.69) uses it) and
+        ``input_matrix`` the B (channels × inputs) the controller knows (default: I), as
+        ``outputs`` and ``input_matrix`` of a ``model = "state-space"`` file give them.
+
+        Cost: every right-hand-side evaluation is one Python call, with the GIL taken for it
+        and released again (the integrator, delays and controller run in Rust without it).
+        Measured by ``python/bench/python_plant.py`` on the (4.102) example (3 states, a
+        plain-``math`` ``f``, 24 204 evaluations over 20 s): about 18 µs more per evaluation
+        than the same plant written as equations (20.7 µs against 2.4 µs, 8.7× slower per
+        evaluation, identical trajectories to 4e-15), on a 2-core x86-64 machine with a load
+        average near 8 (other builds running); expect less on a quiet machine. The equation
+        plants are the fast path.
+        An exception raised by ``f`` (or a result of the wrong length) stops the run and is
+        raised again by :func:`run`.
+        """
+        return cls(
+            _lacs.Plant.from_callable(
+                f, n_states, n_inputs, None if channels is None else list(channels), direct,
+                None if state_names is None else list(state_names), name,
+                None if output_matrix is None else np.asarray(output_matrix, dtype=float).tolist(),
+                None if input_matrix is None else np.asarray(input_matrix, dtype=float).tolist(),
+            )
+        )
+
+    @property
+    def name(self) -> str:
+        """The plant's name (the ``plant`` field of the run summary)."""
+        return self._native.name
+
+    @property
+    def n_states(self) -> int:
+        """State dimension."""
+        return self._native.n_states
+
+    @property
+    def n_inputs(self) -> int:
+        """Number of control inputs."""
+        return self._native.n_inputs
+
+    @property
+    def channels(self) -> int:
+        """Length of the tracking vector r the controller works with."""
+        return self._native.channels
+
+    @property
+    def state_names(self) -> List[str]:
+        """The state names (the run's ``x_<name>`` columns)."""
+        return list(self._native.state_names)
+
+    def rhs(self, t: float, x: Sequence[float], u: Sequence[float]) -> np.ndarray:
+        """ẋ = f(t, x, u) through the path a run takes (to check a callable before running)."""
+        return np.array(self._native.rhs(float(t), [float(v) for v in x], [float(v) for v in u]))
 
     def __repr__(self) -> str:
         return repr(self._native)
@@ -208,6 +339,12 @@ class RunResult:
 
     ``result["y1"]`` is one column; ``result.y``, ``result.y_d``, ``result.u``, ``result.r``
     are 2-D arrays of shape (samples, channels).
+
+    A network run (``kind == "network"``) has the columns of the network ``trajectory.csv``:
+    ``t_s``, ``q_d1``… (desired angles), then per arm i ``arm<i>_q<j>`` (joint angles, rad),
+    ``arm<i>_r<j>`` and ``arm<i>_u<j>`` (N m); ``result.arm(i, "q")`` stacks one arm's joints,
+    and ``metrics`` holds the network metrics (``sync_error``, ``tracking_rmsd_pct``,
+    ``consensus_reached``, ``max_abs_u``, …) as ``metrics.json`` does.
     """
 
     def __init__(self, columns: Sequence[str], arrays: Sequence[np.ndarray], summary: str, stats: Dict[str, int]) -> None:
@@ -234,6 +371,25 @@ class RunResult:
 
     def __contains__(self, column: str) -> bool:
         return column in self._data
+
+    @property
+    def kind(self) -> str:
+        """``"robot"`` or ``"network"``."""
+        return self.summary["kind"]
+
+    @property
+    def arms(self) -> int:
+        """Number of arms of a network run (0 for a single-robot run)."""
+        k = 0
+        while f"arm{k + 1}_q1" in self._data:
+            k += 1
+        return k
+
+    def arm(self, i: int, what: str = "q") -> np.ndarray:
+        """Arm ``i``'s (1-based) ``q``, ``r`` or ``u`` of a network run, (samples, joints)."""
+        if what not in ("q", "r", "u"):
+            raise ValueError(f"what must be 'q', 'r' or 'u', got {what!r}")
+        return self.signal(f"arm{i}_{what}")
 
     def signal(self, prefix: str) -> np.ndarray:
         """The columns ``<prefix>1``, ``<prefix>2``, … stacked as (samples, channels)."""
@@ -467,3 +623,119 @@ def sweep(
     simulations = sum(s for _, s in evaluated)
     csv, json_text = _lacs.sweep_assemble(definition, cells)
     return SweepResult(csv, json_text, simulations)
+
+
+# analyses of linear delay systems and networks ----------------------------------------------
+
+
+def _system_params(params: Optional[Mapping[str, float]], kw: Mapping[str, float]) -> List[Tuple[str, float]]:
+    merged: Dict[str, float] = dict(params or {})
+    merged.update(kw)
+    return [(k, float(v)) for k, v in merged.items()]
+
+
+def spectrum(
+    system: str = "scalar-l1",
+    params: Optional[Mapping[str, float]] = None,
+    *,
+    tau: Optional[float] = None,
+    count: int = 8,
+    collocation: int = 24,
+    **kw: float,
+) -> Dict[str, Any]:
+    """The ``count`` rightmost characteristic roots of a linear DDE z' = A0 z + Σ A_k z(t − τ_k).
+
+    ``system`` is ``"scalar-l1"`` (the example of Sec 3.3, (3.26)–(3.27)), a system TOML file
+    or TOML text (``a0`` and ``[[delayed]]`` matrices); ``params`` / keywords set its
+    parameters (``gamma=800``, ``omega=10``), ``tau`` its single delay (s). Chebyshev
+    collocation with ``collocation`` intervals, refined by Newton.
+
+    Returns the document of ``lacs analyze spectrum --json`` — ``roots``: ``[{"re", "im",
+    "residual"}]``, rightmost first — plus ``values``, the roots as a complex NumPy array.
+    """
+    doc = json.loads(_lacs.spectrum(system, _system_params(params, kw), tau, count, collocation))
+    doc["values"] = np.array([complex(r["re"], r["im"]) for r in doc["roots"]], dtype=complex)
+    return doc
+
+
+def hopf(
+    system: str = "scalar-l1",
+    params: Optional[Mapping[str, float]] = None,
+    *,
+    param: str = "gamma",
+    range: Tuple[float, float] = (1.0, 5000.0),
+    tau_max: float = 1.0,
+    seeds: int = 6,
+    roots: int = 12,
+    at: Optional[float] = None,
+    **kw: float,
+) -> Dict[str, Any]:
+    """Curves of critical delay versus ``param`` by pseudo-arclength continuation of
+    det Δ(jΩ) = 0 (Sec 3.3), over ``range`` and 0 < τ ≤ ``tau_max``.
+
+    ``system`` and ``params`` are as in :func:`spectrum`; ``seeds`` parameter values and the
+    ``roots`` rightmost roots are searched for crossings; with ``at``, the stable and unstable
+    delay intervals along ``param = at`` are listed and checked against the spectrum.
+
+    Returns the document of ``lacs analyze hopf --json``: ``folds`` (``[{param: p, "tau"}]``),
+    ``branches`` (their count) and, with ``at``, ``at``, ``cuts`` (``tau``, ``omega_hopf``,
+    ``crossing`` > 0 where stability is lost), ``intervals`` (``from_s``, ``to_s``,
+    ``unstable_roots``) and ``spectrum_unstable_roots``; plus ``branch_points``, a NumPy array
+    of rows (branch, p, τ, Ω) — the rows of the CLI's ``branches.csv``.
+    """
+    text, points = _lacs.hopf(
+        system, _system_params(params, kw), param, (float(range[0]), float(range[1])),
+        tau_max, seeds, roots, at,
+    )
+    doc = json.loads(text)
+    doc["branch_points"] = np.array(points, dtype=float).reshape(-1, 4)
+    return doc
+
+
+def pade_bound(
+    example: str = "ch4-unbounded",
+    k: Optional[Sequence[float]] = None,
+    *,
+    rho: Optional[float] = None,
+    order: int = 4,
+    exact: bool = False,
+    l1_tol: float = 1e-3,
+) -> Dict[str, Any]:
+    """The Padé lower bound ε_l on the time-delay margin of a Chapter 4 example (Sec 4.5).
+
+    ``example`` is ``ch4-unbounded`` ((4.104)–(4.105)) or ``ch4-finite`` ((4.106)); ``k`` the
+    filter bandwidths (rad/s, default 5, 10, …, 110); ``rho`` ρ_ref (default: the example's);
+    ``order`` the (n, n) Padé order, or ``exact=True`` for the delay itself; ``l1_tol`` the
+    relative gap of the certified L1 bounds.
+
+    Returns the document of ``lacs analyze pade-bound --json``: ``rho_ic``, ``critical_k``
+    (and ``_estimate``, ``_optimistic``) and ``eps_l``, one entry per bandwidth with ``k``,
+    ``rho``, ``eps_l`` (safe), ``eps_l_estimate``, ``eps_l_optimistic``, ``eps_us`` (4.59) and
+    the brackets ``f0``, ``rho_d0``, ``h0``, ``h_l``.
+    """
+    ks = [] if k is None else [float(x) for x in k]
+    return json.loads(_lacs.pade_bound(example, ks, rho, order, exact, l1_tol))
+
+
+def graph_info(graph: Union[str, Scenario]) -> Dict[str, Any]:
+    """Facts of a communication graph: a preset (``fig6-3a``, ``fig7-1a``, ``fig7-1b``), a graph
+    file, a network scenario file, or a network :class:`Scenario`.
+
+    Returns the document of ``lacs graph info --json``: ``name``, ``nodes``, ``edges``,
+    ``in_neighbours``, ``strongly_connected``, ``balanced``, ``has_spanning_tree``, ``leader``,
+    ``laplacian`` (L = D − A_d), ``laplacian_eigenvalues`` ([re, im] pairs) and
+    ``left_null_vector`` (unit 2-norm, positive; ``None`` without a spanning tree).
+    """
+    native = graph._native if isinstance(graph, Scenario) else os.fspath(graph)
+    return json.loads(_lacs.graph_info(native))
+
+
+def network_conditions(scenario: Union[Scenario, str]) -> Dict[str, Any]:
+    """The stability conditions of Chapter 6 for a network scenario's graph, A_m, k and T.
+
+    Returns the document of ``lacs network conditions --json``: ``scenario`` and
+    ``conditions`` with ``razumikhin_ideal`` (6.18), ``razumikhin`` (6.55) (``holds``, ``a``,
+    ``threshold``, ``margin``) and ``krasovskii`` (the LMI (6.67) with (6.69), (6.70):
+    ``holds``, ``lmi_max_eigenvalue``, ``margin``, …).
+    """
+    return json.loads(_lacs.network_conditions(_as_scenario(scenario)._native))

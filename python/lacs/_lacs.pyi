@@ -1,6 +1,6 @@
 """Type stubs of the native module `lacs._lacs` (PyO3). Use the `lacs` package's API instead."""
 
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple, Union
 
 import numpy as np
 
@@ -42,6 +42,38 @@ class Scenario:
     def overrides(self) -> List[str]: ...
     @property
     def input_delay_s(self) -> float: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def python_plant(self) -> Optional[str]: ...
+    def with_plant(self, plant: "Plant", initial_state: List[float]) -> "Scenario": ...
+
+class Plant:
+    """A plant written in Python, ẋ = f(t, x, u)."""
+
+    @staticmethod
+    def from_callable(
+        f: Callable[[float, np.ndarray, np.ndarray], Any],
+        n_states: int,
+        n_inputs: int,
+        channels: Optional[List[Union[Tuple[int, int], int]]] = None,
+        direct: Optional[int] = None,
+        state_names: Optional[List[str]] = None,
+        name: str = "python",
+        output_matrix: Optional[List[List[float]]] = None,
+        input_matrix: Optional[List[List[float]]] = None,
+    ) -> "Plant": ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def n_states(self) -> int: ...
+    @property
+    def n_inputs(self) -> int: ...
+    @property
+    def channels(self) -> int: ...
+    @property
+    def state_names(self) -> List[str]: ...
+    def rhs(self, t: float, x: List[float], u: List[float]) -> List[float]: ...
 
 def _scenario_from_parts(source_name: str, text: str, overrides: List[str]) -> Scenario: ...
 def presets() -> List[Tuple[str, str]]: ...
@@ -80,3 +112,30 @@ def sweep_shape(definition: str) -> Tuple[int, List[str]]: ...
 def sweep_evaluate(definition: str, indices: List[int]) -> List[Tuple[str, int]]: ...
 def sweep_assemble(definition: str, cells: List[str]) -> Tuple[str, str]: ...
 def thread_count() -> int: ...
+def spectrum(
+    system: str,
+    params: List[Tuple[str, float]],
+    tau: Optional[float] = None,
+    count: int = 8,
+    collocation: int = 24,
+) -> str: ...
+def hopf(
+    system: str,
+    params: List[Tuple[str, float]],
+    param: str = "gamma",
+    range: Tuple[float, float] = (1.0, 5000.0),
+    tau_max: float = 1.0,
+    seeds: int = 6,
+    roots: int = 12,
+    at: Optional[float] = None,
+) -> Tuple[str, List[Tuple[int, float, float, float]]]: ...
+def pade_bound(
+    example: str,
+    k: List[float] = ...,
+    rho: Optional[float] = None,
+    order: int = 4,
+    exact: bool = False,
+    l1_tol: float = 1e-3,
+) -> str: ...
+def graph_info(graph: Union[str, Scenario]) -> str: ...
+def network_conditions(scenario: Scenario) -> str: ...

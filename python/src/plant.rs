@@ -2,7 +2,9 @@
 //! GIL is taken only around each call of the callable; everything else (integrator, delays,
 //! controller) runs without it. The equation plants of a scenario file stay the fast path.
 
-use lacs::{Channel, Measurement, Plant, PlantSpec};
+use lacs::{Channel, DMatrix, Measurement, Plant, PlantModel, PlantSpec};
+use lacs_plants::error::PlantError;
+use lacs_scenario::catalog::params::{Param, ParamValue};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -23,6 +25,10 @@ struct Callable {
     measurement: Measurement,
     /// State names (`x_<name>` columns).
     state_names: Vec<String>,
+    /// D of y = D r for a plant written in its tracking variable (Chapters 4–5).
+    output_matrix: Option<DMatrix<f64>>,
+    /// B the controller uses (default: the identity).
+    input_matrix: Option<DMatrix<f64>>,
     /// The first error the callable raised (or a wrong result length); later calls return NaN.
     error: Mutex<Option<PyErr>>,
 }
@@ -114,6 +120,37 @@ impl Plant for CallablePlant {
     }
 }
 
+/// The scenario's plant model of a Python plant: builds the plant, and gives D and B.
+#[derive(Clone, Debug)]
+struct PythonModel(CallablePlant);
+
+impl PlantModel for PythonModel {
+    fn build(&self) -> Result<Box<dyn Plant>, PlantError> {
+        Ok(Box::new(self.0.clone()))
+    }
+    fn parameters(&self) -> Vec<Param> {
+        vec![Param::new(
+            "python",
+            ParamValue::Text(format!("{:?}", self.0.0)),
+            "",
+            "a plant written in Python",
+        )]
+    }
+    fn output_matrix(&self) -> Option<DMatrix<f64>> {
+        self.0.0.output_matrix.clone()
+    }
+    fn input_matrix(&self, m: usize) -> DMatrix<f64> {
+        self.0
+            .0
+            .input_matrix
+            .clone()
+            .unwrap_or_else(|| DMatrix::identity(m, m))
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
+
 /// A plant written in Python, ẋ = f(t, x, u): build it with `Plant.from_callable`, then
 /// `Scenario.with_plant(plant, initial_state)`.
 #[pyclass(module = "lacs._lacs", name = "Plant", frozen)]
@@ -177,7 +214,7 @@ impl PythonPlant {
 
     /// Puts this plant and its initial state into a scenario.
     pub(crate) fn install(&self, sc: &mut lacs::Scenario) {
-        sc.plant = PlantSpec::from_plant(&self.plant.0.name, self.plant.clone());
+        sc.plant = PlantSpec::new(self.plant.0.name.clone(), PythonModel(self.plant.clone()));
         sc.initial_state = self.initial_state.clone();
     }
 
@@ -241,11 +278,38 @@ fn measurement(
     }
 }
 
+/// A matrix from rows, with `rows` rows and `cols` columns where given.
+fn matrix(
+    what: &str,
+    rows: &[Vec<f64>],
+    n_rows: Option<usize>,
+    n_cols: Option<usize>,
+) -> PyResult<DMatrix<f64>> {
+    let r = rows.len();
+    let c = rows.first().map_or(0, Vec::len);
+    let bad = r == 0
+        || c == 0
+        || rows
+            .iter()
+            .any(|row| row.len() != c || row.iter().any(|x| !x.is_finite()))
+        || n_rows.is_some_and(|n| n != r)
+        || n_cols.is_some_and(|n| n != c);
+    if bad {
+        return Err(PyValueError::new_err(format!(
+            "{what} must be a rectangular matrix of finite numbers with {} rows and {} columns",
+            n_rows.map_or("any number of".to_string(), |n| n.to_string()),
+            n_cols.map_or("any number of".to_string(), |n| n.to_string()),
+        )));
+    }
+    Ok(DMatrix::from_fn(r, c, |i, j| rows[i][j]))
+}
+
 #[pymethods]
 impl PyPlant {
     /// A plant ẋ = f(t, x, u) from a Python callable (see `lacs.Plant.from_callable`).
     #[staticmethod]
-    #[pyo3(signature = (f, n_states, n_inputs, channels = None, direct = None, state_names = None, name = "python"))]
+    #[pyo3(signature = (f, n_states, n_inputs, channels = None, direct = None, state_names = None, name = "python", output_matrix = None, input_matrix = None))]
+    #[allow(clippy::too_many_arguments)]
     fn from_callable(
         f: Bound<'_, PyAny>,
         n_states: usize,
@@ -254,6 +318,8 @@ impl PyPlant {
         direct: Option<usize>,
         state_names: Option<Vec<String>>,
         name: &str,
+        output_matrix: Option<Vec<Vec<f64>>>,
+        input_matrix: Option<Vec<Vec<f64>>>,
     ) -> PyResult<Self> {
         if !f.is_callable() {
             return Err(PyValueError::new_err("f must be callable as f(t, x, u)"));
@@ -271,14 +337,22 @@ impl PyPlant {
                 state_names.len()
             )));
         }
+        let measurement = measurement(n_states, channels.as_ref(), direct)?;
+        let r_dim = measurement.r_dim();
         Ok(Self {
             callable: Arc::new(Callable {
                 name: name.to_string(),
                 f: f.unbind(),
                 n_states,
                 n_inputs,
-                measurement: measurement(n_states, channels.as_ref(), direct)?,
+                measurement,
                 state_names,
+                output_matrix: output_matrix
+                    .map(|d| matrix("output_matrix", &d, None, Some(r_dim)))
+                    .transpose()?,
+                input_matrix: input_matrix
+                    .map(|b| matrix("input_matrix", &b, Some(r_dim), None))
+                    .transpose()?,
                 error: Mutex::new(None),
             }),
         })

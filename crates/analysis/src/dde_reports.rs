@@ -234,8 +234,8 @@ mod tests {
                 param: "gamma".into(),
                 range: (100.0, 2000.0),
                 tau_max_s: 0.5,
-                seeds: 4,
-                roots: 8,
+                seeds: 6,
+                roots: 12,
                 at: Some(800.0),
             },
         )
@@ -257,8 +257,8 @@ mod tests {
                         param: "gamma".into(),
                         range: (100.0, 2000.0),
                         tau_max_s: 0.5,
-                        seeds: 4,
-                        roots: 8,
+                        seeds: 6,
+                        roots: 12,
                         at: None,
                     }
                 }
