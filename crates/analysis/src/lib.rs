@@ -3,11 +3,13 @@
 
 pub mod chapter2_bounds;
 pub mod critical_delay;
+pub mod dde_reports;
 pub mod dde_spectrum;
 pub mod linearize;
 pub mod lti_margin;
 pub mod metrics;
 pub mod pade_bound;
+pub mod pade_report;
 pub mod run;
 pub mod scalar_l1;
 pub mod sweep;
