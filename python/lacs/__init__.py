@@ -463,9 +463,12 @@ def critical_delay(
     """The largest input delay for which the response stays inside ``bound`` over ``horizon``.
 
     A coarse scan of ``scan`` intervals over [0, ``max_delay``] s, then bisection to ``tol`` s
-    (Sec 2.5.5). Returns the document of ``lacs delay critical --json``: ``critical_delay_s``,
-    ``scenario``, ``options`` and ``result`` (``first_unstable_s``, ``non_monotone``, ``scan``,
-    ``simulations``, ``runs``, …). Defaults are the CLI's.
+    (Sec 2.5.5). Returns the document of ``lacs delay critical --json``: both readings of the
+    critical delay, ``critical_delay_s`` (the first loss of boundedness) and
+    ``largest_bounded_delay_s`` (the text's "largest value of d for which ‖q_a‖∞ < 10"; larger
+    only when ``bounded_pockets``, the (first, last) bounded scan delays above the first loss,
+    is not empty), ``scenario``, ``options`` and ``result`` (``first_unstable_s``,
+    ``non_monotone``, ``scan``, ``simulations``, ``runs``, …). Defaults are the CLI's.
     """
     sc = _as_scenario(scenario)
     return json.loads(
@@ -711,7 +714,10 @@ def pade_bound(
     Returns the document of ``lacs analyze pade-bound --json``: ``rho_ic``, ``critical_k``
     (and ``_estimate``, ``_optimistic``) and ``eps_l``, one entry per bandwidth with ``k``,
     ``rho``, ``eps_l`` (safe), ``eps_l_estimate``, ``eps_l_optimistic``, ``eps_us`` (4.59) and
-    the brackets ``f0``, ``rho_d0``, ``h0``, ``h_l``.
+    the brackets ``f0``, ``rho_d0``, ``h0``, ``h_l``. Both readings of the initial-condition
+    term ρ_ic b_ic: the L1 norm (4.50) (``rho_ic``) and the peak of e^{A_m t} r0
+    (``free_response_peak``, as in (2.65)); ``best_rho`` (``k``, ``l1``, ``peak``) and per row
+    ``best_rho``, ``rho_peak`` and ``eps_l_peak`` (``_estimate``, ``_optimistic``).
     """
     ks = [] if k is None else [float(x) for x in k]
     return json.loads(_lacs.pade_bound(example, ks, rho, order, exact, l1_tol))

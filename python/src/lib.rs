@@ -651,12 +651,7 @@ fn critical_delay(
         p.take_error()?;
     }
     let cd = cd.map_err(analysis_err)?;
-    to_json_text(&serde_json::json!({
-        "scenario": sc.name,
-        "options": opts,
-        "result": cd,
-        "critical_delay_s": cd.critical_delay_s,
-    }))
+    to_json_text(&lacs::critical_delay_report(&sc.name, &opts, &cd))
 }
 
 /// The LTI estimate of the time-delay margin (Sec 3.2) as the JSON of

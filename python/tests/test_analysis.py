@@ -19,6 +19,9 @@ def test_critical_delay_equals_the_cli(run_cli):
     assert 0.02 < d < 0.2
     assert py["result"]["first_unstable_s"] > d
     assert py["result"]["simulations"] >= 10
+    # both readings of Sec 2.5.5: the scan of ch4-3d is monotone, so they coincide
+    assert py["largest_bounded_delay_s"] == d
+    assert py["bounded_pockets"] == []
 
 
 def test_critical_delay_the_interface_others_rely_on():

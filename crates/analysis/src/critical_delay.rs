@@ -1,7 +1,9 @@
 //! Critical input delay by simulation (Sec 2.5.5): the largest delay d for which the monitored
 //! norm of the response stays below a bound over the horizon. A coarse scan over [0, d_max] runs
 //! first (in parallel), so that a non-monotone stability region — delays that destabilise, then
-//! stabilise again — is seen and reported; bisection then refines the first loss of stability.
+//! stabilise again — is seen and reported; bisection then refines the first loss of stability
+//! and, when bounded pockets lie above it, the upper edge of the top pocket: the text's reading
+//! ("the largest value of d for which ‖q_a‖∞ < 10") and the first loss are both reported.
 
 use crate::run::run;
 use lacs_scenario::Scenario;
@@ -50,12 +52,21 @@ impl Default for CriticalDelayOptions {
 /// The result of a critical-delay search.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CriticalDelay {
-    /// The largest delay found stable before the first unstable one (s), to within `tol`.
+    /// The first loss of boundedness: the largest delay found stable before the first unstable
+    /// one (s), to within `tol`.
     pub critical_delay_s: f64,
     /// The smallest delay found unstable (s); `None` when every scanned delay was stable.
     pub first_unstable_s: Option<f64>,
+    /// The largest delay found bounded (s), to within `tol`: the paper's definition (Sec 2.5.5,
+    /// "the largest value of d for which ‖q_a‖∞ < 10 on [0, 20]"). Equal to `critical_delay_s`
+    /// unless a bounded pocket lies above the first loss; then the top pocket's upper edge,
+    /// bisected.
+    pub largest_bounded_delay_s: f64,
     /// True when some delay above the first unstable one was stable again in the scan.
     pub non_monotone: bool,
+    /// The bounded pockets above the first loss ([`bounded_pockets`]): (first, last) bounded
+    /// scan delay of each (s), on the scan grid.
+    pub bounded_pockets: Vec<(f64, f64)>,
     /// The coarse scan: (delay, stable).
     pub scan: Vec<(f64, bool)>,
     /// Number of simulations run (the length of `runs`, kept for the JSON output).
@@ -183,28 +194,67 @@ pub fn critical_delay(
         .collect::<Result<_, _>>()?;
     let stable: Vec<bool> = runs.iter().map(|r| r.stable).collect();
     let scan: Vec<(f64, bool)> = delays.iter().copied().zip(stable.iter().copied()).collect();
-    let Some(k) = stable.iter().position(|s| !s) else {
-        return Ok(CriticalDelay {
-            critical_delay_s: options.d_max,
-            first_unstable_s: None,
-            non_monotone: false,
-            scan,
-            simulations: runs.len(),
-            runs,
-        });
+    let pockets = bounded_pockets(&scan);
+    // The first loss of boundedness: bisection between the last bounded scan point before the
+    // first unbounded one and that one.
+    let (critical_delay_s, first_unstable_s) = match stable.iter().position(|s| !s) {
+        None => (options.d_max, None),
+        Some(0) => (0.0, Some(0.0)),
+        Some(k) => {
+            let (lo, hi) = bisect(base, options, delays[k - 1], delays[k], &mut runs)?;
+            (lo, Some(hi))
+        }
     };
-    let non_monotone = stable[k..].iter().any(|&s| s);
-    if k == 0 {
-        return Ok(CriticalDelay {
-            critical_delay_s: 0.0,
-            first_unstable_s: Some(0.0),
-            non_monotone,
-            scan,
-            simulations: runs.len(),
-            runs,
-        });
+    // The paper's words (Sec 2.5.5): the largest bounded delay. It differs from the first loss
+    // only when a pocket of bounded delays lies above it; its upper edge is bisected the same way.
+    let largest_bounded_delay_s = match pockets.last() {
+        None => critical_delay_s,
+        Some(&(_, top)) if top >= options.d_max => options.d_max,
+        Some(&(_, top)) => {
+            let next = delays[delays.partition_point(|&d| d <= top)];
+            bisect(base, options, top, next, &mut runs)?.0
+        }
+    };
+    Ok(CriticalDelay {
+        critical_delay_s,
+        first_unstable_s,
+        largest_bounded_delay_s,
+        non_monotone: !pockets.is_empty(),
+        bounded_pockets: pockets,
+        scan,
+        simulations: runs.len(),
+        runs,
+    })
+}
+
+/// The bounded pockets of a scan: maximal intervals of consecutive bounded scan points above the
+/// first unbounded one, as (first, last) scan delays (s), unrefined.
+pub fn bounded_pockets(scan: &[(f64, bool)]) -> Vec<(f64, f64)> {
+    let Some(first_loss) = scan.iter().position(|&(_, stable)| !stable) else {
+        return Vec::new();
+    };
+    let mut pockets: Vec<(f64, f64)> = Vec::new();
+    let mut open = false;
+    for &(d, stable) in &scan[first_loss..] {
+        match (stable, open) {
+            (true, true) => pockets.last_mut().expect("an open pocket").1 = d,
+            (true, false) => pockets.push((d, d)),
+            _ => {}
+        }
+        open = stable;
     }
-    let (mut lo, mut hi) = (delays[k - 1], delays[k]);
+    pockets
+}
+
+/// Bisects a boundedness edge between a bounded delay `lo` and an unbounded one `hi` down to
+/// `options.tol`, appending the runs; returns the final (bounded, unbounded) pair.
+fn bisect(
+    base: &Scenario,
+    options: &CriticalDelayOptions,
+    mut lo: f64,
+    mut hi: f64,
+    runs: &mut Vec<DelayRun>,
+) -> Result<(f64, f64), CriticalDelayError> {
     while hi - lo > options.tol {
         let mid = 0.5 * (lo + hi);
         let run = delay_run(base, mid, options)?;
@@ -216,12 +266,24 @@ pub fn critical_delay(
             hi = mid;
         }
     }
-    Ok(CriticalDelay {
-        critical_delay_s: lo,
-        first_unstable_s: Some(hi),
-        non_monotone,
-        scan,
-        simulations: runs.len(),
-        runs,
+    Ok((lo, hi))
+}
+
+/// The document of `lacs delay critical --json` (and of the Python `critical_delay`): the
+/// scenario's name, the options, the whole result, and at the top level both readings of the
+/// critical delay (Sec 2.5.5), `critical_delay_s` (first loss of boundedness) and
+/// `largest_bounded_delay_s` (the text's words), with the bounded pockets between them.
+pub fn critical_delay_report(
+    scenario: &str,
+    options: &CriticalDelayOptions,
+    cd: &CriticalDelay,
+) -> serde_json::Value {
+    serde_json::json!({
+        "scenario": scenario,
+        "options": options,
+        "result": cd,
+        "critical_delay_s": cd.critical_delay_s,
+        "largest_bounded_delay_s": cd.largest_bounded_delay_s,
+        "bounded_pockets": cd.bounded_pockets,
     })
 }

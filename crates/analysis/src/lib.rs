@@ -5,6 +5,7 @@ pub mod chapter2_bounds;
 pub mod critical_delay;
 pub mod dde_reports;
 pub mod dde_spectrum;
+pub mod free_response;
 pub mod linearize;
 pub mod lti_margin;
 pub mod metrics;
@@ -14,7 +15,9 @@ pub mod run;
 pub mod scalar_l1;
 pub mod sweep;
 
-pub use critical_delay::{CriticalDelay, CriticalDelayOptions, critical_delay};
+pub use critical_delay::{
+    CriticalDelay, CriticalDelayOptions, bounded_pockets, critical_delay, critical_delay_report,
+};
 pub use metrics::{RunMetrics, run_metrics};
 pub use run::{
     DelaySummary, IntegratorSummary, NetworkSummary, OutcomeSummary, RunRecord, RunSummary,

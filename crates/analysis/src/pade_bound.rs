@@ -177,6 +177,11 @@ fn check_positive(name: &str, x: f64) -> Result<()> {
 }
 
 impl PadeSystem {
+    /// The Hurwitz state matrix A_m of the linear part (4.1).
+    pub fn a_m(&self) -> &Matrix {
+        &self.a_m
+    }
+
     /// Checks the data of (4.4): A_m Hurwitz (n×n), B n×m of full column rank (Assumption 4.1),
     /// ω m×m symmetric positive definite (Assumption 4.2 and the orthogonal diagonalisation
     /// (4.57)), D m×n with `D A_m⁻¹ B` invertible (so that K_d of (4.5) exists).
@@ -615,6 +620,19 @@ pub struct PadeBound {
     /// Accuracy of each L1 norm.
     pub l1: L1Options,
     rho_ic: Bracket,
+    ic_reading: IcReading,
+}
+
+/// The two readings of the initial-condition term `ρ_ic b_ic` of (4.103).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IcReading {
+    /// `ρ_ic = ‖(sI − A_m)⁻¹‖_L1` (4.50) as printed: a bound over every `‖r0‖∞ ≤ b_ic`.
+    L1,
+    /// The peak of the free response from the initial condition simulated,
+    /// `‖e^{A_m t} r0‖_L∞` ([`crate::free_response`]), as (2.65) and (7.10) use it; held as
+    /// `ρ_ic = peak / b_ic` so that `ρ_ic b_ic` is the peak.
+    Peak,
 }
 
 /// Settings of the ε_l search.
@@ -674,12 +692,38 @@ impl PadeBound {
                 estimate: b.estimate,
                 upper: b.upper,
             },
+            ic_reading: IcReading::L1,
         })
     }
 
-    /// ρ_ic = ‖(sI − A_m)⁻¹‖_L1 (4.50).
+    /// The same analysis under the [`IcReading::Peak`] reading: `ρ_ic b_ic` replaced by the
+    /// peak of the free response from `r0`.
+    ///
+    /// # Errors
+    /// As [`crate::free_response::free_response_peak`].
+    pub fn with_free_response_peak(&self, r0: &[f64]) -> Result<Self> {
+        let p = crate::free_response::free_response_peak(&self.system.a_m, r0)?;
+        let b_ic = self.spec.b_ic;
+        Ok(Self {
+            rho_ic: Bracket {
+                lower: p.lower / b_ic,
+                estimate: p.estimate / b_ic,
+                upper: p.upper / b_ic,
+            },
+            ic_reading: IcReading::Peak,
+            ..self.clone()
+        })
+    }
+
+    /// ρ_ic: `‖(sI − A_m)⁻¹‖_L1` (4.50), or the free-response peak over b_ic
+    /// ([`Self::ic_reading`]).
     pub fn rho_ic(&self) -> Bracket {
         self.rho_ic
+    }
+
+    /// Which reading of the initial-condition term `ρ_ic` holds.
+    pub fn ic_reading(&self) -> IcReading {
+        self.ic_reading
     }
 
     /// h_l(ρ) = (ρ − ρ_ic b_ic)/(L_ρ ρ + Z) (4.103); `lower` uses the upper bound of ρ_ic.
@@ -973,6 +1017,9 @@ pub struct Example {
     pub rho: Option<f64>,
     /// How Z was determined from Assumption 4.4.
     pub z_reason: &'static str,
+    /// The initial condition r0 of the section's simulations (the plant catalogue's), for the
+    /// [`IcReading::Peak`] reading.
+    pub r0: Vec<f64>,
 }
 
 /// The 2-D linear data (4.104): A_m = [[0, 1], [−1, −1.4]], B = (0, 1)ᵀ, ω = 1.2, D = (1 0).
@@ -998,6 +1045,10 @@ pub fn example(id: &str) -> Result<Example> {
                 b_ic: 5.0,
             },
             rho: Some(1000.0),
+            r0: lacs_plants::chapter4::Example::Unbounded
+                .r0()
+                .as_slice()
+                .to_vec(),
             z_reason: "η(t, 0) = 0.5 − 0.8 e^{−0.3t} from (4.105) (sin 0 = 0, cos 0 = 1), which runs \
                        from −0.3 at t = 0 up to 0.5 as t → ∞: the least Z with ‖η(t, 0)‖ ≤ Z is 0.5",
         }),
@@ -1014,6 +1065,10 @@ pub fn example(id: &str) -> Result<Example> {
                 b_ic: 2.0,
             },
             rho: None,
+            r0: lacs_plants::chapter4::Example::Finite
+                .r0()
+                .as_slice()
+                .to_vec(),
             z_reason: "η(t, 0) = 0 for (4.106) (both terms carry a factor r1 or r2), so every Z > 0 \
                        satisfies Assumption 4.4 and the condition is tightest in the limit Z → 0",
         }),

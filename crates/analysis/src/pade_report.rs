@@ -62,6 +62,13 @@ pub struct PadeBoundStudy {
     pub critical_k: [Option<f64>; 3],
     /// ε_l, ε_us and the terms at ε = 0 per bandwidth.
     pub rows: Vec<EpsLRow>,
+    /// The same analysis under the other reading of `ρ_ic b_ic`, the peak of the free response
+    /// from the example's r0 ([`crate::pade_bound::IcReading::Peak`]).
+    pub peak: PadeBound,
+    /// `rows` under the peak reading (same bandwidths and ρ choice).
+    pub peak_rows: Vec<EpsLRow>,
+    /// The maximiser of h_l(ρ) − h(0, ρ) per bandwidth under both readings: (L1, peak).
+    pub best_rho: Vec<(f64, f64)>,
 }
 
 /// Runs the Padé-bound study of `settings`.
@@ -114,6 +121,17 @@ pub fn pade_bound_study(settings: &PadeBoundSettings) -> Result<PadeBoundStudy> 
     )?;
     let critical_k = bound.critical_k(choice, 0.01, 1e4, 1e-5)?;
     let rows = bound.table(&ks, choice, &SearchOptions::default())?;
+    let peak = bound.with_free_response_peak(&ex.r0)?;
+    let peak_rows = peak.table(&ks, choice, &SearchOptions::default())?;
+    let best_rho = ks
+        .iter()
+        .map(|&k| {
+            Ok((
+                bound.rho_for(k, RhoChoice::MaximiseGap)?,
+                peak.rho_for(k, RhoChoice::MaximiseGap)?,
+            ))
+        })
+        .collect::<Result<_>>()?;
     Ok(PadeBoundStudy {
         example: ex,
         bound,
@@ -122,11 +140,22 @@ pub fn pade_bound_study(settings: &PadeBoundSettings) -> Result<PadeBoundStudy> 
         exact: settings.exact,
         critical_k,
         rows,
+        peak,
+        peak_rows,
+        best_rho,
     })
 }
 
 fn finite(x: f64) -> Value {
     if x.is_finite() { json!(x) } else { Value::Null }
+}
+
+fn scaled(b: &Bracket, by: f64) -> Bracket {
+    Bracket {
+        lower: b.lower * by,
+        estimate: b.estimate * by,
+        upper: b.upper * by,
+    }
 }
 
 fn bracket_json(b: &Bracket) -> Value {
@@ -138,6 +167,11 @@ impl PadeBoundStudy {
     /// `critical_k` (safe, `_estimate`, `_optimistic`) and `eps_l`, one entry per bandwidth
     /// (`k`, `rho`, `eps_l` in three readings, `eps_us` (4.59), the terms `f0`, `rho_d0`,
     /// `h0` at ε = 0 and `h_l` as lower/estimate/upper brackets; infinite bounds are `null`).
+    /// Both readings of the initial-condition term: `rho_ic` is the L1 norm (4.50),
+    /// `free_response_peak` the peak of `e^{A_m t} r0` (2.65); each row carries `best_rho`
+    /// (`l1`, `peak`: the maximiser of h_l(ρ) − h(0, ρ)) and the peak reading's `rho_peak`,
+    /// `eps_l_peak` (`_estimate`, `_optimistic`), and the top-level `best_rho` is the first
+    /// row's, with its `k`.
     pub fn report(&self) -> Value {
         let ex = &self.example;
         json!({
@@ -153,11 +187,21 @@ impl PadeBoundStudy {
             "z": ex.spec.z,
             "d_eta": ex.spec.d_eta,
             "rho_ic": bracket_json(&self.bound.rho_ic()),
+            "r0": ex.r0,
+            "free_response_peak": bracket_json(&scaled(&self.peak.rho_ic(), ex.spec.b_ic)),
+            "best_rho": self.best_rho.first().zip(self.rows.first()).map(|(b, r)| json!({
+                "k": r.k, "l1": b.0, "peak": b.1,
+            })),
             "critical_k": self.critical_k[0],
             "critical_k_estimate": self.critical_k[1],
             "critical_k_optimistic": self.critical_k[2],
-            "eps_l": self.rows.iter().map(|r| json!({
+            "eps_l": self.rows.iter().zip(&self.peak_rows).zip(&self.best_rho).map(|((r, p), b)| json!({
                 "k": r.k,
+                "best_rho": {"l1": b.0, "peak": b.1},
+                "rho_peak": p.rho,
+                "eps_l_peak": p.eps_l.safe,
+                "eps_l_peak_estimate": p.eps_l.estimate,
+                "eps_l_peak_optimistic": p.eps_l.optimistic,
                 "rho": r.rho,
                 "eps_l": r.eps_l.safe,
                 "eps_l_estimate": r.eps_l.estimate,

@@ -296,8 +296,10 @@ impl std::str::FromStr for Param {
 #[serde(rename_all = "kebab-case")]
 pub enum Metric {
     /// The critical input delay by simulation (Sec 2.5.5): columns `critical_delay_s`,
-    /// `first_unstable_s`, `non_monotone`, `simulations`, `rhs_evaluations` (the search's cost), `budget_exhausted` (runs
-    /// that ran out of step budget and counted as unstable).
+    /// `first_unstable_s`, `largest_bounded_delay_s` (the text's reading, above the first loss
+    /// when a bounded pocket lies there), `non_monotone`, `simulations`, `rhs_evaluations` (the
+    /// search's cost), `budget_exhausted` (runs that ran out of step budget and counted as
+    /// unstable).
     CriticalDelay,
     /// RMSD% (Sec 2.5.2), the largest over the outputs that have one: `rmsd_pct`.
     Rmsd,
@@ -344,6 +346,7 @@ impl Metric {
             Metric::CriticalDelay => &[
                 "critical_delay_s",
                 "first_unstable_s",
+                "largest_bounded_delay_s",
                 "non_monotone",
                 "simulations",
                 "rhs_evaluations",
@@ -903,6 +906,7 @@ impl Sweep {
             sims += cd.simulations;
             cells.push(Cell::num(cd.critical_delay_s));
             cells.push(Cell::opt(cd.first_unstable_s));
+            cells.push(Cell::num(cd.largest_bounded_delay_s));
             cells.push(Cell::Bool(cd.non_monotone));
             cells.push(Cell::Int(cd.simulations as u64));
             cells.push(Cell::Int(cd.rhs_evaluations() as u64));

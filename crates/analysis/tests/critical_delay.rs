@@ -117,3 +117,36 @@ fn runs_out_of_step_budget_count_as_unstable_and_are_counted() {
     }
     assert!(cd.critical_delay_s <= full.critical_delay_s);
 }
+
+#[test]
+fn bounded_pockets_are_the_bounded_runs_above_the_first_loss() {
+    use lacs_analysis::bounded_pockets;
+    let scan = |v: &[bool]| -> Vec<(f64, bool)> {
+        v.iter()
+            .enumerate()
+            .map(|(i, &s)| (i as f64 / 10.0, s))
+            .collect()
+    };
+    // monotone: bounded, then unbounded for good
+    assert!(bounded_pockets(&scan(&[true, true, false, false])).is_empty());
+    // every delay bounded, or none
+    assert!(bounded_pockets(&scan(&[true, true, true])).is_empty());
+    assert!(bounded_pockets(&scan(&[false, false])).is_empty());
+    // two pockets, one of a single point, one reaching the end of the scan
+    let p = bounded_pockets(&scan(&[true, false, true, false, false, true, true]));
+    assert_eq!(p, vec![(0.2, 0.2), (0.5, 0.6)]);
+    // unbounded from zero, bounded again above
+    let p = bounded_pockets(&scan(&[false, true, true, false]));
+    assert_eq!(p, vec![(0.1, 0.2)]);
+}
+
+#[test]
+fn both_readings_agree_on_a_monotone_scan_and_bound_each_other() {
+    let sc = lacs_scenario::load("ch4-3d", &[]).unwrap();
+    let cd = critical_delay(&sc, &options()).unwrap();
+    assert!(!cd.non_monotone && cd.bounded_pockets.is_empty());
+    assert_eq!(cd.largest_bounded_delay_s, cd.critical_delay_s);
+    let doc = lacs_analysis::critical_delay_report(&sc.name, &options(), &cd);
+    assert_eq!(doc["largest_bounded_delay_s"], doc["critical_delay_s"]);
+    assert_eq!(doc["bounded_pockets"], serde_json::json!([]));
+}

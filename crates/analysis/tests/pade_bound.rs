@@ -215,3 +215,53 @@ fn bad_parameters_are_errors() {
     let ex = example("ch4-unbounded").unwrap();
     assert!(PadeBound::new(ex.system, ex.spec, DelayModel::Pade(0), opts()).is_err());
 }
+
+/// The second reading of ρ_ic b_ic in Sec 4.5.2: the peak of e^{A_m t} r0 (as (2.65) uses it)
+/// lies below the L1 bound (4.50) times b_ic, equals the largest of the exactly propagated
+/// response at sampled times to within its bracket, and moves the maximiser ρ* of
+/// h_l(ρ) − h(0, ρ) from ≈ 29.3 to the paper's ≈ 22 (closed form as above) while ε_l can only grow.
+#[test]
+fn the_free_response_peak_reading_gives_the_papers_rho() {
+    let ex = example("ch4-finite").unwrap();
+    let l1 = analysis("ch4-finite", DelayModel::Pade(4));
+    let peak = l1.with_free_response_peak(&ex.r0).unwrap();
+    let p = peak.rho_ic();
+    let (lo, hi) = (p.lower * ex.spec.b_ic, p.upper * ex.spec.b_ic);
+    assert!(
+        hi <= l1.rho_ic().lower * ex.spec.b_ic,
+        "{p:?} vs {:?}",
+        l1.rho_ic()
+    );
+    // direct evaluation: e^{A_m t} r0 at t = 0, 0.01, …, 20 s
+    let r0 = lacs_lti::Matrix::from_rows(&[[ex.r0[0]], [ex.r0[1]]]).unwrap();
+    let sampled = (0..=2000)
+        .map(|i| {
+            let phi = lacs_lti::expm(&ex.system.a_m().scale(i as f64 * 0.01)).unwrap();
+            let x = phi.matmul(&r0).unwrap();
+            (0..2).fold(0.0f64, |m, r| m.max(x[(r, 0)].abs()))
+        })
+        .fold(0.0f64, f64::max);
+    assert!(
+        sampled <= hi && lo <= sampled * (1.0 + 1e-3),
+        "{sampled} vs [{lo}, {hi}]"
+    );
+    let k = 10.0;
+    let (rho_l1, _) = l1.best_rho(k, 11.0, 1e6).unwrap();
+    let (rho_peak, _) = peak.best_rho(k, 1.0, 1e6).unwrap();
+    let h = peak.h(k, 0.0, 1.0).unwrap();
+    let c = p.estimate * ex.spec.b_ic + h.rho_d.estimate * 5.0;
+    let (s, o) = (0.03, 0.5);
+    let closed = c + (c * c + (c * (2.0 * s + o) + s + o) / s).sqrt();
+    assert!(
+        (rho_peak - closed).abs() < 1e-6 * closed,
+        "{rho_peak} vs {closed}"
+    );
+    assert!((rho_peak - 22.0).abs() < 0.2, "ρ* = {rho_peak}, paper ≈ 22");
+    assert!(rho_l1 > 29.0, "ρ* (L1 reading) = {rho_l1}");
+    let e_l1 = l1.eps_l(k, rho_l1, &SearchOptions::default()).unwrap();
+    let e_peak = peak.eps_l(k, rho_peak, &SearchOptions::default()).unwrap();
+    assert!(
+        e_peak.safe.unwrap() >= e_l1.safe.unwrap(),
+        "{e_peak:?} vs {e_l1:?}"
+    );
+}

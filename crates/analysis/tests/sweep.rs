@@ -167,7 +167,7 @@ fn one_and_two_threads_give_byte_identical_results_and_match_critical_delay() {
     let csv = String::from_utf8(std::fs::read(d1.join(RESULTS_CSV)).unwrap()).unwrap();
     assert_eq!(csv.lines().count(), 3);
     assert!(csv.starts_with(
-        "index,controller.bandwidth_rad_s,critical_delay_s,first_unstable_s,non_monotone,simulations,\
+        "index,controller.bandwidth_rad_s,critical_delay_s,first_unstable_s,largest_bounded_delay_s,non_monotone,simulations,\
          rhs_evaluations,budget_exhausted,status,max_abs_final_error,diverged_at_s\n0,10,"
     ));
 }

@@ -130,9 +130,7 @@ pub fn critical(
     if as_json {
         println!(
             "{}",
-            serde_json::to_string(
-                &json!({"scenario": sc.name, "options": opts, "result": cd, "critical_delay_s": cd.critical_delay_s})
-            )?
+            serde_json::to_string(&lacs_analysis::critical_delay_report(&sc.name, &opts, &cd))?
         );
     } else {
         println!(
@@ -144,13 +142,16 @@ pub fn critical(
             None => println!("  stable over the whole scanned range [0, {max_delay}] s"),
         }
         if cd.non_monotone {
-            let back: Vec<String> = cd
-                .scan
-                .windows(2)
-                .filter(|w| !w[0].1 && w[1].1)
-                .map(|w| format!("{:.4}", w[1].0))
+            let pockets: Vec<String> = cd
+                .bounded_pockets
+                .iter()
+                .map(|(a, b)| format!("[{a:.4}, {b:.4}]"))
                 .collect();
-            println!("  non-monotone: stable again from {} s", back.join(", "));
+            println!(
+                "  non-monotone: bounded again on {} s (scan points); largest bounded delay {:.4} s",
+                pockets.join(", "),
+                cd.largest_bounded_delay_s
+            );
         }
         println!(
             "  {} simulations, {} right-hand-side evaluations",

@@ -68,12 +68,25 @@ pub fn run(args: PadeBoundArgs) -> Result<u8> {
         fmt(ck[1])
     );
     println!(
-        "{:>8} {:>10} {:>12} {:>12} {:>10} {:>10}",
-        "k", "ρ_ref", "ε_l (safe)", "ε_us", "ε_l/ε_us", "h(0)"
+        "second reading: ρ_ic b_ic → peak of e^(A_m t) r0 = {:.6} (r0 = {:?}, as in (2.65))",
+        study.peak.rho_ic().estimate * ex.spec.b_ic,
+        ex.r0
     );
-    for r in rows {
+    println!(
+        "{:>8} {:>10} {:>12} {:>12} {:>10} {:>10} {:>12} {:>12} {:>12}",
+        "k",
+        "ρ_ref",
+        "ε_l (safe)",
+        "ε_us",
+        "ε_l/ε_us",
+        "h(0)",
+        "best ρ (L1)",
+        "best ρ (peak)",
+        "ε_l (peak)"
+    );
+    for ((r, p), b) in rows.iter().zip(&study.peak_rows).zip(&study.best_rho) {
         println!(
-            "{:>8.3} {:>10.3} {:>12} {:>12.6} {:>10} {:>10.5}",
+            "{:>8.3} {:>10.3} {:>12} {:>12.6} {:>10} {:>10.5} {:>12.3} {:>12.3} {:>12}",
             r.k,
             r.rho,
             fmt(r.eps_l.safe),
@@ -81,7 +94,10 @@ pub fn run(args: PadeBoundArgs) -> Result<u8> {
             r.eps_l
                 .safe
                 .map_or("—".to_string(), |e| format!("{:.4}", e / r.eps_us)),
-            r.at_zero.h.upper
+            r.at_zero.h.upper,
+            b.0,
+            b.1,
+            fmt(p.eps_l.safe)
         );
     }
     Ok(0)

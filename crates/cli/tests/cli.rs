@@ -326,6 +326,9 @@ fn delay_critical_json_has_the_delay_and_every_run_with_its_cost() {
     let v = json(&o);
     let d = v["critical_delay_s"].as_f64().unwrap();
     assert!(d > 0.0 && d < 0.1, "{d}");
+    // both readings of Sec 2.5.5; ch4-3d's scan is monotone, so they agree and no pocket exists
+    assert_eq!(v["largest_bounded_delay_s"], v["critical_delay_s"]);
+    assert_eq!(v["bounded_pockets"], serde_json::json!([]));
     let runs = v["result"]["runs"].as_array().unwrap();
     assert_eq!(
         runs.len() as u64,

@@ -56,6 +56,28 @@ fn finite_example_chooses_rho_by_the_gap_heuristic() {
     );
 }
 
+/// Both readings of ρ_ic b_ic: `best_rho` holds the maximiser under the L1 norm (4.50) (`l1`,
+/// the row's `rho`) and under the free-response peak (`peak`, below it), with ε_l of each.
+#[test]
+fn finite_example_reports_best_rho_under_both_readings() {
+    let o = lacs(&["analyze", "pade-bound", "ch4-finite", "--k", "20", "--json"]);
+    assert_exit(&o, 0, "");
+    let v = json(&o);
+    let row = &v["eps_l"][0];
+    let (l1, peak) = (
+        v["best_rho"]["l1"].as_f64().unwrap(),
+        v["best_rho"]["peak"].as_f64().unwrap(),
+    );
+    assert_eq!(v["best_rho"]["k"], 20.0);
+    assert_eq!(row["best_rho"]["l1"], v["best_rho"]["l1"]);
+    assert_eq!(row["rho"].as_f64().unwrap(), l1);
+    assert_eq!(row["rho_peak"].as_f64().unwrap(), peak);
+    assert!(peak < l1, "{peak} vs {l1}");
+    let fr = v["free_response_peak"]["upper"].as_f64().unwrap();
+    assert!(fr <= 2.0 * v["rho_ic"]["lower"].as_f64().unwrap());
+    assert!(row["eps_l_peak"].as_f64().unwrap() >= row["eps_l"].as_f64().unwrap());
+}
+
 #[test]
 fn bad_input_exits_2() {
     for args in [

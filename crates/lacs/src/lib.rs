@@ -103,7 +103,10 @@
 //! ```
 
 pub use lacs_analysis::critical_delay::{CriticalDelay, CriticalDelayError, CriticalDelayOptions};
-pub use lacs_analysis::{OutcomeSummary, RunMetrics, RunRecord, critical_delay, run};
+pub use lacs_analysis::{
+    OutcomeSummary, RunMetrics, RunRecord, bounded_pockets, critical_delay, critical_delay_report,
+    run,
+};
 pub use lacs_plants::inspect::Inspection;
 pub use lacs_plants::{Channel, Measurement, Plant};
 pub use lacs_scenario::catalog::{CATALOG, PlantModel, PlantSpec};
