@@ -59,6 +59,9 @@ fn spectrum(
     to_json_text(&spectrum_report(&roots))
 }
 
+/// A point of a Hopf branch: (branch index, parameter, τ (s), ω at the crossing (rad/s)).
+type BranchPoint = (usize, f64, f64, f64);
+
 /// The Hopf curves of a one-delay linear DDE as the JSON of `lacs analyze hopf --json`, with
 /// the branch points `(branch, p, tau, omega_hopf)` of `branches.csv` beside it.
 #[pyfunction]
@@ -74,7 +77,7 @@ fn hopf(
     seeds: usize,
     roots: usize,
     at: Option<f64>,
-) -> PyResult<(String, Vec<(usize, f64, f64, f64)>)> {
+) -> PyResult<(String, Vec<BranchPoint>)> {
     let sys = self::system(py, system, &params, None)?;
     let settings = HopfSettings {
         param: param.to_string(),

@@ -45,7 +45,7 @@ pub fn free_response_peak(a_m: &Matrix, r0: &[f64]) -> Result<Bracket> {
     let h = REL_GAP / a_norm;
     let step = expm(&a_m.scale(h))?;
     let slowest = -a_m.spectral_abscissa()?;
-    if !(slowest > 0.0) {
+    if slowest.is_nan() || slowest <= 0.0 {
         return Err(PadeBoundError::InvalidParameter(
             "A_m must be Hurwitz for the free-response peak".into(),
         ));

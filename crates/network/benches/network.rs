@@ -12,7 +12,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use lacs_control::{AdaptiveController, AdaptiveParams};
 use lacs_dde::Method;
 use lacs_network::graph::{Digraph, Edge};
-use lacs_network::links::{LinkDelay, Links};
+use lacs_network::links::{LinkDelay, Links, PreHistory};
 use lacs_network::network_loop::{Mode, NetworkConfig, NetworkLoop, RobotMap};
 use lacs_network::reference::{Trajectory, Wave};
 use lacs_network::run::{SimOptions, simulate};
@@ -92,6 +92,7 @@ fn network(n_arms: usize) -> NetworkLoop {
             ],
         },
         links: Links::from_graph(&graph, LinkDelay::Constant(1.0)).unwrap(),
+        pre_history: PreHistory::Initial,
     };
     NetworkLoop::new(Box::new(plant), x0, maps, controllers, config).unwrap()
 }

@@ -181,6 +181,7 @@ pub fn build_network_loop_on(
         lambda: t.lambda,
         reference: scenario.reference.clone(),
         links: Links::from_graph(&scenario.graph, scenario.delay)?,
+        pre_history: scenario.pre_history,
     };
     NetworkLoop::new(plant, x0, maps, controllers, config)
 }

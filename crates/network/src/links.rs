@@ -9,6 +9,30 @@
 use crate::error::NetworkError;
 use crate::graph::Digraph;
 
+/// What a delayed link delivers before t = 0, while t − T < 0 (the pre-history of the
+/// transmitted signal).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PreHistory {
+    /// The sender's initial value: q_j(0) (consensus, leader) or r_j(0) (synchronisation,
+    /// (6.13)), as if the network had rested there before t = 0.
+    #[default]
+    Initial,
+    /// Zero: nothing arrives before the first transmission.
+    Zero,
+}
+
+impl PreHistory {
+    /// Parses `initial` or `zero`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "initial" => Some(Self::Initial),
+            "zero" => Some(Self::Zero),
+            _ => None,
+        }
+    }
+}
+
 /// The delay carried by one link.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LinkDelay {

@@ -34,6 +34,9 @@ pub struct NetworkMetrics {
     /// Per joint, the consensus of the delayed protocol (7.6) from rest:
     /// (lᵀq0^k + Σ_i l_i Σ_{j∈S_i} T_ij q0_j^k) / (lᵀ1 + Σ_i l_i Σ_{j∈S_i} T_ij).
     pub consensus_predicted_delayed: Option<Vec<f64>>,
+    /// Per joint, the consensus of the delayed protocol (7.6) started from a zero pre-history
+    /// (nothing received before t = 0): lᵀq0^k / (lᵀ1 + Σ_i l_i Σ_{j∈S_i} T_ij).
+    pub consensus_predicted_zero_history: Option<Vec<f64>>,
     /// The paper's consensus configuration, joint order 1…n (consensus mode, 3 joints).
     pub consensus_paper: Option<Vec<f64>>,
     /// The paper's printed prediction, joint order 1…n (consensus mode, 3 joints).
@@ -163,24 +166,33 @@ pub fn network_metrics(
     } else {
         (None, None)
     };
-    let (consensus_predicted, consensus_predicted_delayed) = if consensus {
-        let predicted = graph.predicted_consensus(&run.q0).ok().flatten();
-        let delayed = graph.left_null_vector().map(|l| {
-            let mut w: Vec<f64> = l.clone();
-            for (i, li) in l.iter().enumerate() {
-                for link in links.incoming(i) {
-                    w[link.from] += li * link.delay.mean();
+    let (consensus_predicted, consensus_predicted_delayed, consensus_predicted_zero_history) =
+        if consensus {
+            let predicted = graph.predicted_consensus(&run.q0).ok().flatten();
+            // The invariant of (7.6), lᵀq(t) + Σ_i l_i Σ_{j∈S_i} ∫_{t−T_ij}^t q_j, evaluated at
+            // t = 0 over the pre-history and at the consensus α, where it is α (lᵀ1 + Σ l_i T_ij).
+            let weights = graph.left_null_vector().map(|l| {
+                let mut w: Vec<f64> = l.clone();
+                let mut total: f64 = l.iter().sum();
+                for (i, li) in l.iter().enumerate() {
+                    for link in links.incoming(i) {
+                        w[link.from] += li * link.delay.mean();
+                        total += li * link.delay.mean();
+                    }
                 }
-            }
-            let total: f64 = w.iter().sum();
-            (0..n)
-                .map(|k| w.iter().zip(&run.q0).map(|(wi, q)| wi * q[k]).sum::<f64>() / total)
-                .collect()
-        });
-        (predicted, delayed)
-    } else {
-        (None, None)
-    };
+                (l, w, total)
+            });
+            let weighted = |w: &[f64], total: f64| -> Vec<f64> {
+                (0..n)
+                    .map(|k| w.iter().zip(&run.q0).map(|(wi, q)| wi * q[k]).sum::<f64>() / total)
+                    .collect()
+            };
+            let delayed = weights.as_ref().map(|(_, w, total)| weighted(w, *total));
+            let zero = weights.as_ref().map(|(l, _, total)| weighted(l, *total));
+            (predicted, delayed, zero)
+        } else {
+            (None, None, None)
+        };
     let paper = |v: [f64; 3]| (mode == Mode::Consensus && n == 3).then(|| v.to_vec());
     let (follower_lag_s, leader_final_error) = match mode {
         Mode::Leader { leader, .. } => {
@@ -221,6 +233,7 @@ pub fn network_metrics(
         consensus_spread,
         consensus_predicted,
         consensus_predicted_delayed,
+        consensus_predicted_zero_history,
         consensus_paper: paper(PAPER_CONSENSUS),
         consensus_paper_predicted: paper(PAPER_PREDICTION),
         follower_lag_s,

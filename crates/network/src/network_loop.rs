@@ -36,7 +36,7 @@ use lacs_plants::{Channel, Measurement, Plant};
 use nalgebra::DMatrix;
 
 use crate::error::NetworkError;
-use crate::links::Links;
+use crate::links::{Links, PreHistory};
 use crate::reference::Trajectory;
 
 /// Which networked controller runs.
@@ -147,6 +147,8 @@ pub struct NetworkConfig {
     pub reference: Trajectory,
     /// The delayed links.
     pub links: Links,
+    /// What the links deliver before t = 0.
+    pub pre_history: PreHistory,
 }
 
 /// The networked closed-loop DDE.
@@ -414,8 +416,12 @@ impl NetworkLoop {
                     for l in self.config.links.incoming(i) {
                         let d = l.delay.at(t);
                         let from = &self.robots[l.from];
+                        let zero =
+                            d > 0.0 && t - d < 0.0 && self.config.pre_history == PreHistory::Zero;
                         for k in 0..n {
-                            let qj = if d > 0.0 {
+                            let qj = if zero {
+                                0.0
+                            } else if d > 0.0 {
                                 history.component(t - d, from.q[k])
                             } else {
                                 x[from.q[k]]
@@ -488,7 +494,10 @@ impl DdeProblem for NetworkLoop {
                         let rj = if d <= 0.0 {
                             self.r[l.from * n + k]
                         } else if s < 0.0 {
-                            self.r0[l.from * n + k]
+                            match self.config.pre_history {
+                                PreHistory::Initial => self.r0[l.from * n + k],
+                                PreHistory::Zero => 0.0,
+                            }
                         } else {
                             let reference = &self.config.reference;
                             history.component(s, from.qd[k]) - reference.joint_derivative(s, k)

@@ -5,7 +5,7 @@
 
 use crate::conditions::Design;
 use crate::graph::Digraph;
-use crate::links::LinkDelay;
+use crate::links::{LinkDelay, PreHistory};
 use crate::network_loop::Mode;
 use crate::reference::Trajectory;
 use crate::run::SimOptions;
@@ -65,6 +65,8 @@ pub struct NetworkScenario {
     pub graph: Digraph,
     /// The delay of every edge without its own.
     pub delay: LinkDelay,
+    /// What the delayed links deliver before t = 0 (`delay.pre_history`).
+    pub pre_history: PreHistory,
     /// The plant.
     pub plant: PlantModel,
     /// Initial joint angles per robot.

@@ -3,7 +3,7 @@
 //! lag of best fit equals the delay difference.
 
 use lacs_control::{AdaptiveController, AdaptiveParams};
-use lacs_network::links::{Link, LinkDelay, Links};
+use lacs_network::links::{Link, LinkDelay, Links, PreHistory};
 use lacs_network::network_loop::{Mode, NetworkConfig, NetworkLoop, RobotMap};
 use lacs_network::reference::Trajectory;
 use lacs_network::run::{NetworkRun, SimOptions, simulate};
@@ -49,6 +49,7 @@ fn chain(delay_s: f64) -> NetworkRun {
         lambda: 1.0,
         reference: Trajectory::constant(&[1.0]),
         links,
+        pre_history: PreHistory::Initial,
     };
     let mut lp = NetworkLoop::new(
         Box::new(plant),

@@ -130,6 +130,8 @@ pub struct RawDelay {
     pub amplitude_s: Option<Spanned<f64>>,
     /// Networks: ω of T(t) (rad/s).
     pub freq_rad_s: Option<Spanned<f64>>,
+    /// Networks: what a link delivers before t = 0, `initial` or `zero`.
+    pub pre_history: Option<Spanned<String>>,
 }
 
 /// `[reference]`: either `values` (constant) or `channels` (network files: one `constant`,

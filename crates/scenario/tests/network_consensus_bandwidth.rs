@@ -67,11 +67,22 @@ fn fig7_1a_threshold_is_set_by_the_real_laplacian_mode() {
 /// The Sec 6.9 consensus controller (Γ = 1e5, k = 20 rad/s, fig7-1a) on four banks of unit-free
 /// double integrators I q̈ = u, platform still, from the Table 6.1 angles.
 fn double_integrators(inertia: f64, delay_s: f64, horizon_s: f64) -> NetworkResult {
+    double_integrators_with(inertia, delay_s, horizon_s, "initial")
+}
+
+/// [`double_integrators`] with `delay.pre_history` set.
+fn double_integrators_with(
+    inertia: f64,
+    delay_s: f64,
+    horizon_s: f64,
+    pre_history: &str,
+) -> NetworkResult {
     let sc = load_network(
         "net-consensus",
         &[
             format!("delay.communication_s={delay_s}"),
             format!("simulation.horizon_s={horizon_s}"),
+            format!("delay.pre_history={pre_history}"),
         ],
     )
     .unwrap();
@@ -130,6 +141,27 @@ fn heavy_enough_filter_reaches_the_delayed_protocol_consensus_at_t_1() {
             "reached {reached:?}, delayed prediction {delayed:?}"
         );
         assert!((reached[k] - unbiased[k]).abs() > 0.02);
+    }
+}
+
+/// The same with nothing received before t = 0 (`delay.pre_history = "zero"`): the arms reach
+/// the zero-pre-history consensus lᵀq0^k / (lᵀ1 + T Σ_i l_i |S_i|), which is the unbiased α^k
+/// scaled by lᵀ1 / lᵀ(I + TD)1 = 9/21 on fig7-1a, not the consensus from rest.
+#[test]
+fn a_zero_pre_history_reaches_the_scaled_consensus_at_t_1() {
+    let res = double_integrators_with(6.0, 1.0, 40.0, "zero");
+    assert!(res.completed, "{}", res.outcome);
+    let reached = res.metrics.consensus_reached.unwrap();
+    let zero = res.metrics.consensus_predicted_zero_history.unwrap();
+    let rest = res.metrics.consensus_predicted_delayed.unwrap();
+    let unbiased = res.metrics.consensus_predicted.unwrap();
+    for k in 0..3 {
+        assert!(
+            (reached[k] - zero[k]).abs() < 2e-3,
+            "reached {reached:?}, zero-pre-history prediction {zero:?}"
+        );
+        assert!((reached[k] - rest[k]).abs() > 0.02);
+        assert!((zero[k] - unbiased[k] * 9.0 / 21.0).abs() < 1e-12);
     }
 }
 

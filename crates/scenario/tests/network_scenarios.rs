@@ -73,6 +73,28 @@ fn negative_delays_are_refused_with_line_and_key() {
     assert_eq!((e.line, e.key.as_str()), (6, "delay.amplitude_s"), "{e}");
 }
 
+/// `delay.pre_history` is `initial` (the default) or `zero`; anything else names the line and
+/// key, and a single-robot file refuses the key.
+#[test]
+fn pre_history_is_initial_or_zero() {
+    use lacs_network::links::PreHistory;
+    let sc = parse_network("ok.toml", BASE).unwrap();
+    assert_eq!(sc.pre_history, PreHistory::Initial);
+    let zero = BASE.replace(
+        "communication_s = 1.0",
+        "communication_s = 1.0\npre_history = \"zero\"",
+    );
+    assert_eq!(
+        parse_network("ok.toml", &zero).unwrap().pre_history,
+        PreHistory::Zero
+    );
+    let e = parse_network("bad.toml", &zero.replace("\"zero\"", "\"none\"")).unwrap_err();
+    assert_eq!((e.line, e.key.as_str()), (6, "delay.pre_history"), "{e}");
+    assert!(e.message.contains("`initial` or `zero`"), "{e}");
+    let e = lacs_scenario::load("ch4-3d", &["delay.pre_history=zero".to_string()]).unwrap_err();
+    assert!(e.to_string().contains("delay.pre_history"), "{e}");
+}
+
 /// Unknown keys are refused (deny_unknown_fields), naming the key.
 #[test]
 fn unknown_keys_are_refused() {

@@ -128,6 +128,7 @@ pub fn parse(source_name: &str, text: &str) -> Result<NetworkScenario, ScenarioE
     };
 
     let delay = delay::network(&cx, raw.delay.as_ref())?;
+    let pre_history = delay::pre_history(&cx, raw.delay.as_ref())?;
 
     // Plant and initial angles.
     let pl = raw.plant.get_ref();
@@ -249,6 +250,7 @@ pub fn parse(source_name: &str, text: &str) -> Result<NetworkScenario, ScenarioE
         mode,
         graph,
         delay,
+        pre_history,
         plant,
         q0,
         tuning,

@@ -6,7 +6,7 @@ use crate::Kind;
 use crate::ctx::Ctx;
 use crate::error::ScenarioError;
 use crate::schema::RawDelay;
-use lacs_network::links::LinkDelay;
+use lacs_network::links::{LinkDelay, PreHistory};
 use toml::Spanned;
 
 /// The input delay ε and the predictor delay (s) of a single-robot file.
@@ -30,12 +30,37 @@ pub(crate) fn robot(
                 "delay.amplitude_s",
             ),
             (d.freq_rad_s.as_ref().map(Spanned::span), "delay.freq_rad_s"),
+            (
+                d.pre_history.as_ref().map(Spanned::span),
+                "delay.pre_history",
+            ),
         ],
     )?;
     Ok((
         cx.opt(&d.input_s, "delay.input_s", 0.0, Ctx::non_negative)?,
         cx.opt(&d.predictor_s, "delay.predictor_s", 0.0, Ctx::non_negative)?,
     ))
+}
+
+/// What a network's delayed links deliver before t = 0 (`delay.pre_history`, default
+/// `initial`).
+pub(crate) fn pre_history(
+    cx: &Ctx,
+    raw: Option<&Spanned<RawDelay>>,
+) -> Result<PreHistory, ScenarioError> {
+    let Some(p) = raw.and_then(|d| d.get_ref().pre_history.as_ref()) else {
+        return Ok(PreHistory::Initial);
+    };
+    PreHistory::parse(p.get_ref()).ok_or_else(|| {
+        cx.err(
+            p.span(),
+            "delay.pre_history",
+            format!(
+                "unknown pre-history `{}`: expected `initial` or `zero`",
+                p.get_ref()
+            ),
+        )
+    })
 }
 
 /// The delay of every network edge without its own.
