@@ -12,5 +12,5 @@ rm -rf "$venv" target/wheels
 "${PYTHON:-python3}" -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip wheel --quiet --no-deps --wheel-dir target/wheels ./python
-"$venv/bin/python" -m pip install --quiet target/wheels/lacs-*.whl pytest numpy "dask[distributed]" matplotlib pandas
+"$venv/bin/python" -m pip install --quiet target/wheels/lacs-*.whl pytest numpy scipy "dask[distributed]" matplotlib pandas
 LACS_CLI="$PWD/target/release/lacs" "$venv/bin/python" -m pytest -q python/tests

@@ -188,9 +188,11 @@ class RunResult:
     """The record of one closed-loop run.
 
     Attributes:
-        columns: the ``trajectory.csv`` column names, in order (``t_s``, ``y1``…, ``y_d1``…,
-            ``u1``…, ``r1``…, the controller's signals such as ``r_tilde1``, ``theta_hat1``,
-            ``sigma_hat1``, then ``r_max`` and the plant state ``x_<name>``).
+        columns: the ``trajectory.csv`` column names, in order, each ending in its unit
+            (``t_s``, ``y1_rad``…, ``y_d1_rad``…, ``u1_N_m``…, ``r1_rad_s``…, the controller's
+            signals such as ``r_tilde1_rad_s``, ``theta_hat1_N_m_per_rad_s``,
+            ``sigma_hat1_N_m``, then ``r_max_rad_s`` and the plant state ``x_<name>_<unit>``;
+            ``au`` where the plant gives no unit).
         t: output times (s), a NumPy array (the ``t_s`` column).
         metrics: the run metrics as in ``metrics.json`` (``rmsd_pct``, ``overshoot_pct``,
             ``settling_time_s``, ``final_error``, ``max_abs_u``, ``diverged_at_s``, …).
@@ -206,8 +208,9 @@ class RunResult:
         rust_wall_s: wall time (s) of the Rust run inside the call (the rest of the call's time
             is the Python overhead: argument and result conversion).
 
-    ``result["y1"]`` is one column; ``result.y``, ``result.y_d``, ``result.u``, ``result.r``
-    are 2-D arrays of shape (samples, channels).
+    ``result["y1_rad"]`` is one column (``result["y1"]``, the name without its unit, too, when
+    it names one column); ``result.y``, ``result.y_d``, ``result.u``, ``result.r`` are 2-D
+    arrays of shape (samples, channels).
     """
 
     def __init__(self, columns: Sequence[str], arrays: Sequence[np.ndarray], summary: str, stats: Dict[str, int]) -> None:
@@ -228,19 +231,29 @@ class RunResult:
         """Output times (s)."""
         return self._data["t_s"]
 
+    def _name(self, column: str) -> Optional[str]:
+        """The column called ``column``, or the one column ``column_<unit>``; else ``None``."""
+        if column in self._data:
+            return column
+        matches = [c for c in self.columns if c.startswith(column + "_")]
+        return matches[0] if len(matches) == 1 else None
+
     def __getitem__(self, column: str) -> np.ndarray:
-        """One ``trajectory.csv`` column as a NumPy array."""
-        return self._data[column]
+        """One ``trajectory.csv`` column as a NumPy array, by its name with or without the unit."""
+        name = self._name(column)
+        if name is None:
+            raise KeyError(column)
+        return self._data[name]
 
     def __contains__(self, column: str) -> bool:
-        return column in self._data
+        return self._name(column) is not None
 
     def signal(self, prefix: str) -> np.ndarray:
-        """The columns ``<prefix>1``, ``<prefix>2``, … stacked as (samples, channels)."""
+        """The columns ``<prefix>1_<unit>``, ``<prefix>2_<unit>``, … stacked as (samples, channels)."""
         cols = []
         k = 1
-        while f"{prefix}{k}" in self._data:
-            cols.append(self._data[f"{prefix}{k}"])
+        while (name := self._name(f"{prefix}{k}")) is not None:
+            cols.append(self._data[name])
             k += 1
         if not cols:
             raise KeyError(prefix)
@@ -328,7 +341,7 @@ def lti_margin(
     """The LTI estimate of the time-delay margin of Sec 3.2 for a fully actuated arm.
 
     Returns the document of ``lacs analyze lti-margin --json``: ``omega_gc_rad_s``,
-    ``crossings_rad_s``, ``beta_sigma``, ``beta_sigma_db``, ``omega_beta_rad_s``, ``phi_m_rad``
+    ``crossings_rad_s``, ``beta_sigma``, ``beta_sigma_db``, ``omega_beta_rad_s``, ``phi_m_rad``, ``phi_m_deg``
     (3.17), ``tau_m_s`` (3.18), ``nominally_stable``, ``nominal_rightmost_pole``,
     ``lti_delay_margin_s`` (the exact margin of the same linear loop) and ``linearization``.
     ``input_form`` is ``"torque"`` or ``"computed-torque"`` (default: the scenario's).

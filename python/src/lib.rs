@@ -468,36 +468,11 @@ fn run<'py>(
     stats.set_item("decompositions", s.decompositions)?;
     stats.set_item("switches", s.switches)?;
     stats.set_item("peak_history_steps", s.peak_history_steps)?;
-    let lacs::RunRecord {
-        result,
-        state_names,
-        ..
-    } = record;
-    let tr = result.trajectory;
-    let mut names = vec!["t_s".to_string()];
-    let mut cols = vec![tr.t];
-    let mut add = |prefix: &str, data: Vec<Vec<f64>>| {
-        for (i, c) in data.into_iter().enumerate() {
-            names.push(format!("{prefix}{}", i + 1));
-            cols.push(c);
-        }
-    };
-    add("y", tr.y);
-    add("y_d", tr.y_d);
-    add("u", tr.u);
-    add("r", tr.r);
-    for s in tr.controller {
-        add(s.name, s.columns);
-    }
-    names.push("r_max".to_string());
-    cols.push(tr.r_max);
-    for (name, c) in state_names.iter().zip(tr.plant) {
-        names.push(format!("x_{name}"));
-        cols.push(c);
-    }
+    let (names, cols): (Vec<String>, Vec<&[f64]>) =
+        record.trajectory_columns(&sc).into_iter().unzip();
     let arrays = cols
         .into_iter()
-        .map(|c| PyArray1::from_vec(py, c))
+        .map(|c| PyArray1::from_slice(py, c))
         .collect();
     Ok((names, arrays, summary, stats, rust_wall_s))
 }

@@ -182,7 +182,7 @@ fn spectrum(args: SpectrumArgs) -> Result<u8> {
         println!("{} — rightmost characteristic roots", sys.name);
         println!(
             "{:>14} {:>14} {:>10}",
-            "Re λ [1/s]", "Im λ [rad/s]", "residual"
+            "Re λ (1/s)", "Im λ (rad/s)", "residual"
         );
         for r in &roots {
             // a collocation eigenvalue far from the origin may not be refined to a root
@@ -290,9 +290,14 @@ fn hopf(args: HopfArgs) -> Result<u8> {
     };
     let out = OutputDir::create(&args.out)?;
     out.write("branches.csv", branches_csv(name, &branches).as_bytes())?;
+    let axis = match name.as_str() {
+        "gamma" => "Γ".to_string(),
+        "omega" => "ω (rad/s)".to_string(),
+        other => other.to_string(),
+    };
     let mut panels = vec![branches_panel(
         &format!("Hopf curves of {}", sys.name),
-        name,
+        &axis,
         &[(String::new(), branches.clone())],
         log_param,
     )];

@@ -53,7 +53,7 @@ fn sweep_figure(json: &Value) -> Option<Figure> {
         };
         let label = params[1..]
             .iter()
-            .map(|k| format!("{} = {}", short(k), display(&row[*k])))
+            .map(|k| format!("{} = {}", axis_label(short(k)), display(&row[*k])))
             .collect::<Vec<_>>()
             .join(", ");
         let (xs, ys) = groups.entry(label).or_default();
@@ -68,9 +68,13 @@ fn sweep_figure(json: &Value) -> Option<Figure> {
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
     let mut panel = Panel::new(
-        format!("{metric} against {}", short(x_key)),
-        short(x_key),
-        metric,
+        format!(
+            "{} against {}",
+            axis_label(metric),
+            axis_label(short(x_key))
+        ),
+        axis_label(short(x_key)),
+        axis_label(metric),
     );
     panel.log_x = lo > 0.0 && hi >= 100.0 * lo;
     let numeric_label = groups.len() > 1;
@@ -92,6 +96,30 @@ fn sweep_figure(json: &Value) -> Option<Figure> {
             .to_string(),
         panels: vec![panel],
     })
+}
+
+/// Unit suffixes of key and metric names and how an axis writes them.
+const UNITS: [(&str, &str); 5] = [
+    ("_rad_s", "rad/s"),
+    ("_pct", "%"),
+    ("_rad", "rad"),
+    ("_s", "s"),
+    ("_N_m", "N m"),
+];
+
+/// An axis label for a key or metric name: words and the unit in parentheses
+/// (`critical_delay_s` → `critical delay (s)`, `bandwidth_rad_s` → `bandwidth (rad/s)`,
+/// `gamma` → `Γ`); names without a unit suffix keep their words.
+fn axis_label(name: &str) -> String {
+    if name == "gamma" {
+        return "Γ".to_string();
+    }
+    for (suffix, unit) in UNITS {
+        if let Some(stem) = name.strip_suffix(suffix).filter(|s| !s.is_empty()) {
+            return format!("{} ({unit})", stem.replace('_', " "));
+        }
+    }
+    name.replace('_', " ")
 }
 
 /// The last segment of a scenario key (`controller.gamma` → `gamma`).
@@ -135,13 +163,22 @@ mod tests {
         let fig = sweep_figure(&doc).unwrap();
         let panel = &fig.panels[0];
         assert!(panel.log_x);
-        assert_eq!(panel.y_label, "rmsd_pct");
+        assert_eq!(panel.y_label, "rmsd (%)");
+        assert_eq!(panel.x_label, "Γ");
         assert_eq!(panel.series.len(), 2);
-        assert_eq!(panel.series[0].label, "bandwidth_rad_s = 10.0");
+        assert_eq!(panel.series[0].label, "bandwidth (rad/s) = 10.0");
         assert_eq!(panel.series[0].x, vec![100.0, 1e6]);
         assert_eq!(panel.series[0].y, vec![1.5, 2.5]);
         assert!(panel.series[1].y[0].is_nan());
         assert_eq!(panel.series[1].y[1], 3.5);
+    }
+
+    #[test]
+    fn axis_labels_carry_units_in_parentheses() {
+        assert_eq!(axis_label("critical_delay_s"), "critical delay (s)");
+        assert_eq!(axis_label("bandwidth_rad_s"), "bandwidth (rad/s)");
+        assert_eq!(axis_label("max_overshoot_pct"), "max overshoot (%)");
+        assert_eq!(axis_label("max_abs_u"), "max abs u");
     }
 
     /// Without a numeric metric (every run diverged) there is nothing to plot.

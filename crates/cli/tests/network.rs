@@ -118,8 +118,11 @@ fn run_net_consensus_json_has_one_consensus_value_per_joint_and_writes_artefacts
     }
     let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
     let header = csv.lines().next().unwrap();
-    assert!(header.starts_with("t_s,q_d1,q_d2,q_d3,arm1_q1"), "{header}");
-    assert!(header.ends_with("arm4_u3"), "{header}");
+    assert!(
+        header.starts_with("t_s,q_d1_rad,q_d2_rad,q_d3_rad,arm1_q1_rad"),
+        "{header}"
+    );
+    assert!(header.ends_with("arm4_u3_N_m"), "{header}");
     let written: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
     assert_eq!(written["metrics"], v["metrics"]);

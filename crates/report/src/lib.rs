@@ -20,12 +20,16 @@
 //!   and a 20 000-point trajectory would make a multi-megabyte SVG.
 //! - The CSV writer is ours rather than the `csv` crate's, because the byte-exact float format
 //!   (shortest round trip, `inf`/`NaN` spelled one way) is the point of it and is a dozen lines.
+//! - The MATLAB `.mat` writer ([`mat::write_mat`]) is ours: it writes one array kind (real
+//!   double columns, Level 5) in a few dozen lines, byte-for-byte deterministic, where a MAT
+//!   crate would bring a reader and a dependency tree the project does not need.
 //! - The output directory's atomic rename is ours: no crate in the dependency list does
 //!   "write into a hidden sibling, then swap it in only if the old one is ours".
 
 pub mod csv_out;
 mod error;
 pub mod html;
+pub mod mat;
 pub mod output;
 mod plot;
 mod scale;

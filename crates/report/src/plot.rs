@@ -6,8 +6,7 @@ use plotters::coord::Shift;
 use plotters::element::{Circle, EmptyElement, PathElement, Text};
 use plotters::prelude::{
     ChartBuilder, Color, DashedLineSeries, DrawingArea, DrawingAreaErrorKind, DrawingBackend,
-    IntoDrawingArea, LineSeries, PointSeries, RGBColor, SVGBackend, SeriesLabelPosition,
-    ShapeStyle, TRANSPARENT, WHITE,
+    IntoDrawingArea, LineSeries, PointSeries, RGBColor, SVGBackend, ShapeStyle, TRANSPARENT, WHITE,
 };
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{FontStyle, IntoFont, TextStyle};
@@ -39,6 +38,14 @@ const MAX_DASHES: f64 = 400.0;
 const X_LABELS: usize = 10;
 /// Labelled ticks aimed for on y axes.
 const Y_LABELS: usize = 7;
+/// Legend text size, in pixels.
+const LEGEND_FONT_PX: u32 = 14;
+/// Height of one legend entry, in pixels.
+const LEGEND_ROW_PX: i32 = 20;
+/// Width of a legend entry's line sample and the gap after it, in pixels.
+const LEGEND_SAMPLE_PX: u32 = 28;
+/// Padding left and right of the legend column, in pixels.
+const LEGEND_PAD_PX: u32 = 8;
 /// Font family name the embedded font is registered under.
 const FAMILY: &str = "sans-serif";
 
@@ -102,7 +109,7 @@ impl Series {
 pub struct Panel {
     /// Title above the axes.
     pub title: String,
-    /// x-axis label, with unit (e.g. `t [s]`).
+    /// x-axis label, with its unit in parentheses (e.g. `t (s)`, the one style of every figure).
     pub x_label: String,
     /// y-axis label, with unit.
     pub y_label: String,
@@ -300,7 +307,15 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
     prepared: &PreparedPanel<'_>,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let panel = prepared.panel;
-    let mut builder = ChartBuilder::on(area);
+    let labels: Vec<&str> = prepared
+        .series
+        .iter()
+        .map(|s| s.series.label.as_str())
+        .filter(|l| !l.is_empty())
+        .collect();
+    let legend_width = legend_width(&labels, area.dim_in_pixel().0);
+    let (plot_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0 - legend_width);
+    let mut builder = ChartBuilder::on(&plot_area);
     builder
         .margin(12)
         .x_label_area_size(44)
@@ -328,10 +343,7 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
         let colour = RGBColor(r, g, b);
         let style = prepared_series.series.style;
         let line = colour.stroke_width(2);
-        let mut label = prepared_series.series.label.clone();
-        if !label.is_empty() && prepared_series.points == 0 {
-            label.push_str(" (no drawable points)");
-        }
+        let label = prepared_series.series.label.as_str();
         let mut first = true;
         // A series with nothing to draw still gets its legend entry.
         let empty = [Vec::new()];
@@ -352,7 +364,7 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
             } else {
                 segment
             };
-            let anno = match style {
+            match style {
                 LineStyle::Solid => {
                     chart.draw_series(LineSeries::new(points.iter().copied(), line))?
                 }
@@ -375,25 +387,13 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
             };
             if first && !label.is_empty() {
                 any_label = true;
-                let (left_len, left, right, marker) = legend_parts(style, colour);
-                anno.label(label.as_str()).legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (left_len, 0)], left)
-                        + PathElement::new(vec![(13, 0), (20, 0)], right)
-                        + Circle::new((10, 0), 3, marker)
-                });
             }
             first = false;
         }
     }
     if any_label {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.8))
-            .border_style(RGBColor(0, 0, 0).mix(0.4))
-            .label_font((FAMILY, 15))
-            .draw()?;
+        let top = chart.plotting_area().get_pixel_range().1.start - legend_area.get_base_pixel().1;
+        draw_legend(&legend_area, prepared, top)?;
     }
     if prepared.is_empty() {
         let style = TextStyle::from((FAMILY, 20).into_font())
@@ -403,6 +403,68 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
         chart
             .plotting_area()
             .draw(&Text::new("no data", centre, style))?;
+    }
+    Ok(())
+}
+
+/// Width in pixels of the legend column beside a panel `width` pixels wide: enough for the
+/// longest of `labels` (and its line sample), at most a third of the panel; 0 without labels.
+fn legend_width(labels: &[&str], width: u32) -> u32 {
+    let Some(longest) = labels.iter().map(|l| text_width(l, LEGEND_FONT_PX)).max() else {
+        return 0;
+    };
+    (longest + LEGEND_SAMPLE_PX + 2 * LEGEND_PAD_PX).min(width / 3)
+}
+
+/// Width of `text` in pixels at `size` px of the embedded font (its advance widths).
+fn text_width(text: &str, size: u32) -> u32 {
+    let font = (FAMILY, f64::from(size)).into_font();
+    font.box_size(text).map_or_else(
+        // A rough average advance if the font cannot measure.
+        |_| u32::try_from(text.chars().count()).unwrap_or(u32::MAX) * size * 6 / 10,
+        |(w, _)| w,
+    )
+}
+
+/// Draws the legend of `prepared` into `area` (the column right of the plot), one entry per
+/// labelled series from `top` pixels down: its line, dash or marker sample, then the label
+/// (with "(no drawable points)" when nothing of it could be drawn). Entries that do not fit the
+/// column's height are left out.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    prepared: &PreparedPanel<'_>,
+    top: i32,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let height = i32::try_from(area.dim_in_pixel().1).unwrap_or(i32::MAX);
+    let style = TextStyle::from((FAMILY, LEGEND_FONT_PX).into_font())
+        .pos(Pos::new(HPos::Left, VPos::Center));
+    let x0 = i32::try_from(LEGEND_PAD_PX).unwrap_or(0);
+    let mut y = top.max(0) + LEGEND_ROW_PX / 2;
+    for (index, prepared_series) in prepared.series.iter().enumerate() {
+        let label = &prepared_series.series.label;
+        if label.is_empty() {
+            continue;
+        }
+        if y + LEGEND_ROW_PX / 2 > height {
+            break;
+        }
+        let (r, g, b) = series_colour(index);
+        let (left_len, left, right, marker) =
+            legend_parts(prepared_series.series.style, RGBColor(r, g, b));
+        area.draw(
+            &(EmptyElement::at((x0, y))
+                + PathElement::new(vec![(0, 0), (left_len, 0)], left)
+                + PathElement::new(vec![(13, 0), (20, 0)], right)
+                + Circle::new((10, 0), 3, marker)),
+        )?;
+        let text = if prepared_series.points == 0 {
+            format!("{label} (no drawable points)")
+        } else {
+            label.clone()
+        };
+        let text_x = x0 + i32::try_from(LEGEND_SAMPLE_PX).unwrap_or(28);
+        area.draw(&Text::new(text, (text_x, y), style.clone()))?;
+        y += LEGEND_ROW_PX;
     }
     Ok(())
 }

@@ -178,6 +178,15 @@ impl Scale {
         ticks
     }
 
+    /// Whether every labelled power of ten of this log axis lies in 10⁻³ … 10⁴, where plain
+    /// numbers (0.001 … 10000) read best; otherwise all of them are written 10ᵏ, so one axis
+    /// never mixes `1000, 10000` with `10⁵`.
+    fn plain_decades(&self) -> bool {
+        self.major_ticks(self.labels)
+            .iter()
+            .all(|e| (-3.0..=4.0).contains(e))
+    }
+
     /// The tick label for plot-space value `v`.
     pub(crate) fn label(&self, v: f64) -> String {
         if !self.log {
@@ -186,7 +195,7 @@ impl Scale {
         }
         let rounded = v.round();
         if !self.is_short_log() && (v - rounded).abs() < 1e-9 {
-            return format_power_of_ten(rounded);
+            return format_power_of_ten(rounded, self.plain_decades());
         }
         format_significant(10f64.powf(v), 3)
     }
@@ -292,9 +301,9 @@ fn format_linear(v: f64, step: f64, magnitude: f64) -> String {
     format!("{:.*}", decimals, v + 0.0)
 }
 
-/// `10ᵏ` with superscript digits, or the plain number for 10⁻³ … 10⁴.
-fn format_power_of_ten(exponent: f64) -> String {
-    if (-3.0..=4.0).contains(&exponent) {
+/// `10ᵏ` with superscript digits, or the plain number when `plain` (for axes within 10⁻³ … 10⁴).
+fn format_power_of_ten(exponent: f64, plain: bool) -> String {
+    if plain {
         return format_significant(10f64.powf(exponent), 1);
     }
     const SUPERSCRIPTS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
@@ -384,6 +393,26 @@ mod tests {
         let majors = wide.major_ticks(6);
         assert!(majors.len() <= 6 && majors.iter().all(|e| e.fract() == 0.0));
         assert_eq!(wide.label(-12.0), "10⁻¹²");
+    }
+
+    /// An axis reaching past 10⁴ writes every decade as 10ᵏ (no `1000, 10000, 10⁵`); one
+    /// within 10⁻³ … 10⁴ writes them all plainly.
+    #[test]
+    fn one_tick_style_per_log_axis() {
+        let wide = Scale::for_data(Some((0.0, 6.0)), true, 10);
+        let labels: Vec<String> = wide
+            .major_ticks(10)
+            .iter()
+            .map(|&t| wide.label(t))
+            .collect();
+        assert_eq!(labels, ["10⁰", "10¹", "10²", "10³", "10⁴", "10⁵", "10⁶"]);
+        let narrow = Scale::for_data(Some((0.0, 4.0)), true, 10);
+        let labels: Vec<String> = narrow
+            .major_ticks(10)
+            .iter()
+            .map(|&t| narrow.label(t))
+            .collect();
+        assert_eq!(labels, ["1", "10", "100", "1000", "10000"]);
     }
 
     #[test]

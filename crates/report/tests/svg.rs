@@ -97,8 +97,67 @@ fn figure_with_two_panels_renders_labels_styles_and_log_ticks() {
     );
     // Undrawable points never reach the output.
     assert!(!svg.contains("NaN") && !svg.contains("inf"));
-    // Semi-transparent legend background.
-    assert!(svg.contains("opacity=\"0.8\""));
+}
+
+/// The `x` attribute of the `<text>` element whose content is exactly `content`.
+fn text_x(svg: &str, content: &str) -> Option<i32> {
+    svg.split("<text").skip(1).find_map(|tag| {
+        let body = tag.split_once('>')?.1;
+        if body.split("</text>").next()?.trim() != content {
+            return None;
+        }
+        let start = tag.find(" x=\"")? + 4;
+        let end = tag[start..].find('"')? + start;
+        tag[start..end].parse().ok()
+    })
+}
+
+/// The largest pixel x of the polylines stroked in the colour of series `index`.
+fn rightmost_series_pixel(svg: &str, index: usize) -> Option<i32> {
+    let (r, g, b) = series_colour(index);
+    let stroke = format!("stroke=\"#{r:02X}{g:02X}{b:02X}\"");
+    svg.split("<polyline")
+        .skip(1)
+        .filter(|tag| {
+            tag.split_once('>')
+                .is_some_and(|(attrs, _)| attrs.contains(&stroke))
+        })
+        .filter_map(|tag| {
+            let start = tag.find("points=\"")? + "points=\"".len();
+            let end = tag[start..].find('"')? + start;
+            tag[start..end]
+                .split_whitespace()
+                .filter_map(|p| p.split_once(',')?.0.parse::<i32>().ok())
+                .max()
+        })
+        .max()
+}
+
+/// Legends sit in a column right of the plot: every label starts right of every data pixel,
+/// so a curve that reaches the upper right corner (where the legend used to be) is not hidden.
+#[test]
+fn legends_sit_right_of_the_data() {
+    let t: Vec<f64> = (0..200).map(|i| f64::from(i) / 10.0).collect();
+    let mut panel = Panel::new("Outputs", "t (s)", "y (rad)");
+    for (k, label) in ["y1", "a much longer label y2"].into_iter().enumerate() {
+        let y = t.iter().map(|&x| x * (k + 1) as f64).collect();
+        panel.series.push(Series::new(label, t.clone(), y, LineStyle::Solid));
+    }
+    let svg = render_svg(&Figure {
+        title: String::new(),
+        panels: vec![panel],
+    })
+    .unwrap();
+    let data_right = (0..2)
+        .filter_map(|k| rightmost_series_pixel(&svg, k))
+        .max()
+        .expect("series drawn");
+    for label in ["y1", "a much longer label y2"] {
+        let x = text_x(&svg, label).unwrap_or_else(|| panic!("no legend text {label}"));
+        assert!(x > data_right, "{label} at x = {x}, data reaches x = {data_right}");
+        let width = i32::try_from(lacs_report::WIDTH_PX).unwrap();
+        assert!(x < width - 100, "{label} at x = {x} leaves no room for its text");
+    }
 }
 
 #[test]

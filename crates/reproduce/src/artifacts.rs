@@ -1,39 +1,35 @@
 //! What a run leaves behind: the trajectory table and the standard figure of a run.
 
+use lacs_analysis::RunRecord;
+use lacs_analysis::columns::{SignalUnits, display_unit};
 use lacs_report::csv_out::write_columns;
+use lacs_report::mat::write_mat;
 use lacs_report::{Figure, LineStyle, Panel, ReportError, Series};
 use lacs_scenario::Scenario;
 use lacs_sim::SimResult;
 use lacs_sim::controllers::adaptive::{R_TILDE, SIGMA_HAT, THETA_HAT};
 
-/// `trajectory.csv`: time, outputs and their desired values, controls, r, the controller's
-/// signals (r̃ and the estimates θ̂, σ̂ of the adaptive controller), the running maximum and the
-/// plant state, one row per output sample. Units: seconds for time; the
-/// plant's own units for its states (in their names).
-pub fn trajectory_csv(result: &SimResult, plant_names: &[String]) -> Result<String, ReportError> {
-    let tr = &result.trajectory;
-    let mut header = vec!["t_s".to_string()];
-    let mut cols = vec![tr.t.clone()];
-    let mut add = |prefix: &str, data: &[Vec<f64>]| {
-        for (i, c) in data.iter().enumerate() {
-            header.push(format!("{prefix}{}", i + 1));
-            cols.push(c.clone());
-        }
-    };
-    add("y", &tr.y);
-    add("y_d", &tr.y_d);
-    add("u", &tr.u);
-    add("r", &tr.r);
-    for s in &tr.controller {
-        add(s.name, &s.columns);
-    }
-    header.push("r_max".to_string());
-    cols.push(tr.r_max.clone());
-    for (name, c) in plant_names.iter().zip(&tr.plant) {
-        header.push(format!("x_{name}"));
-        cols.push(c.clone());
-    }
+/// `trajectory.csv`: the run's trajectory table, every column named with its unit
+/// ([`RunRecord::trajectory_columns`]), one row per output sample.
+pub fn trajectory_csv(record: &RunRecord, scenario: &Scenario) -> Result<String, ReportError> {
+    let (header, cols) = trajectory_table(record, scenario);
     write_columns(&header, &cols)
+}
+
+/// `trajectory.mat`: the same table as [`trajectory_csv`], one n×1 double variable per column,
+/// named as the CSV header names it (MATLAB `.mat` Level 5).
+pub fn trajectory_mat(record: &RunRecord, scenario: &Scenario) -> Result<Vec<u8>, ReportError> {
+    let (header, cols) = trajectory_table(record, scenario);
+    write_mat(&header, &cols)
+}
+
+/// The trajectory table as names and owned columns.
+fn trajectory_table(record: &RunRecord, scenario: &Scenario) -> (Vec<String>, Vec<Vec<f64>>) {
+    record
+        .trajectory_columns(scenario)
+        .into_iter()
+        .map(|(name, c)| (name, c.to_vec()))
+        .unzip()
 }
 
 fn series(label: String, t: &[f64], y: &[f64], style: LineStyle) -> Series {
@@ -45,24 +41,55 @@ fn series(label: String, t: &[f64], y: &[f64], style: LineStyle) -> Series {
     }
 }
 
-fn panel(title: &str, y_label: &str, series: Vec<Series>) -> Panel {
+fn panel(title: &str, y_label: String, series: Vec<Series>) -> Panel {
     Panel {
         title: title.to_string(),
         x_label: "t (s)".to_string(),
-        y_label: y_label.to_string(),
+        y_label,
         series,
         log_x: false,
         log_y: false,
     }
 }
 
-/// Outputs against their desired values.
-pub fn outputs_panel(result: &SimResult) -> Panel {
+/// An axis label: `symbol (unit)` when every channel shares the unit, else the symbol alone
+/// (the legend then gives each channel's unit, see [`legend`]).
+fn axis_label(symbol: &str, units: &[String]) -> String {
+    match common_unit(units) {
+        Some(u) => format!("{symbol} ({})", display_unit(u)),
+        None => symbol.to_string(),
+    }
+}
+
+/// The legend entry of channel `label` with unit `unit`: the unit is added only when the
+/// channels' units differ (otherwise the axis label carries it).
+fn legend(label: String, unit: &str, units: &[String]) -> String {
+    if common_unit(units).is_some() {
+        label
+    } else {
+        format!("{label} ({})", display_unit(unit))
+    }
+}
+
+/// The one unit of all `units`, if they agree (and there is at least one).
+fn common_unit(units: &[String]) -> Option<&str> {
+    let (first, rest) = units.split_first()?;
+    rest.iter().all(|u| u == first).then_some(first.as_str())
+}
+
+/// The per-channel units of `n` channels, `unit(i)` each.
+fn channel_units(n: usize, unit: impl Fn(usize) -> String) -> Vec<String> {
+    (0..n).map(unit).collect()
+}
+
+/// Outputs against their desired values, in the outputs' units.
+pub fn outputs_panel(result: &SimResult, units: &SignalUnits) -> Panel {
     let tr = &result.trajectory;
+    let ys = channel_units(tr.y.len(), |i| units.y_unit(i).to_string());
     let mut s = Vec::new();
     for i in 0..tr.y.len() {
         s.push(series(
-            format!("y{}", i + 1),
+            legend(format!("y{}", i + 1), &ys[i], &ys),
             &tr.t,
             &tr.y[i],
             LineStyle::Solid,
@@ -74,57 +101,64 @@ pub fn outputs_panel(result: &SimResult) -> Panel {
             LineStyle::Dashed,
         ));
     }
-    panel("Outputs and desired outputs", "y", s)
+    panel("Outputs and desired outputs", axis_label("y", &ys), s)
 }
 
-/// Control inputs.
-pub fn controls_panel(result: &SimResult) -> Panel {
+/// Control inputs, in their units.
+pub fn controls_panel(result: &SimResult, units: &SignalUnits) -> Panel {
     let tr = &result.trajectory;
+    let us = channel_units(tr.u.len(), |j| units.u_unit(j).to_string());
     let s = (0..tr.u.len())
-        .map(|i| series(format!("u{}", i + 1), &tr.t, &tr.u[i], LineStyle::Solid))
-        .collect();
-    panel("Control inputs", "u", s)
-}
-
-/// Prediction error r̃.
-pub fn prediction_error_panel(result: &SimResult) -> Panel {
-    let tr = &result.trajectory;
-    let s =
-        tr.controller_signal(R_TILDE)
-            .into_iter()
-            .flat_map(|r| {
-                r.columns.iter().enumerate().map(|(i, c)| {
-                    series(format!("{}{}", r.symbol, i + 1), &tr.t, c, LineStyle::Solid)
-                })
-            })
-            .collect();
-    panel("Prediction error", "r̃", s)
-}
-
-/// Adaptive estimates θ̂ and σ̂.
-pub fn estimates_panel(result: &SimResult) -> Panel {
-    let tr = &result.trajectory;
-    let mut s = Vec::new();
-    if let (Some(theta), Some(sigma)) = (
-        tr.controller_signal(THETA_HAT),
-        tr.controller_signal(SIGMA_HAT),
-    ) {
-        for (i, (th, si)) in theta.columns.iter().zip(&sigma.columns).enumerate() {
-            s.push(series(
-                format!("{}{}", theta.symbol, i + 1),
+        .map(|i| {
+            series(
+                legend(format!("u{}", i + 1), &us[i], &us),
                 &tr.t,
-                th,
+                &tr.u[i],
                 LineStyle::Solid,
-            ));
-            s.push(series(
-                format!("{}{}", sigma.symbol, i + 1),
+            )
+        })
+        .collect();
+    panel("Control inputs", axis_label("u", &us), s)
+}
+
+/// Prediction error r̃, in r's units.
+pub fn prediction_error_panel(result: &SimResult, units: &SignalUnits) -> Panel {
+    signal_panel(result, units, R_TILDE, "Prediction error")
+        .unwrap_or_else(|| panel("Prediction error", "r̃".to_string(), Vec::new()))
+}
+
+/// One panel of the controller signal `name`, one series per component, in its units; `None`
+/// when the controller has no such signal.
+fn signal_panel(result: &SimResult, units: &SignalUnits, name: &str, title: &str) -> Option<Panel> {
+    let tr = &result.trajectory;
+    let signal = tr.controller_signal(name)?;
+    let us = channel_units(signal.columns.len(), |i| units.signal_unit(name, i));
+    let s = signal
+        .columns
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            series(
+                legend(format!("{}{}", signal.symbol, i + 1), &us[i], &us),
                 &tr.t,
-                si,
-                LineStyle::Dashed,
-            ));
-        }
-    }
-    panel("Adaptive estimates", "estimate", s)
+                c,
+                LineStyle::Solid,
+            )
+        })
+        .collect();
+    Some(panel(title, axis_label(signal.symbol, &us), s))
+}
+
+/// The adaptive estimates, θ̂ and σ̂ in panels of their own (their units and magnitudes
+/// differ); none for a controller without them.
+pub fn estimates_panels(result: &SimResult, units: &SignalUnits) -> Vec<Panel> {
+    [
+        (THETA_HAT, "Adaptive estimate θ̂ (gain on ‖r_t‖∞)"),
+        (SIGMA_HAT, "Adaptive estimate σ̂"),
+    ]
+    .into_iter()
+    .filter_map(|(name, title)| signal_panel(result, units, name, title))
+    .collect()
 }
 
 /// Title line of a run: scenario, delay, outcome.
@@ -137,23 +171,28 @@ pub fn run_title(scenario: &Scenario, result: &SimResult) -> String {
     )
 }
 
-/// The four standard figures of a run: `(file name, figure)`.
+/// The four standard figures of a run: `(file name, figure)`; `estimates.svg` has one panel
+/// per estimate (none for a controller without estimates).
 pub fn run_figures(scenario: &Scenario, result: &SimResult) -> Vec<(String, Figure)> {
     let title = run_title(scenario, result);
-    let one = |name: &str, p: Panel| {
+    let units = SignalUnits::of(scenario);
+    let figure = |name: &str, panels: Vec<Panel>| {
         (
             name.to_string(),
             Figure {
                 title: title.clone(),
-                panels: vec![p],
+                panels,
             },
         )
     };
     vec![
-        one("outputs.svg", outputs_panel(result)),
-        one("controls.svg", controls_panel(result)),
-        one("prediction_error.svg", prediction_error_panel(result)),
-        one("estimates.svg", estimates_panel(result)),
+        figure("outputs.svg", vec![outputs_panel(result, &units)]),
+        figure("controls.svg", vec![controls_panel(result, &units)]),
+        figure(
+            "prediction_error.svg",
+            vec![prediction_error_panel(result, &units)],
+        ),
+        figure("estimates.svg", estimates_panels(result, &units)),
     ]
 }
 

@@ -34,6 +34,7 @@
 use crate::artifacts::{controls_panel, outputs_panel, run_title};
 use crate::claim::{Claim, Criterion};
 use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
+use lacs_analysis::columns::SignalUnits;
 use lacs_analysis::{RunMetrics, run_metrics};
 use lacs_plants::Channel;
 use lacs_plants::Measurement;
@@ -271,7 +272,10 @@ fn figure(sc: &Scenario, res: &SimResult, file: &str, caption: &str) -> StudyFig
         caption: caption.into(),
         figure: Figure {
             title: run_title(sc, res),
-            panels: vec![outputs_panel(res), controls_panel(res)],
+            panels: {
+                let units = SignalUnits::of(sc);
+                vec![outputs_panel(res, &units), controls_panel(res, &units)]
+            },
         },
     }
 }

@@ -18,6 +18,7 @@ use crate::artifacts::{
 };
 use crate::claim::{Claim, Criterion};
 use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
+use lacs_analysis::columns::SignalUnits;
 use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS, critical_delay};
 use lacs_analysis::linearize::InputForm;
 use lacs_analysis::lti_margin::{
@@ -36,8 +37,8 @@ fn db(x: f64) -> f64 {
 /// with β_σ marked, in dB against ω (rad/s, log axis).
 pub fn fig_3_5_sigma_panels(curves: &SigmaCurves, margin: &LtiMargin) -> (Panel, Panel) {
     let w = &curves.omega_rad_s;
-    let mut top = Panel::new("Singular values of L_o(jω)", "ω [rad/s]", "σ [dB]");
-    let mut mid = Panel::new("Singular values of I + L_o⁻¹(jω)", "ω [rad/s]", "σ [dB]");
+    let mut top = Panel::new("Singular values of L_o(jω)", "ω (rad/s)", "σ (dB)");
+    let mut mid = Panel::new("Singular values of I + L_o⁻¹(jω)", "ω (rad/s)", "σ (dB)");
     top.log_x = true;
     mid.log_x = true;
     let n = curves.loop_gain.first().map_or(0, Vec::len);
@@ -108,12 +109,13 @@ fn decays(res: &SimResult) -> bool {
 }
 
 fn run_figure(sc: &Scenario, res: &SimResult) -> Figure {
+    let units = SignalUnits::of(sc);
     Figure {
         title: run_title(sc, res),
         panels: vec![
-            outputs_panel(res),
-            controls_panel(res),
-            prediction_error_panel(res),
+            outputs_panel(res, &units),
+            controls_panel(res, &units),
+            prediction_error_panel(res, &units),
         ],
     }
 }
@@ -621,8 +623,8 @@ impl Study for Fig3_5 {
         };
         let mut panel = Panel::new(
             "Critical delay vs filter bandwidth",
-            "bandwidth [rad/s]",
-            "delay [s]",
+            "bandwidth (rad/s)",
+            "delay (s)",
         );
         panel.series.push(Series::new(
             "τ_m (LTI estimate, (3.3) form)",
@@ -764,7 +766,7 @@ impl Study for Fig2_7 {
             horizon: 20.0,
             max_steps: SEARCH_MAX_STEPS,
         };
-        let mut panel = Panel::new("d_crit vs Γ", "Γ", "d_crit [s]");
+        let mut panel = Panel::new("d_crit vs Γ", "Γ", "d_crit (s)");
         panel.log_x = true;
         let mut table: Vec<Vec<f64>> = Vec::new();
         // runs that ran out of step budget inside the bound (they count as unstable), and

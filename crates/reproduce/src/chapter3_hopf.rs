@@ -46,7 +46,7 @@ const HOPF_OPTIONS: HopfOptions = HopfOptions {
 
 /// The roots in the complex plane (Fig 3.6): markers at (Re λ, Im λ), with the imaginary axis.
 pub fn roots_panel(title: &str, roots: &[Root]) -> Panel {
-    let mut p = Panel::new(title, "Re λ [1/s]", "Im λ [rad/s]");
+    let mut p = Panel::new(title, "Re λ (1/s)", "Im λ (rad/s)");
     let im_max = roots.iter().fold(1.0f64, |m, r| m.max(r.im.abs()));
     p.series.push(Series::new(
         "",
@@ -71,7 +71,7 @@ pub fn branches_panel(
     curves: &[(String, Vec<Branch>)],
     log_param: bool,
 ) -> Panel {
-    let mut p = Panel::new(title, param, "τ_crit [s]");
+    let mut p = Panel::new(title, param, "τ_crit (s)");
     p.log_x = log_param;
     for (label, branches) in curves {
         for (i, b) in branches.iter().enumerate() {
@@ -106,7 +106,7 @@ pub fn intervals_panel(
     intervals: &[DelayInterval],
     points: &[(String, f64)],
 ) -> Panel {
-    let mut p = Panel::new(title, "τ [s]", "unstable (1) / stable (0)");
+    let mut p = Panel::new(title, "τ (s)", "unstable (1) / stable (0)");
     for (stable, label) in [(true, "stable"), (false, "unstable")] {
         let (mut x, mut y) = (Vec::new(), Vec::new());
         for iv in intervals.iter().filter(|iv| iv.is_stable() == stable) {
@@ -624,7 +624,7 @@ impl Study for Fig3_8 {
                     "nonlinear loop (3.19)–(3.25) from x(0) = x̂(0) = 1 + {X_OFFSET}; {reading}"
                 ),
             ));
-            let mut p = Panel::new(format!("point {label}: τ = {tau:.4} s"), "t [s]", "x");
+            let mut p = Panel::new(format!("point {label}: τ = {tau:.4} s"), "t (s)", "x");
             p.series.push(Series::new("x", r.t, r.x, LineStyle::Solid));
             panels.push(p);
         }

@@ -6,6 +6,7 @@
 use crate::artifacts::{controls_panel, outputs_panel, run_title, tracking_error_peak_to_peak};
 use crate::claim::{Claim, Criterion};
 use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
+use lacs_analysis::columns::SignalUnits;
 use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS, critical_delay};
 use lacs_analysis::run_metrics;
 use lacs_report::Figure;
@@ -33,7 +34,10 @@ fn figure(base: &Scenario, eps: f64, res: &SimResult) -> Figure {
     sc.input_delay_s = eps;
     Figure {
         title: run_title(&sc, res),
-        panels: vec![outputs_panel(res), controls_panel(res)],
+        panels: {
+            let units = SignalUnits::of(&sc);
+            vec![outputs_panel(res, &units), controls_panel(res, &units)]
+        },
     }
 }
 

@@ -76,8 +76,9 @@ fn network_run_artefacts_have_every_arm_and_joint() {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header.len(), 1 + 3 + 4 * 9);
-    assert_eq!(header[4], "arm1_q1");
-    assert_eq!(header[39], "arm4_u3");
+    assert_eq!(header[4], "arm1_q1_rad");
+    assert_eq!(header[7], "arm1_r1_rad_s");
+    assert_eq!(header[39], "arm4_u3_N_m");
     assert_eq!(lines.count(), res.run.t.len());
     let figs = network_run_figures(&res, "test");
     let names: Vec<&str> = figs.iter().map(|(n, _)| n.as_str()).collect();
