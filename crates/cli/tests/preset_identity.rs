@@ -8,7 +8,11 @@
 //! When network runs took the single-robot metrics shape, their entries' `max_abs_u` (a list,
 //! one per control input, `arm1_u1` … `arm4_u3`) and `final_time_s` were derived from the
 //! recorded trajectory.csv (whose bytes the fingerprint pins): the largest |u| of each `arm_u`
-//! column, whose maximum is the scalar recorded before, and the last sample time.
+//! column, whose maximum is the scalar recorded before, and the last sample time. When the
+//! column names took their units (`y1` → `y1_rad`), every entry's fingerprint and length were
+//! rewritten with the data rows checked byte-identical to the runs before; when the consensus
+//! and leader presets moved to k = 2π·20 rad/s (the reading under which they reach their
+//! horizon), their entries were recorded anew.
 
 mod common;
 

@@ -7,8 +7,10 @@
 //! (1 → 2 → 3 → 4 → 1). Figs 7.2–7.4 use `fig7-1a` (S_1 = {2, 4}, S_2 = {1, 4}, S_3 = {2},
 //! S_4 = {3}, left null vector ∝ [1, 2, 3, 3]) and `fig7-1b` (node 4 leads).
 //!
-//! The text sets the filter bandwidth to "20 (Hz)"; the presets follow SPEC 3 (k = 20 rad/s).
-//! Full runs measure both, since the ship-arm consensus at k = 20 rad/s does not stay
+//! The text sets the filter bandwidth to "20 (Hz)"; SPEC 3 reads k = 20 rad/s. Each network
+//! preset takes the reading under which it reaches its horizon: `net-sync` k = 20 rad/s (both
+//! do), the consensus and leader presets 2π·20 rad/s. The studies run every preset at both
+//! readings ([`SPEC3_K20`] sets the first), since the ship-arm consensus at k = 20 rad/s does not stay
 //! bounded while at k = 2π·20 rad/s it does: the consensus reference loop (7.3)–(7.5) on these
 //! heavy arms needs k ≈ 34 rad/s (`lacs_network::bandwidth`; see the claim notes).
 
@@ -19,10 +21,23 @@ use lacs_network::metrics::{PAPER_CONSENSUS, PAPER_PREDICTION};
 use lacs_network::run::NetworkRun;
 use lacs_network::{NetworkResult, NetworkScenario, network_conditions, run_network};
 use lacs_report::csv_out::write_columns;
+use lacs_report::mat::write_mat;
 use lacs_report::{Figure, LineStyle, Panel, ReportError, Series};
 
 /// The text's filter bandwidth, "20 (Hz)", in rad/s.
 pub const BANDWIDTH_20_HZ_RAD_S: f64 = 2.0 * std::f64::consts::PI * 20.0;
+
+/// The overrides of a consensus or leader preset (which run at 2π·20 rad/s) for SPEC 3's
+/// reading k = 20 rad/s, with the default step cap of a network run.
+pub const SPEC3_K20: [&str; 2] = [
+    "controller.bandwidth_rad_s=20.0",
+    "simulation.max_steps=400000",
+];
+
+/// [`SPEC3_K20`] as the override list [`lacs_scenario::load_network`] takes.
+fn k20() -> Vec<String> {
+    SPEC3_K20.iter().map(|s| s.to_string()).collect()
+}
 
 /// Step cap for the runs at k = 2π·20 rad/s. Some θ̂ or σ̂ rides its projection band
 /// (‖·‖ > θ_b − ε, update outwards) in 98 % of the accepted Dormand–Prince steps of `net-sync`,
@@ -42,28 +57,48 @@ const FINAL_ERROR_LIMIT_RAD: f64 = 0.05;
 /// Tolerance on the consensus configuration against the paper's printed values (rad).
 const CONSENSUS_TOL_RAD: f64 = 0.05;
 
-/// `trajectory.csv` of a network run: `t_s`, the desired angles `q_d{k}`, then for every arm i
-/// and joint k `arm{i}_q{k}` (rad), `arm{i}_r{k}` and `arm{i}_u{k}` (N m).
+/// `trajectory.csv` of a network run: `t_s`, the desired angles `q_d{k}_rad`, then for every
+/// arm i and joint k `arm{i}_q{k}_rad`, `arm{i}_r{k}_rad_s` (r = ė + λe) and `arm{i}_u{k}_N_m`.
 ///
 /// # Errors
 /// [`ReportError`] if the columns disagree in length.
 pub fn network_trajectory_csv(res: &NetworkResult) -> Result<String, ReportError> {
+    let (header, cols) = network_trajectory_table(res);
+    write_columns(&header, &cols)
+}
+
+/// `trajectory.mat` of a network run: the columns of [`network_trajectory_csv`], one n×1
+/// double variable each, named as the CSV header names it.
+///
+/// # Errors
+/// [`ReportError`] if the columns disagree in length.
+pub fn network_trajectory_mat(res: &NetworkResult) -> Result<Vec<u8>, ReportError> {
+    let (header, cols) = network_trajectory_table(res);
+    write_mat(&header, &cols)
+}
+
+/// The names and columns of a network run's trajectory table.
+fn network_trajectory_table(res: &NetworkResult) -> (Vec<String>, Vec<Vec<f64>>) {
     let run = &res.run;
     let mut header = vec!["t_s".to_string()];
     let mut cols = vec![run.t.clone()];
     for (k, c) in run.q_d.iter().enumerate() {
-        header.push(format!("q_d{}", k + 1));
+        header.push(format!("q_d{}_rad", k + 1));
         cols.push(c.clone());
     }
     for i in 0..run.q.len() {
-        for (name, data) in [("q", &run.q[i]), ("r", &run.r[i]), ("u", &run.u[i])] {
+        for (name, unit, data) in [
+            ("q", "rad", &run.q[i]),
+            ("r", "rad_s", &run.r[i]),
+            ("u", "N_m", &run.u[i]),
+        ] {
             for (k, c) in data.iter().enumerate() {
-                header.push(format!("arm{}_{name}{}", i + 1, k + 1));
+                header.push(format!("arm{}_{name}{}_{unit}", i + 1, k + 1));
                 cols.push(c.clone());
             }
         }
     }
-    write_columns(&header, &cols)
+    (header, cols)
 }
 
 fn joint_panels(run: &NetworkRun, what: &str, unit: &str, with_qd: bool) -> Vec<Panel> {
@@ -111,7 +146,7 @@ pub fn network_run_figures(res: &NetworkResult, title: &str) -> Vec<(String, Fig
     } else {
         format!("{title} ({})", res.run.outcome.brief())
     };
-    let mut r_panel = Panel::new("‖r_i‖∞ per arm", "t (s)", "‖r_i‖∞");
+    let mut r_panel = Panel::new("‖r_i‖∞ per arm", "t (s)", "‖r_i‖∞ (rad/s)");
     for (i, ri) in run.r.iter().enumerate() {
         let y: Vec<f64> = (0..run.t.len())
             .map(|s| ri.iter().fold(0.0, |a: f64, c| a.max(c[s].abs())))
@@ -531,7 +566,7 @@ impl Study for Fig7_2 {
                 l.iter().map(|v| (v * 1e4).round() / 1e4).collect::<Vec<_>>()
             ),
         ));
-        let sc = match load("net-consensus", &[]) {
+        let sc = match load("net-consensus", &k20()) {
             Ok(s) => s,
             Err(e) => return StudyOutput::failed(study, "fig7.2-setup", &e),
         };
@@ -767,7 +802,7 @@ fn leader_figure(
     leader_study(
         study,
         preset,
-        &[],
+        &k20(),
         &format!("{caption}, k = 20 rad/s"),
         &mut out,
     );
