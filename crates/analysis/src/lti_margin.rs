@@ -468,6 +468,7 @@ pub fn margin_report(
         "beta_sigma_db": m.beta_sigma_db,
         "omega_beta_rad_s": m.omega_beta_rad_s,
         "phi_m_rad": m.phi_m_rad,
+        "phi_m_deg": m.phi_m_rad.to_degrees(),
         "tau_m_s": m.tau_m_s,
         "nominally_stable": m.nominally_stable,
         "nominal_rightmost_pole": {"re": m.nominal_spectral_abscissa, "im": m.nominal_rightmost_im},

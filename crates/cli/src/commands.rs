@@ -1,11 +1,11 @@
 //! The commands: each parses its input, calls into the libraries, and prints or writes results.
 
-use crate::{EXIT_DIVERGED, Overrides};
-use anyhow::{Context, Result};
+use crate::{EXIT_DIVERGED, Overrides, TableFormat};
+use anyhow::{Context, Result, bail};
 use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
 use lacs_report::output::OutputDir;
 use lacs_report::render_svg;
-use lacs_reproduce::artifacts::{run_figures, trajectory_csv};
+use lacs_reproduce::artifacts::{run_figures, trajectory_csv, trajectory_mat};
 use lacs_reproduce::{Status, StudyContext};
 use lacs_scenario::Kind;
 use lacs_scenario::presets::{NETWORK_PRESETS, PRESETS};
@@ -13,11 +13,18 @@ use serde_json::json;
 use std::path::{Path, PathBuf};
 
 /// `lacs run`.
-pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) -> Result<u8> {
+pub fn run(
+    scenario: &str,
+    out: Option<PathBuf>,
+    as_json: bool,
+    format: TableFormat,
+    ov: &Overrides,
+) -> Result<u8> {
+    let out = Some(out.unwrap_or_else(|| default_out_dir(scenario)));
     let sc = match lacs_scenario::kind_of(scenario) {
         Kind::Network => {
             let sc = lacs_scenario::load_network(scenario, &crate::network_cmd::overrides(ov)?)?;
-            return crate::network_cmd::run(&sc, out, as_json);
+            return crate::network_cmd::run(&sc, out, as_json, format);
         }
         Kind::Robot => lacs_scenario::load(scenario, &ov.to_set_list())?,
     };
@@ -25,12 +32,12 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
     let record = lacs_analysis::run(&sc).context("building the closed loop")?;
     let wall = start.elapsed().as_secs_f64();
     let (res, metrics) = (&record.result, &record.metrics);
-    let out_dir = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
+    let out_dir = out.unwrap_or_else(|| default_out_dir(scenario));
     let dir = OutputDir::create(&out_dir)?;
-    dir.write(
-        "trajectory.csv",
-        trajectory_csv(res, &record.state_names)?.as_bytes(),
-    )?;
+    dir.write("trajectory.csv", trajectory_csv(&record, &sc)?.as_bytes())?;
+    if format == TableFormat::Mat {
+        dir.write("trajectory.mat", &trajectory_mat(&record, &sc)?)?;
+    }
     let report = record.summary_json(&sc);
     dir.write(
         "metrics.json",
@@ -87,6 +94,20 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
     })
 }
 
+/// `out/<name>` for `lacs run <name>`: the preset's name, or the file's name without its
+/// extension (`my.toml` → `out/my`), whatever name the file gives its scenario.
+fn default_out_dir(scenario: &str) -> PathBuf {
+    let name = if lacs_scenario::presets::find(scenario).is_some() {
+        scenario
+    } else {
+        Path::new(scenario)
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or(scenario)
+    };
+    Path::new("out").join(name)
+}
+
 /// `lacs scenarios`: single-robot and network presets, then the plant models of the catalog.
 pub fn list_scenarios() -> Result<u8> {
     for p in PRESETS {
@@ -119,6 +140,14 @@ pub fn critical(
     as_json: bool,
     ov: &Overrides,
 ) -> Result<u8> {
+    if lacs_scenario::kind_of(scenario) == Kind::Network {
+        bail!(
+            "`{scenario}` is a network scenario: `lacs delay critical` bisects the input delay of one \
+             robot's loop, and a network's delay is the communication delay T on its edges. For T \
+             use `lacs network conditions {scenario}` (the delay conditions of Chapter 6), or run \
+             the network at chosen delays with `lacs run {scenario} --set delay.communication_s=…`"
+        );
+    }
     let sc = lacs_scenario::load(scenario, &ov.to_set_list())?;
     let CriticalDelayOptions {
         d_max: max_delay,

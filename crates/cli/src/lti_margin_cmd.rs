@@ -2,7 +2,7 @@
 //! scenario — ω_gc, β_σ, φ_m (3.17), τ_m (3.18) — with the singular-value plots of Fig 3.5 and
 //! the exact delay margin of the same linear loop.
 
-use crate::{EXIT_DIVERGED, Overrides};
+use crate::EXIT_DIVERGED;
 use anyhow::Result;
 use lacs_analysis::linearize::{InputForm, linearize_scenario};
 use lacs_analysis::lti_margin::{
@@ -53,7 +53,37 @@ pub struct LtiMarginArgs {
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
-    pub overrides: Overrides,
+    pub overrides: LoopOverrides,
+}
+
+/// The scenario overrides that change the linear loop: the filter bandwidth and any key (the
+/// margin is the delay itself, and the linearisation runs no simulation, so neither an input
+/// delay, Γ, a horizon nor a noise seed means anything here).
+#[derive(clap::Args)]
+pub struct LoopOverrides {
+    /// First-order filter bandwidth k (rad/s).
+    #[arg(long, value_name = "RAD_PER_S", allow_hyphen_values = true)]
+    pub bandwidth: Option<f64>,
+    /// Any scenario key, e.g. `--set controller.a_m=[-10,-10,-10]` (repeatable).
+    #[arg(
+        long = "set",
+        value_name = "KEY.PATH=VALUE",
+        allow_hyphen_values = true
+    )]
+    pub set: Vec<String>,
+}
+
+impl LoopOverrides {
+    /// The overrides as `key.path=value` strings, `--bandwidth` first.
+    fn to_set_list(&self) -> Vec<String> {
+        let bandwidth = self
+            .bandwidth
+            .map(|k| format!("controller.bandwidth_rad_s={k:?}"));
+        bandwidth
+            .into_iter()
+            .chain(self.set.iter().cloned())
+            .collect()
+    }
 }
 
 /// Runs `lacs analyze lti-margin`; exit code 1 when the linear loop is unstable without delay.
@@ -130,7 +160,11 @@ pub fn run(args: LtiMarginArgs) -> Result<u8> {
         println!("{}: LTI time-delay margin (Sec 3.2)", sc.name);
         println!("  ω_gc  {} rad/s", opt(m.omega_gc_rad_s, 3));
         println!("  β_σ   {:.3} dB ({:.4})", m.beta_sigma_db, m.beta_sigma);
-        println!("  φ_m   {:.4} rad", m.phi_m_rad);
+        println!(
+            "  φ_m   {:.4} rad ({:.2}°)",
+            m.phi_m_rad,
+            m.phi_m_rad.to_degrees()
+        );
         println!("  τ_m   {} s", opt(m.tau_m_s, 4));
         println!(
             "  exact delay margin of the linear loop {} s",

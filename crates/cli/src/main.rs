@@ -3,19 +3,22 @@
 
 mod analyze_cmd;
 mod commands;
+mod completions;
 mod lti_margin_cmd;
 mod network_cmd;
 mod pade_cmd;
 mod sweep_cmd;
 mod sweep_plot;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Exit code for bad input (malformed scenario, invalid parameter, unknown preset).
 pub const EXIT_BAD_INPUT: u8 = 2;
+/// Horizon of every run of `lacs delay critical` unless `--horizon` says otherwise (s).
+const CRITICAL_HORIZON_S: f64 = 20.0;
 /// Exit code when the simulated system diverged (results are still written).
 pub const EXIT_DIVERGED: u8 = 1;
 
@@ -42,7 +45,7 @@ pub struct Overrides {
     /// First-order filter bandwidth k (rad/s).
     #[arg(long, value_name = "RAD_PER_S", allow_hyphen_values = true)]
     pub bandwidth: Option<f64>,
-    /// Simulation horizon (s).
+    /// Simulation horizon (s) (`delay critical`: of every search run, default 20 s).
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub horizon: Option<f64>,
     /// Seed of the measurement noise.
@@ -81,18 +84,32 @@ impl Overrides {
     }
 }
 
+/// The files a run writes its trajectory table to.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TableFormat {
+    /// trajectory.csv only.
+    Csv,
+    /// trajectory.csv and trajectory.mat.
+    Mat,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Simulate a scenario (a preset name or a TOML file) and write its results.
     Run {
         /// Preset name (see `lacs scenarios`) or path to a scenario TOML file.
         scenario: String,
-        /// Output directory (default: out/SCENARIO_NAME).
+        /// Output directory (default: out/NAME, NAME the preset or the file name without
+        /// `.toml`).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Print one JSON object on stdout instead of the summary.
         #[arg(long)]
         json: bool,
+        /// Trajectory table format: `csv` writes trajectory.csv; `mat` also trajectory.mat
+        /// (MATLAB Level 5, one double column per CSV column, same names).
+        #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
+        format: TableFormat,
         #[command(flatten)]
         overrides: Overrides,
     },
@@ -133,6 +150,17 @@ enum Command {
         /// Run only studies whose id starts with this (e.g. `fig4`).
         #[arg(long)]
         only: Option<String>,
+    },
+    /// Print a shell completion script (e.g. `lacs completions bash > ~/.local/share/bash-completion/completions/lacs`).
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+    /// Print the man page (`lacs man | man -l -`), or write one page per command into a directory.
+    Man {
+        /// Write `lacs.1`, `lacs-run.1`, … into this directory instead.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -182,9 +210,6 @@ enum DelayAction {
         /// Bound on the monitored norm (‖q_a‖∞ for arms, ‖r‖∞ for Chapter 4 systems).
         #[arg(long, default_value_t = 10.0)]
         bound: f64,
-        /// Horizon (s).
-        #[arg(long, default_value_t = 20.0)]
-        horizon: f64,
         /// Bisection resolution (s).
         #[arg(long, default_value_t = 5e-4)]
         tol: f64,
@@ -213,8 +238,9 @@ fn main() -> ExitCode {
             scenario,
             out,
             json,
+            format,
             overrides,
-        } => commands::run(&scenario, out, json, &overrides),
+        } => commands::run(&scenario, out, json, format, &overrides),
         Command::Scenarios => commands::list_scenarios(),
         Command::Model {
             action: ModelAction::List { markdown },
@@ -230,7 +256,6 @@ fn main() -> ExitCode {
                 DelayAction::Critical {
                     scenario,
                     bound,
-                    horizon,
                     tol,
                     max_delay,
                     scan,
@@ -245,7 +270,7 @@ fn main() -> ExitCode {
                 scan_intervals: scan,
                 tol,
                 bound,
-                horizon,
+                horizon: overrides.horizon.unwrap_or(CRITICAL_HORIZON_S),
                 max_steps,
             },
             json,
@@ -257,11 +282,13 @@ fn main() -> ExitCode {
         Command::Reproduce { out, quick, only } => {
             commands::reproduce(&out, quick, only.as_deref())
         }
+        Command::Completions { shell } => completions::completions(Cli::command(), shell),
+        Command::Man { out } => completions::man(Cli::command(), out.as_deref()),
     };
     match result {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {e:#}");
             ExitCode::from(EXIT_BAD_INPUT)
         }
     }

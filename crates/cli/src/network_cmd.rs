@@ -1,14 +1,16 @@
 //! Networks of arms on one ship (Chapters 6–7): `lacs graph info`, `lacs network conditions`,
 //! and `lacs run` of network scenarios (dispatched here from [`crate::commands::run`]).
 
-use crate::{EXIT_DIVERGED, Overrides};
+use crate::{EXIT_DIVERGED, Overrides, TableFormat};
 use anyhow::{Result, bail};
 use clap::Subcommand;
 use lacs_analysis::network_summary;
 use lacs_network::{Conditions, GraphInfo, NetworkScenario, network_conditions, run_network};
 use lacs_report::output::OutputDir;
 use lacs_report::render_svg;
-use lacs_reproduce::chapter6_7::{network_run_figures, network_trajectory_csv};
+use lacs_reproduce::chapter6_7::{
+    network_run_figures, network_trajectory_csv, network_trajectory_mat,
+};
 use lacs_scenario::network::load_graph;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -213,13 +215,21 @@ fn opt_vec(v: &Option<Vec<f64>>) -> String {
 /// `lacs run` of a validated network scenario: writes trajectory.csv, metrics.json and SVG
 /// plots; exit 0 when the horizon is reached, 1 when the run stopped early (diverged, step-size
 /// collapse or step cap — results up to the stop are still written).
-pub fn run(sc: &NetworkScenario, out: Option<PathBuf>, as_json: bool) -> Result<u8> {
+pub fn run(
+    sc: &NetworkScenario,
+    out: Option<PathBuf>,
+    as_json: bool,
+    format: TableFormat,
+) -> Result<u8> {
     let res = run_network(sc)?;
     let rep = serde_json::to_value(network_summary(&res, sc))?;
     let delay_s = rep["delay"]["max_link_s"].as_f64().unwrap_or(0.0);
     let out_dir = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
     let dir = OutputDir::create(&out_dir)?;
     dir.write("trajectory.csv", network_trajectory_csv(&res)?.as_bytes())?;
+    if format == TableFormat::Mat {
+        dir.write("trajectory.mat", &network_trajectory_mat(&res)?)?;
+    }
     dir.write(
         "metrics.json",
         serde_json::to_string_pretty(&rep)?.as_bytes(),

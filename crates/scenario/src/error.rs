@@ -62,7 +62,17 @@ impl ScenarioError {
 }
 
 impl std::fmt::Display for ScenarioError {
+    /// One report: the rendered excerpt when there is one (its title names the key and the
+    /// message, its arrow line the file, line and column), else `source:line:column: `key`:
+    /// message` on one line.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if !self.excerpt.is_empty() {
+            let body = self
+                .excerpt
+                .strip_prefix("error: ")
+                .unwrap_or(&self.excerpt);
+            return write!(f, "{body}");
+        }
         write!(f, "{}", self.source_name)?;
         if self.line > 0 {
             write!(f, ":{}:{}", self.line, self.column)?;
@@ -71,9 +81,6 @@ impl std::fmt::Display for ScenarioError {
             write!(f, ": `{}`", self.key)?;
         }
         write!(f, ": {}", self.message)?;
-        if !self.excerpt.is_empty() {
-            write!(f, "\n{}", self.excerpt)?;
-        }
         Ok(())
     }
 }

@@ -156,8 +156,21 @@ pub fn parse(source_name: &str, text: &str) -> Result<Scenario, ScenarioError> {
 ///
 /// With overrides the document is re-serialised after they are applied, and errors point into
 /// that effective document (its name says so); without, they point into the file itself.
+///
+/// A network scenario (preset or file) is an error that says so, rather than a complaint about
+/// its `[graph]` table.
 pub fn load(preset_or_path: &str, overrides: &[String]) -> Result<Scenario, ScenarioError> {
     let (source, text) = source_text(preset_or_path)?;
+    if kind_of_text(&text) == Kind::Network {
+        return Err(ScenarioError::at(
+            &source,
+            "",
+            None,
+            "",
+            "is a network scenario (`mode` and `[graph]`); this command takes a single-robot \
+             scenario (`lacs scenarios` lists both kinds)",
+        ));
+    }
     if overrides.is_empty() {
         return parse(&source, &text);
     }
@@ -173,13 +186,15 @@ pub fn source_text(preset_or_path: &str) -> Result<(String, String), ScenarioErr
     let path = std::path::Path::new(preset_or_path);
     if !path.exists() {
         let names: Vec<&str> = presets::all().map(|p| p.name).collect();
+        let hint = presets::closest(preset_or_path)
+            .map_or(String::new(), |n| format!("; did you mean `{n}`?"));
         return Err(ScenarioError::at(
             preset_or_path,
             "",
             None,
             "",
             format!(
-                "no such preset or file (presets: {}; `lacs scenarios` lists them)",
+                "no such preset or file{hint} (presets: {}; `lacs scenarios` lists them)",
                 names.join(", ")
             ),
         ));

@@ -76,3 +76,47 @@ pub fn find(name: &str) -> Option<&'static Preset> {
 pub fn all() -> impl Iterator<Item = &'static Preset> {
     PRESETS.iter().chain(NETWORK_PRESETS)
 }
+
+/// The preset name closest to `name` (edit distance at most a third of its length, at least
+/// 2), for a "did you mean" hint; `None` when no name is that close.
+pub fn closest(name: &str) -> Option<&'static str> {
+    let limit = (name.chars().count() / 3).max(2);
+    all()
+        .map(|p| (edit_distance(name, p.name), p.name))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, n)| n)
+}
+
+/// Levenshtein distance between two strings, in characters.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let above = row[j + 1];
+            row[j + 1] = (above + 1)
+                .min(row[j] + 1)
+                .min(diagonal + usize::from(ca != *cb));
+            diagonal = above;
+        }
+    }
+    row[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_misspelt_preset_name_finds_the_intended_one() {
+        assert_eq!(closest("ship-sin"), Some("ship-sine"));
+        assert_eq!(closest("net-concensus"), Some("net-consensus"));
+        assert_eq!(closest("fixedarm"), Some("fixed-arm"));
+        assert_eq!(closest("my-own-scenario.toml"), None);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("", "abc"), 3);
+    }
+}
