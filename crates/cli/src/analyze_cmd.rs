@@ -156,7 +156,7 @@ fn spectrum(args: SpectrumArgs) -> Result<u8> {
             roots.iter().map(|r| r.im).collect(),
             roots.iter().map(|r| r.residual).collect(),
         ];
-        let header = ["re", "im", "residual"].map(String::from);
+        let header = ["re_1_s", "im_rad_s", "residual"].map(String::from);
         out.write("roots.csv", write_columns(&header, &cols)?.as_bytes())?;
         let fig = Figure {
             title: format!("Characteristic roots of {}", sys.name),
@@ -396,9 +396,9 @@ fn hopf(args: HopfArgs) -> Result<u8> {
     Ok(0)
 }
 
-/// `branch,<param>,tau,omega_hopf`, one row per continuation point.
+/// `branch,<param>,tau_s,omega_hopf_rad_s`, one row per continuation point.
 fn branches_csv(param: &str, branches: &[Branch]) -> String {
-    let mut s = format!("branch,{param},tau,omega_hopf\n");
+    let mut s = format!("branch,{param},tau_s,omega_hopf_rad_s\n");
     for (i, b) in branches.iter().enumerate() {
         for (p, tau, om) in &b.points {
             s.push_str(&format!(

@@ -32,6 +32,29 @@ fn spectrum_json_at_gamma_800_tau_0_4_omega_10_gives_2_589_pm_4_267i_sorted() {
     assert!(roots[0]["residual"].as_f64().unwrap() < 1e-8);
 }
 
+/// `roots.csv` names its columns with their units and holds the roots `--json` prints.
+#[test]
+fn spectrum_roots_csv_has_units_and_the_json_roots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("roots");
+    let args = ["analyze", "spectrum", "scalar-l1", "--gamma", "800", "--tau", "0.4"];
+    let v = json(&lacs(&[&args[..], &["--json"]].concat()));
+    let o = lacs(&[&args[..], &["--out", out.to_str().unwrap()]].concat());
+    assert_exit(&o, 0, "spectrum --out");
+    let csv = std::fs::read_to_string(out.join("roots.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("re_1_s,im_rad_s,residual"));
+    let roots = v["roots"].as_array().unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), roots.len());
+    for (row, root) in rows.iter().zip(roots) {
+        assert_eq!(row[0], root["re"].as_f64().unwrap());
+        assert_eq!(row[1], root["im"].as_f64().unwrap());
+    }
+}
+
 #[test]
 fn hopf_json_lists_the_omega_10_folds_and_writes_branches_csv() {
     let dir = tempfile::tempdir().unwrap();
@@ -63,7 +86,7 @@ fn hopf_json_lists_the_omega_10_folds_and_writes_branches_csv() {
     assert!(near(687.0) && near(879.0), "{folds:?}");
     let csv = std::fs::read_to_string(out.join("branches.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("branch,gamma,tau,omega_hopf"));
+    assert_eq!(lines.next(), Some("branch,gamma,tau_s,omega_hopf_rad_s"));
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
         .collect();

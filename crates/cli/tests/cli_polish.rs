@@ -97,6 +97,36 @@ fn network_scenarios_get_a_clear_message_where_they_do_not_fit() {
     assert!(!e.contains("unknown field"), "{e}");
 }
 
+/// `model inspect` of a network preset inspects its arms' plant, as `model inspect ship-4arms`.
+#[test]
+fn model_inspect_takes_a_network_preset() {
+    let q = "--q=0.1,0.2,0.3,0.1,0.2,0.3,0.1,0.2,0.3,0.1,0.2,0.3,0,0,0";
+    let by_preset = lacs(&["model", "inspect", "net-sync", q, "--json"]);
+    let by_model = lacs(&["model", "inspect", "ship-4arms", q, "--json"]);
+    assert_exit(&by_model, 0, "model inspect ship-4arms");
+    assert_exit(&by_preset, 0, "model inspect net-sync");
+    assert_eq!(by_preset.stdout, by_model.stdout);
+}
+
+/// A single-robot preset where a network is needed gets the converse message.
+#[test]
+fn robot_scenarios_get_a_clear_message_where_a_network_is_needed() {
+    let o = lacs(&["network", "conditions", "ship-sine"]);
+    assert_exit(&o, 2, "network conditions ship-sine");
+    let e = stderr(&o);
+    assert!(e.contains("is a single-robot scenario"), "{e}");
+    assert!(!e.contains("invalid type"), "{e}");
+}
+
+/// An error whose cause repeats its own text prints that text once.
+#[test]
+fn an_error_chain_prints_each_cause_once() {
+    let o = lacs(&["analyze", "spectrum", "/no/such/system.toml"]);
+    assert_exit(&o, 2, "missing system file");
+    let e = stderr(&o);
+    assert_eq!(e.matches("No such file").count(), 1, "{e}");
+}
+
 /// A located scenario error is reported once: one `error:` line, the excerpt below it.
 #[test]
 fn a_scenario_error_is_printed_once() {

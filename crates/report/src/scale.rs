@@ -308,7 +308,8 @@ fn format_power_of_ten(exponent: f64, plain: bool) -> String {
     }
     const SUPERSCRIPTS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
     let mut out = String::from("10");
-    for c in format!("{exponent:.0}").chars() {
+    // `+ 0.0` turns a negative zero into zero, so no "10⁻⁰".
+    for c in format!("{:.0}", exponent + 0.0).chars() {
         match c.to_digit(10) {
             Some(d) => out.push(SUPERSCRIPTS[d as usize]),
             None => out.push('⁻'),

@@ -141,7 +141,9 @@ fn legends_sit_right_of_the_data() {
     let mut panel = Panel::new("Outputs", "t (s)", "y (rad)");
     for (k, label) in ["y1", "a much longer label y2"].into_iter().enumerate() {
         let y = t.iter().map(|&x| x * (k + 1) as f64).collect();
-        panel.series.push(Series::new(label, t.clone(), y, LineStyle::Solid));
+        panel
+            .series
+            .push(Series::new(label, t.clone(), y, LineStyle::Solid));
     }
     let svg = render_svg(&Figure {
         title: String::new(),
@@ -154,9 +156,15 @@ fn legends_sit_right_of_the_data() {
         .expect("series drawn");
     for label in ["y1", "a much longer label y2"] {
         let x = text_x(&svg, label).unwrap_or_else(|| panic!("no legend text {label}"));
-        assert!(x > data_right, "{label} at x = {x}, data reaches x = {data_right}");
+        assert!(
+            x > data_right,
+            "{label} at x = {x}, data reaches x = {data_right}"
+        );
         let width = i32::try_from(lacs_report::WIDTH_PX).unwrap();
-        assert!(x < width - 100, "{label} at x = {x} leaves no room for its text");
+        assert!(
+            x < width - 100,
+            "{label} at x = {x} leaves no room for its text"
+        );
     }
 }
 

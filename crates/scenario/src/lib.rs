@@ -109,6 +109,16 @@ pub fn load_network(
     overrides: &[String],
 ) -> Result<NetworkScenario, ScenarioError> {
     let (source, text) = source_text(preset_or_path)?;
+    if kind_of_text(&text) == Kind::Robot {
+        return Err(ScenarioError::at(
+            &source,
+            "",
+            None,
+            "",
+            "is a single-robot scenario; this command takes a network scenario (a top-level \
+             `mode` and a `[graph]`, e.g. `net-sync`; `lacs scenarios` lists both kinds)",
+        ));
+    }
     if overrides.is_empty() {
         return network::parse(&source, &text);
     }

@@ -283,7 +283,33 @@ pub fn plant_of(name: &str) -> Result<PlantSpec, ScenarioError> {
         }
         return Ok(PlantSpec::new("urdf", model));
     }
+    if crate::kind_of(name) == crate::Kind::Network {
+        return network_plant(name);
+    }
     crate::load(name, &[]).map(|sc| sc.plant)
+}
+
+/// The plant of a network scenario: its `[plant] model` with the catalog's defaults, which is
+/// what a network file's plant is unless it sets more keys (then an error says what to use).
+fn network_plant(name: &str) -> Result<PlantSpec, ScenarioError> {
+    let (source, text) = crate::source_text(name)?;
+    let doc: toml::Table = toml::from_str(&text)
+        .map_err(|e| ScenarioError::at(&source, "", None, "", e.to_string()))?;
+    let plant = doc.get("plant").and_then(toml::Value::as_table);
+    let model = plant
+        .and_then(|p| p.get("model"))
+        .and_then(toml::Value::as_str);
+    match (model, plant.map(toml::Table::len)) {
+        (Some(model), Some(1)) if find(model).is_some() => plant_of(model),
+        _ => Err(ScenarioError::at(
+            &source,
+            "",
+            None,
+            "plant",
+            "a network scenario whose [plant] sets more than a catalog `model`: inspect that \
+             model by name (`lacs model list`)",
+        )),
+    }
 }
 
 /// The catalog as Markdown: each model with its summary, its `[plant]` keys and, where the
