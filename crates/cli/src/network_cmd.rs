@@ -36,8 +36,8 @@ pub enum GraphAction {
     /// Facts of a graph: strongly connected, balanced, spanning tree, D, A_d, L, eig(L), the
     /// left null vector (unit 2-norm, positive).
     Info {
-        /// Graph preset (`fig6-3a`, `fig7-1a`, `fig7-1b`), graph file (top-level `edges`) or
-        /// network scenario file (its `[graph]`).
+        /// Graph preset (`fig6-3a`, `fig7-1a`, `fig7-1b`), network preset (`net-sync`, …: its
+        /// graph), graph file (top-level `edges`) or network scenario file (its `[graph]`).
         graph: String,
         /// Print one JSON object.
         #[arg(long)]

@@ -108,6 +108,20 @@ fn model_inspect_takes_a_network_preset() {
     assert_eq!(by_preset.stdout, by_model.stdout);
 }
 
+/// `graph info` of a network preset describes that preset's graph, as the graph's own name does.
+#[test]
+fn graph_info_takes_a_network_preset() {
+    for (preset, graph) in [("net-sync", "fig6-3a"), ("net-consensus", "fig7-1a")] {
+        let by_preset = common::json(&lacs(&["graph", "info", preset, "--json"]));
+        let by_graph = common::json(&lacs(&["graph", "info", graph, "--json"]));
+        assert_eq!(by_preset["laplacian"], by_graph["laplacian"], "{preset}");
+        assert_eq!(by_preset["nodes"], by_graph["nodes"], "{preset}");
+    }
+    let o = lacs(&["graph", "info", "net-synk"]);
+    assert_exit(&o, 2, "misspelt network preset");
+    assert!(stderr(&o).contains("did you mean `net-sync`?"), "{}", stderr(&o));
+}
+
 /// A single-robot preset where a network is needed gets the converse message.
 #[test]
 fn robot_scenarios_get_a_clear_message_where_a_network_is_needed() {

@@ -117,8 +117,9 @@ pub(crate) fn leader_index(
     Ok((v - 1) as usize)
 }
 
-/// A graph from a preset name, a graph file (top-level `edges`, optional `nodes`, `leader`) or
-/// a network scenario file (its `[graph]` table).
+/// A graph from a graph preset name, a network scenario preset (its `[graph]` table), a graph
+/// file (top-level `edges`, optional `nodes`, `leader`) or a network scenario file (its
+/// `[graph]` table).
 ///
 /// # Errors
 /// A [`ScenarioError`] naming the file, line and key.
@@ -126,21 +127,32 @@ pub fn load_graph(preset_or_path: &str) -> Result<Digraph, ScenarioError> {
     if let Some(g) = Digraph::preset(preset_or_path) {
         return Ok(g);
     }
-    let path = std::path::Path::new(preset_or_path);
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        ScenarioError::at(
-            preset_or_path,
-            "",
-            None,
-            "",
-            format!(
-                "no such graph preset ({}) or readable file: {e}",
-                GRAPH_PRESETS.join(", ")
-            ),
-        )
-    })?;
+    let (source, text) = match crate::presets::NETWORK_PRESETS
+        .iter()
+        .find(|p| p.name == preset_or_path)
+    {
+        Some(p) => (format!("preset:{}", p.name), p.toml.to_string()),
+        None => {
+            let text = std::fs::read_to_string(preset_or_path).map_err(|e| {
+                let hint = crate::presets::closest(preset_or_path)
+                    .filter(|n| crate::presets::NETWORK_PRESETS.iter().any(|p| p.name == *n))
+                    .map_or(String::new(), |n| format!("; did you mean `{n}`?"));
+                ScenarioError::at(
+                    preset_or_path,
+                    "",
+                    None,
+                    "",
+                    format!(
+                        "no such graph preset ({}), network preset or readable file: {e}{hint}",
+                        GRAPH_PRESETS.join(", ")
+                    ),
+                )
+            })?;
+            (preset_or_path.to_string(), text)
+        }
+    };
     let cx = Ctx {
-        source: preset_or_path,
+        source: &source,
         text: &text,
     };
     let root = document::parse(&cx)?;
