@@ -49,9 +49,12 @@ fn spectrum_roots_csv_has_units_and_the_json_roots() {
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), roots.len());
+    // serde_json's default float parser is correct to within one unit in the last place (its
+    // exact mode is a feature this crate does not enable); `str::parse` of the CSV is exact.
+    let same = |a: f64, b: f64| (a - b).abs() <= f64::EPSILON * b.abs();
     for (row, root) in rows.iter().zip(roots) {
-        assert_eq!(row[0], root["re"].as_f64().unwrap());
-        assert_eq!(row[1], root["im"].as_f64().unwrap());
+        let (re, im) = (root["re"].as_f64().unwrap(), root["im"].as_f64().unwrap());
+        assert!(same(row[0], re) && same(row[1], im), "{row:?} vs {root}");
     }
 }
 
