@@ -45,7 +45,7 @@ pub struct Overrides {
     /// First-order filter bandwidth k (rad/s).
     #[arg(long, value_name = "RAD_PER_S", allow_hyphen_values = true)]
     pub bandwidth: Option<f64>,
-    /// Simulation horizon (s) (`delay critical`: of every search run, default 20 s).
+    /// Simulation horizon (s).
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub horizon: Option<f64>,
     /// Seed of the measurement noise.
@@ -81,6 +81,45 @@ impl Overrides {
         }
         v.extend(self.set.iter().cloned());
         v
+    }
+}
+
+/// Scenario overrides of `delay critical`: those of `run` less the input delay, which the
+/// search itself varies.
+#[derive(clap::Args, Clone, Default)]
+pub struct SearchOverrides {
+    /// Adaptive gain Γ.
+    #[arg(long, allow_hyphen_values = true)]
+    pub gamma: Option<f64>,
+    /// First-order filter bandwidth k (rad/s).
+    #[arg(long, value_name = "RAD_PER_S", allow_hyphen_values = true)]
+    pub bandwidth: Option<f64>,
+    /// Horizon of every search run (s) [default: 20].
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    pub horizon: Option<f64>,
+    /// Seed of the measurement noise.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Any scenario key, e.g. `--set controller.eps=0.05` (repeatable).
+    #[arg(
+        long = "set",
+        value_name = "KEY.PATH=VALUE",
+        allow_hyphen_values = true
+    )]
+    pub set: Vec<String>,
+}
+
+impl SearchOverrides {
+    /// The same overrides as those of `run` (no input delay).
+    pub fn to_overrides(&self) -> Overrides {
+        Overrides {
+            input_delay: None,
+            gamma: self.gamma,
+            bandwidth: self.bandwidth,
+            horizon: self.horizon,
+            seed: self.seed,
+            set: self.set.clone(),
+        }
     }
 }
 
@@ -227,7 +266,7 @@ enum DelayAction {
         #[arg(long)]
         json: bool,
         #[command(flatten)]
-        overrides: Overrides,
+        overrides: SearchOverrides,
     },
 }
 
@@ -274,7 +313,7 @@ fn main() -> ExitCode {
                 max_steps,
             },
             json,
-            &overrides,
+            &overrides.to_overrides(),
         ),
         Command::Analyze { action } => analyze_cmd::run(action),
         Command::Sweep(args) => sweep_cmd::sweep(args),

@@ -1,6 +1,7 @@
 //! The command line itself: completion scripts and man pages derived from the command
 //! definition, hints for misspelt presets, one clear message for a scenario of the wrong kind,
-//! each error reported once, flags only where they mean something, and default output folders.
+//! each error reported once, flags only where they mean something, default output folders, and
+//! the estimates figure a run writes.
 
 mod common;
 
@@ -173,6 +174,39 @@ fn a_scenario_error_is_printed_once() {
 fn help_lists_each_flag_once_and_only_meaningful_ones() {
     let critical = stdout(&["delay", "critical", "--help"]);
     assert_eq!(critical.matches("--horizon").count(), 1, "{critical}");
+    // the search varies the input delay itself
+    assert!(!critical.contains("--input-delay"), "{critical}");
+    for command in [
+        &["run"][..],
+        &["delay", "critical"],
+        &["sweep"],
+        &["analyze", "lti-margin"],
+        &["analyze", "spectrum"],
+        &["analyze", "hopf"],
+        &["analyze", "pade-bound"],
+        &["network", "conditions"],
+        &["graph", "info"],
+        &["model", "inspect"],
+        &["reproduce"],
+    ] {
+        let help = stdout(&[command, &["--help"]].concat());
+        // the flags the help defines: the first `--name` of each option line
+        let mut flags: Vec<&str> = help
+            .lines()
+            .filter_map(|l| {
+                let l = l.trim_start();
+                let l = l.strip_prefix('-').filter(|r| !r.starts_with('-')).map_or(l, |r| {
+                    r.split_once(", ").map_or(l, |(_, rest)| rest)
+                });
+                l.starts_with("--").then(|| l.split([' ', '=', '<']).next().unwrap_or(l))
+            })
+            .collect();
+        assert!(flags.len() >= 2, "{command:?}: no flags found in\n{help}");
+        let n = flags.len();
+        flags.sort_unstable();
+        flags.dedup();
+        assert_eq!(flags.len(), n, "{command:?} lists a flag twice:\n{help}");
+    }
     let margin = stdout(&["analyze", "lti-margin", "--help"]);
     for meaningless in ["--horizon", "--seed", "--gamma", "--input-delay"] {
         assert!(!margin.contains(meaningless), "{meaningless} in:\n{margin}");
@@ -219,4 +253,35 @@ fn default_output_folder_follows_the_file_name() {
             .join("out/ch4-unbounded/trajectory.csv")
             .is_file()
     );
+}
+
+/// The svg's `<text>` contents.
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|tag| {
+            let body = tag.split_once('>')?.1;
+            Some(body.split("</text>").next()?.trim().to_string())
+        })
+        .collect()
+}
+
+/// `estimates.svg` has one panel per estimate and channel, each axis with its unit, so that no
+/// estimate chattering across its projection ball covers another.
+#[test]
+fn estimates_get_one_panel_per_channel_with_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let o = lacs(&["run", "ship-sine", "--horizon", "0.5", "--out", out.to_str().unwrap()]);
+    assert_exit(&o, 0, "run ship-sine");
+    let texts = svg_texts(&std::fs::read_to_string(out.join("estimates.svg")).unwrap());
+    for i in 1..=3 {
+        for (title, axis) in [
+            (format!("Adaptive estimate θ̂{i} (gain on ‖r_t‖∞)"), format!("θ̂{i} (N m/(rad/s))")),
+            (format!("Adaptive estimate σ̂{i}"), format!("σ̂{i} (N m)")),
+        ] {
+            assert!(texts.contains(&title), "no panel `{title}` in {texts:?}");
+            assert!(texts.contains(&axis), "no axis `{axis}` in {texts:?}");
+        }
+    }
 }

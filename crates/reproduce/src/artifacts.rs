@@ -149,16 +149,30 @@ fn signal_panel(result: &SimResult, units: &SignalUnits, name: &str, title: &str
     Some(panel(title, axis_label(signal.symbol, &us), s))
 }
 
-/// The adaptive estimates, θ̂ and σ̂ in panels of their own (their units and magnitudes
-/// differ); none for a controller without them.
+/// The adaptive estimates, one panel per estimate and channel (θ̂1, θ̂2, …, then σ̂1, …):
+/// their units and magnitudes differ, and an estimate chattering across its projection ball
+/// would otherwise cover the others. None for a controller without them.
 pub fn estimates_panels(result: &SimResult, units: &SignalUnits) -> Vec<Panel> {
-    [
-        (THETA_HAT, "Adaptive estimate θ̂ (gain on ‖r_t‖∞)"),
-        (SIGMA_HAT, "Adaptive estimate σ̂"),
-    ]
-    .into_iter()
-    .filter_map(|(name, title)| signal_panel(result, units, name, title))
-    .collect()
+    let tr = &result.trajectory;
+    let mut panels = Vec::new();
+    for (name, what) in [
+        (THETA_HAT, "Adaptive estimate {} (gain on ‖r_t‖∞)"),
+        (SIGMA_HAT, "Adaptive estimate {}"),
+    ] {
+        let Some(signal) = tr.controller_signal(name) else {
+            continue;
+        };
+        for (i, c) in signal.columns.iter().enumerate() {
+            let symbol = format!("{}{}", signal.symbol, i + 1);
+            let unit = [units.signal_unit(name, i)];
+            panels.push(panel(
+                &what.replace("{}", &symbol),
+                axis_label(&symbol, &unit),
+                vec![series(String::new(), &tr.t, c, LineStyle::Solid)],
+            ));
+        }
+    }
+    panels
 }
 
 /// Title line of a run: scenario, delay, outcome.
@@ -172,7 +186,7 @@ pub fn run_title(scenario: &Scenario, result: &SimResult) -> String {
 }
 
 /// The four standard figures of a run: `(file name, figure)`; `estimates.svg` has one panel
-/// per estimate (none for a controller without estimates).
+/// per estimate and channel (none for a controller without estimates).
 pub fn run_figures(scenario: &Scenario, result: &SimResult) -> Vec<(String, Figure)> {
     let title = run_title(scenario, result);
     let units = SignalUnits::of(scenario);
