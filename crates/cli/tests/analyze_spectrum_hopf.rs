@@ -37,7 +37,15 @@ fn spectrum_json_at_gamma_800_tau_0_4_omega_10_gives_2_589_pm_4_267i_sorted() {
 fn spectrum_roots_csv_has_units_and_the_json_roots() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("roots");
-    let args = ["analyze", "spectrum", "scalar-l1", "--gamma", "800", "--tau", "0.4"];
+    let args = [
+        "analyze",
+        "spectrum",
+        "scalar-l1",
+        "--gamma",
+        "800",
+        "--tau",
+        "0.4",
+    ];
     let v = json(&lacs(&[&args[..], &["--json"]].concat()));
     let o = lacs(&[&args[..], &["--out", out.to_str().unwrap()]].concat());
     assert_exit(&o, 0, "spectrum --out");

@@ -120,7 +120,11 @@ fn graph_info_takes_a_network_preset() {
     }
     let o = lacs(&["graph", "info", "net-synk"]);
     assert_exit(&o, 2, "misspelt network preset");
-    assert!(stderr(&o).contains("did you mean `net-sync`?"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("did you mean `net-sync`?"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 /// A single-robot preset where a network is needed gets the converse message.
@@ -195,10 +199,12 @@ fn help_lists_each_flag_once_and_only_meaningful_ones() {
             .lines()
             .filter_map(|l| {
                 let l = l.trim_start();
-                let l = l.strip_prefix('-').filter(|r| !r.starts_with('-')).map_or(l, |r| {
-                    r.split_once(", ").map_or(l, |(_, rest)| rest)
-                });
-                l.starts_with("--").then(|| l.split([' ', '=', '<']).next().unwrap_or(l))
+                let l = l
+                    .strip_prefix('-')
+                    .filter(|r| !r.starts_with('-'))
+                    .map_or(l, |r| r.split_once(", ").map_or(l, |(_, rest)| rest));
+                l.starts_with("--")
+                    .then(|| l.split([' ', '=', '<']).next().unwrap_or(l))
             })
             .collect();
         assert!(flags.len() >= 2, "{command:?}: no flags found in\n{help}");
@@ -272,12 +278,22 @@ fn svg_texts(svg: &str) -> Vec<String> {
 fn estimates_get_one_panel_per_channel_with_units() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("o");
-    let o = lacs(&["run", "ship-sine", "--horizon", "0.5", "--out", out.to_str().unwrap()]);
+    let o = lacs(&[
+        "run",
+        "ship-sine",
+        "--horizon",
+        "0.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_exit(&o, 0, "run ship-sine");
     let texts = svg_texts(&std::fs::read_to_string(out.join("estimates.svg")).unwrap());
     for i in 1..=3 {
         for (title, axis) in [
-            (format!("Adaptive estimate θ̂{i} (gain on ‖r_t‖∞)"), format!("θ̂{i} (N m/(rad/s))")),
+            (
+                format!("Adaptive estimate θ̂{i} (gain on ‖r_t‖∞)"),
+                format!("θ̂{i} (N m/(rad/s))"),
+            ),
             (format!("Adaptive estimate σ̂{i}"), format!("σ̂{i} (N m)")),
         ] {
             assert!(texts.contains(&title), "no panel `{title}` in {texts:?}");

@@ -52,10 +52,10 @@ fn tour_commands(readme: &str) -> Vec<TourCommand> {
                 exit_code: 0,
                 expected: Vec::new(),
             });
-        } else if let Some(last) = commands.last_mut() {
-            if !line.trim().is_empty() {
-                last.expected.push(line.trim().to_string());
-            }
+        } else if let Some(last) = commands.last_mut()
+            && !line.trim().is_empty()
+        {
+            last.expected.push(line.trim().to_string());
         }
     }
     commands.retain(|c| !c.line.trim_start().starts_with('#'));
