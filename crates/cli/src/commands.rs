@@ -20,11 +20,11 @@ pub fn run(
     format: TableFormat,
     ov: &Overrides,
 ) -> Result<u8> {
-    let out = Some(out.unwrap_or_else(|| default_out_dir(scenario)));
+    let out_dir = out.unwrap_or_else(|| default_out_dir(scenario));
     let sc = match lacs_scenario::kind_of(scenario) {
         Kind::Network => {
             let sc = lacs_scenario::load_network(scenario, &crate::network_cmd::overrides(ov)?)?;
-            return crate::network_cmd::run(&sc, out, as_json, format);
+            return crate::network_cmd::run(&sc, &out_dir, as_json, format);
         }
         Kind::Robot => lacs_scenario::load(scenario, &ov.to_set_list())?,
     };
@@ -32,7 +32,6 @@ pub fn run(
     let record = lacs_analysis::run(&sc).context("building the closed loop")?;
     let wall = start.elapsed().as_secs_f64();
     let (res, metrics) = (&record.result, &record.metrics);
-    let out_dir = out.unwrap_or_else(|| default_out_dir(scenario));
     let dir = OutputDir::create(&out_dir)?;
     dir.write("trajectory.csv", trajectory_csv(&record, &sc)?.as_bytes())?;
     if format == TableFormat::Mat {

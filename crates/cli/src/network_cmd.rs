@@ -13,7 +13,7 @@ use lacs_reproduce::chapter6_7::{
 };
 use lacs_scenario::network::load_graph;
 use serde_json::json;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The two network command groups, flattened into the top-level command list.
 #[derive(Subcommand)]
@@ -215,17 +215,11 @@ fn opt_vec(v: &Option<Vec<f64>>) -> String {
 /// `lacs run` of a validated network scenario: writes trajectory.csv, metrics.json and SVG
 /// plots; exit 0 when the horizon is reached, 1 when the run stopped early (diverged, step-size
 /// collapse or step cap — results up to the stop are still written).
-pub fn run(
-    sc: &NetworkScenario,
-    out: Option<PathBuf>,
-    as_json: bool,
-    format: TableFormat,
-) -> Result<u8> {
+pub fn run(sc: &NetworkScenario, out_dir: &Path, as_json: bool, format: TableFormat) -> Result<u8> {
     let res = run_network(sc)?;
     let rep = serde_json::to_value(network_summary(&res, sc))?;
     let delay_s = rep["delay"]["max_link_s"].as_f64().unwrap_or(0.0);
-    let out_dir = out.unwrap_or_else(|| Path::new("out").join(&sc.name));
-    let dir = OutputDir::create(&out_dir)?;
+    let dir = OutputDir::create(out_dir)?;
     dir.write("trajectory.csv", network_trajectory_csv(&res)?.as_bytes())?;
     if format == TableFormat::Mat {
         dir.write("trajectory.mat", &network_trajectory_mat(&res)?)?;
