@@ -407,6 +407,9 @@ mod tests {
             .map(|&t| wide.label(t))
             .collect();
         assert_eq!(labels, ["10⁰", "10¹", "10²", "10³", "10⁴", "10⁵", "10⁶"]);
+        // a tick computed as −0 (e.g. −0.4 rounded) is 10⁰, not 10⁻⁰
+        assert_eq!(wide.label(-0.0), "10⁰");
+        assert_eq!(wide.label(-1e-12), "10⁰");
         let narrow = Scale::for_data(Some((0.0, 4.0)), true, 10);
         let labels: Vec<String> = narrow
             .major_ticks(10)
