@@ -300,4 +300,24 @@ fn estimates_get_one_panel_per_channel_with_units() {
             assert!(texts.contains(&axis), "no axis `{axis}` in {texts:?}");
         }
     }
+    // a baseline has neither estimates nor a predictor: no empty figures for them
+    let pd = dir.path().join("pd");
+    let o = lacs(&[
+        "run",
+        "ship-sine",
+        "--horizon",
+        "0.5",
+        "--set",
+        "controller.kind=pd",
+        "--set",
+        "controller.pd.kp=100",
+        "--set",
+        "controller.pd.kd=20",
+        "--out",
+        pd.to_str().unwrap(),
+    ]);
+    assert_exit(&o, 0, "run ship-sine with the PD baseline");
+    assert!(pd.join("outputs.svg").is_file() && pd.join("controls.svg").is_file());
+    assert!(!pd.join("estimates.svg").exists());
+    assert!(!pd.join("prediction_error.svg").exists());
 }

@@ -185,8 +185,9 @@ pub fn run_title(scenario: &Scenario, result: &SimResult) -> String {
     )
 }
 
-/// The four standard figures of a run: `(file name, figure)`; `estimates.svg` has one panel
-/// per estimate and channel (none for a controller without estimates).
+/// The standard figures of a run: `(file name, figure)`: `outputs.svg`, `controls.svg`, and
+/// for a controller with a predictor and estimates `prediction_error.svg` and `estimates.svg`
+/// (one panel per estimate and channel); a baseline without them gets no empty figure.
 pub fn run_figures(scenario: &Scenario, result: &SimResult) -> Vec<(String, Figure)> {
     let title = run_title(scenario, result);
     let units = SignalUnits::of(scenario);
@@ -199,15 +200,21 @@ pub fn run_figures(scenario: &Scenario, result: &SimResult) -> Vec<(String, Figu
             },
         )
     };
-    vec![
+    let mut figures = vec![
         figure("outputs.svg", vec![outputs_panel(result, &units)]),
         figure("controls.svg", vec![controls_panel(result, &units)]),
-        figure(
+    ];
+    if result.trajectory.controller_signal(R_TILDE).is_some() {
+        figures.push(figure(
             "prediction_error.svg",
             vec![prediction_error_panel(result, &units)],
-        ),
-        figure("estimates.svg", estimates_panels(result, &units)),
-    ]
+        ));
+    }
+    let estimates = estimates_panels(result, &units);
+    if !estimates.is_empty() {
+        figures.push(figure("estimates.svg", estimates));
+    }
+    figures
 }
 
 /// Peak-to-peak of the largest channel's tracking error y − y_d on the window [t0, t1) (0 when
