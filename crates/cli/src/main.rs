@@ -94,7 +94,7 @@ pub struct SearchOverrides {
     /// First-order filter bandwidth k (rad/s).
     #[arg(long, value_name = "RAD_PER_S", allow_hyphen_values = true)]
     pub bandwidth: Option<f64>,
-    /// Horizon of every search run (s) [default: 20].
+    /// Horizon of every search run (s); default 20 s.
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub horizon: Option<f64>,
     /// Seed of the measurement noise.
