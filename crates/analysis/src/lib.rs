@@ -2,6 +2,7 @@
 //! parallel, resumable, shardable parameter sweeps of both.
 
 pub mod chapter2_bounds;
+pub mod columns;
 pub mod critical_delay;
 pub mod dde_reports;
 pub mod dde_spectrum;

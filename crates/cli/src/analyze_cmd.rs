@@ -154,7 +154,7 @@ fn spectrum_cmd(args: SpectrumArgs) -> Result<u8> {
             roots.iter().map(|r| r.im).collect(),
             roots.iter().map(|r| r.residual).collect(),
         ];
-        let header = ["re", "im", "residual"].map(String::from);
+        let header = ["re_1_s", "im_rad_s", "residual"].map(String::from);
         out.write("roots.csv", write_columns(&header, &cols)?.as_bytes())?;
         let fig = Figure {
             title: format!("Characteristic roots of {}", sys.name),
@@ -176,7 +176,7 @@ fn spectrum_cmd(args: SpectrumArgs) -> Result<u8> {
         println!("{} — rightmost characteristic roots", sys.name);
         println!(
             "{:>14} {:>14} {:>10}",
-            "Re λ [1/s]", "Im λ [rad/s]", "residual"
+            "Re λ (1/s)", "Im λ (rad/s)", "residual"
         );
         for r in &roots {
             // a collocation eigenvalue far from the origin may not be refined to a root
@@ -248,9 +248,14 @@ fn hopf(args: HopfArgs) -> Result<u8> {
     let line = study.line.as_ref().map(|l| (l.at, &l.cuts, &l.intervals));
     let out = OutputDir::create(&args.out)?;
     out.write("branches.csv", branches_csv(name, branches).as_bytes())?;
+    let axis = match name.as_str() {
+        "gamma" => "Γ".to_string(),
+        "omega" => "ω (rad/s)".to_string(),
+        other => other.to_string(),
+    };
     let mut panels = vec![branches_panel(
         &format!("Hopf curves of {}", sys.name),
-        name,
+        &axis,
         &[(String::new(), branches.clone())],
         log_param,
     )];
@@ -326,9 +331,9 @@ fn hopf(args: HopfArgs) -> Result<u8> {
     Ok(0)
 }
 
-/// `branch,<param>,tau,omega_hopf`, one row per continuation point.
+/// `branch,<param>,tau_s,omega_hopf_rad_s`, one row per continuation point.
 fn branches_csv(param: &str, branches: &[Branch]) -> String {
-    let mut s = format!("branch,{param},tau,omega_hopf\n");
+    let mut s = format!("branch,{param},tau_s,omega_hopf_rad_s\n");
     for (i, b) in branches.iter().enumerate() {
         for (p, tau, om) in &b.points {
             s.push_str(&format!(

@@ -64,17 +64,22 @@ pub struct NetworkRun {
 }
 
 impl NetworkRun {
-    /// The run as named columns, in the order of the network `trajectory.csv`: `t_s`,
-    /// `q_d<j>`, then per arm i `arm<i>_q<j>`, `arm<i>_r<j>`, `arm<i>_u<j>` (1-based).
+    /// The run as named columns, in the order of the network `trajectory.csv`, each name ending
+    /// in its unit: `t_s`, `q_d<j>_rad`, then per arm i `arm<i>_q<j>_rad`, `arm<i>_r<j>_rad_s`,
+    /// `arm<i>_u<j>_N_m` (1-based).
     pub fn columns(&self) -> Vec<(String, &[f64])> {
         let mut cols: Vec<(String, &[f64])> = vec![("t_s".to_string(), &self.t)];
         for (k, c) in self.q_d.iter().enumerate() {
-            cols.push((format!("q_d{}", k + 1), c));
+            cols.push((format!("q_d{}_rad", k + 1), c));
         }
         for i in 0..self.q.len() {
-            for (name, data) in [("q", &self.q[i]), ("r", &self.r[i]), ("u", &self.u[i])] {
+            for (name, unit, data) in [
+                ("q", "rad", &self.q[i]),
+                ("r", "rad_s", &self.r[i]),
+                ("u", "N_m", &self.u[i]),
+            ] {
                 for (k, c) in data.iter().enumerate() {
-                    cols.push((format!("arm{}_{name}{}", i + 1, k + 1), c));
+                    cols.push((format!("arm{}_{name}{}_{unit}", i + 1, k + 1), c));
                 }
             }
         }
