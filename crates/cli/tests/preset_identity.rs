@@ -12,7 +12,8 @@
 //! column names took their units (`y1` → `y1_rad`), every entry's fingerprint and length were
 //! rewritten with the data rows checked byte-identical to the runs before; when the consensus
 //! and leader presets moved to k = 2π·20 rad/s (the reading under which they reach their
-//! horizon), their entries were recorded anew.
+//! horizon), their entries were recorded anew. When the zero-pre-history consensus prediction
+//! joined the network metrics, its key was added to their entries, every other value unchanged.
 
 mod common;
 

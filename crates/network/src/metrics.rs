@@ -173,13 +173,13 @@ pub fn network_metrics(
             // t = 0 over the pre-history and at the consensus α, where it is α (lᵀ1 + Σ l_i T_ij).
             let weights = graph.left_null_vector().map(|l| {
                 let mut w: Vec<f64> = l.clone();
-                let mut total: f64 = l.iter().sum();
                 for (i, li) in l.iter().enumerate() {
                     for link in links.incoming(i) {
                         w[link.from] += li * link.delay.mean();
-                        total += li * link.delay.mean();
                     }
                 }
+                // Σ w = lᵀ1 + Σ_i l_i Σ_{j∈S_i} T_ij
+                let total: f64 = w.iter().sum();
                 (l, w, total)
             });
             let weighted = |w: &[f64], total: f64| -> Vec<f64> {

@@ -64,7 +64,8 @@ fn fig7_1a_threshold_is_set_by_the_real_laplacian_mode() {
     }
 }
 
-/// The Sec 6.9 consensus controller (Γ = 1e5, k = 20 rad/s, fig7-1a) on four banks of unit-free
+/// The Sec 6.9 consensus controller at k = 20 rad/s (Γ = 1e5, fig7-1a; the preset runs at
+/// 2π·20 rad/s) on four banks of unit-free
 /// double integrators I q̈ = u, platform still, from the Table 6.1 angles.
 fn double_integrators(inertia: f64, delay_s: f64, horizon_s: f64) -> NetworkResult {
     double_integrators_with(inertia, delay_s, horizon_s, "initial")
@@ -83,6 +84,7 @@ fn double_integrators_with(
             format!("delay.communication_s={delay_s}"),
             format!("simulation.horizon_s={horizon_s}"),
             format!("delay.pre_history={pre_history}"),
+            "controller.bandwidth_rad_s=20".to_string(),
         ],
     )
     .unwrap();

@@ -48,7 +48,8 @@ fn syntax_error_has_line_and_column() {
     assert_eq!(e.line, line_of(&text, "gamma = ="));
     assert!(e.column > 0);
     assert_eq!(e.source_name, "test.toml");
-    assert!(e.to_string().starts_with("test.toml:"));
+    let at = format!("test.toml:{}:{}", e.line, e.column);
+    assert!(e.to_string().contains(&at), "{e}");
 }
 
 #[test]
