@@ -6,6 +6,7 @@ mod commands;
 mod lti_margin_cmd;
 mod network_cmd;
 mod pade_cmd;
+mod signals;
 mod sweep_cmd;
 mod sweep_plot;
 
@@ -208,6 +209,7 @@ enum DelayAction {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    signals::clean_up_on_termination();
     let result = match cli.command {
         Command::Run {
             scenario,

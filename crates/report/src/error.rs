@@ -28,6 +28,22 @@ pub enum ReportError {
         path: PathBuf,
     },
 
+    /// The output directory carries the lacs marker but holds entries its marker does not list
+    /// (files someone else put there), so it is left alone.
+    #[error(
+        "refusing to replace {path}: it holds {} lacs did not write ({}); move {} elsewhere or \
+         choose another output path",
+        if files.len() == 1 { "an entry" } else { "entries" },
+        list_some(files),
+        if files.len() == 1 { "it" } else { "them" }
+    )]
+    ForeignFiles {
+        /// The output directory.
+        path: PathBuf,
+        /// The entries lacs did not write, relative to `path` (directories end in `/`).
+        files: Vec<String>,
+    },
+
     /// An output path has no final component to name the directory by (e.g. `/` or `..`).
     #[error("output path {path} does not name a directory (it needs a final file name)")]
     NoDirectoryName {
@@ -37,7 +53,7 @@ pub enum ReportError {
 
     /// A file name inside an output directory is not a plain relative path.
     #[error(
-        "invalid output file name {name:?}: use a relative path without `..`, not the marker `.lacs-output`"
+        "invalid output file name {name:?}: use a relative path without `..` or line breaks, not the marker `.lacs-output`"
     )]
     InvalidFileName {
         /// The name given.
@@ -108,6 +124,21 @@ pub enum ReportError {
         /// Why it cannot be inlined.
         reason: &'static str,
     },
+}
+
+/// The first few names of `names`, comma-separated, with a count of the rest.
+fn list_some(names: &[String]) -> String {
+    const SHOWN: usize = 8;
+    let mut text = names
+        .iter()
+        .take(SHOWN)
+        .map(String::as_str)
+        .collect::<Vec<_>>()
+        .join(", ");
+    if names.len() > SHOWN {
+        text.push_str(&format!(" and {} more", names.len() - SHOWN));
+    }
+    text
 }
 
 impl ReportError {

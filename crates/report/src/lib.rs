@@ -3,7 +3,8 @@
 //! It renders figures to SVG ([`render_svg`]), builds the self-contained HTML page that sets the
 //! dissertation's numbers beside ours ([`html::claims_page`]), formats CSV tables
 //! ([`csv_out::write_columns`]) and writes all of it into an output directory that appears
-//! atomically ([`output::OutputDir`]). It knows nothing about control: callers hand it plain
+//! atomically ([`output::OutputDir`]) or file by file ([`output::MarkedDir`]), replacing only
+//! files it wrote. It knows nothing about control: callers hand it plain
 //! numbers and text.
 //!
 //! What is hand-written here, and why:
@@ -21,7 +22,9 @@
 //! - The CSV writer is ours rather than the `csv` crate's, because the byte-exact float format
 //!   (shortest round trip, `inf`/`NaN` spelled one way) is the point of it and is a dozen lines.
 //! - The output directory's atomic rename is ours: no crate in the dependency list does
-//!   "write into a hidden sibling, then swap it in only if the old one is ours".
+//!   "write into a hidden sibling, then swap it in only if the old one is ours", and none records
+//!   which files are ours or removes the temporaries of killed processes (checked with
+//!   `kill(pid, 0)` through `libc`).
 
 pub mod csv_out;
 mod error;

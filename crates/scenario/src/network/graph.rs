@@ -139,9 +139,18 @@ pub fn load_graph(preset_or_path: &str) -> Result<Digraph, ScenarioError> {
             ),
         )
     })?;
+    parse_graph(preset_or_path, &text)
+}
+
+/// A graph from graph-file text (top-level `edges`, optional `nodes`, `leader`) or network
+/// scenario text (its `[graph]` table); `source_name` names it in errors.
+///
+/// # Errors
+/// A [`ScenarioError`] naming the source, line and key.
+pub fn parse_graph(source_name: &str, text: &str) -> Result<Digraph, ScenarioError> {
     let cx = Ctx {
-        source: preset_or_path,
-        text: &text,
+        source: source_name,
+        text,
     };
     let root = document::parse(&cx)?;
     if root.get_ref().contains_key("graph") {

@@ -1,0 +1,323 @@
+//! Faults: `lacs run`, `lacs sweep` and `lacs reproduce` stopped by kill -9 or SIGTERM at seeded
+//! random moments. After each stop: no output directory looks complete without being byte-equal
+//! to an uninterrupted run's, SIGTERM leaves no temporary, kill -9's temporaries are removed by
+//! the next run, and a resumed sweep writes the same bytes as one never interrupted.
+#![cfg(unix)]
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
+
+use std::os::unix::process::ExitStatusExt as _;
+
+/// Stops per command and signal.
+const STOPS: usize = 20;
+
+/// Seed of the stop moments.
+const SEED: u64 = 0x5eed_fa17;
+
+/// The moments are drawn uniformly from [0, LATE · duration of an uninterrupted run], so a few
+/// runs finish before the signal.
+const LATE: f64 = 1.1;
+
+/// Uninterrupted runs per command: the reference files and the duration the moments scale with.
+const REFERENCE_RUNS: usize = 3;
+
+/// splitmix64: a small seeded generator, enough to spread the stop moments.
+struct Rng(u64);
+
+impl Rng {
+    /// A number uniform in [0, 1).
+    fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// One command under test: its arguments (with `OUT` standing for the output path) and the files
+/// that must match an uninterrupted run.
+struct Case {
+    /// A name for messages.
+    name: &'static str,
+    /// Arguments; `OUT` is replaced by the output path.
+    args: &'static [&'static str],
+    /// Arguments added to continue after a stop (`--resume` for a sweep).
+    resume: &'static [&'static str],
+    /// The output directory is written atomically as a whole (run, reproduce) rather than point
+    /// by point (sweep: then only the final results are compared).
+    atomic: bool,
+}
+
+/// Files of a sweep directory that an uninterrupted sweep and a resumed one write identically
+/// (`timing.json` holds wall-clock times, `points.jsonl` is in completion order).
+const SWEEP_RESULTS: &[&str] = &["results.csv", "results.json", "sweep.svg", "sweep.json"];
+
+const CASES: &[Case] = &[
+    Case {
+        name: "run",
+        args: &["run", "ship-sine", "--horizon", "1", "--out", "OUT"],
+        resume: &[],
+        atomic: true,
+    },
+    Case {
+        name: "sweep",
+        args: &[
+            "sweep",
+            "ship-sine",
+            "--param",
+            "gamma=1..100:log:6",
+            "--metric",
+            "rmsd",
+            "--horizon",
+            "0.5",
+            "--quiet",
+            "--out",
+            "OUT",
+        ],
+        resume: &["--resume"],
+        atomic: false,
+    },
+    Case {
+        name: "reproduce",
+        args: &["reproduce", "--quick", "--only", "fig2.3", "--out", "OUT"],
+        resume: &[],
+        atomic: true,
+    },
+];
+
+/// What the stops of one command and signal gave.
+#[derive(Debug, Default)]
+struct Tally {
+    /// The command finished before the signal arrived.
+    finished: usize,
+    /// The signal stopped it.
+    stopped: usize,
+    /// Stops after which the output directory was in place (and byte-equal to the reference).
+    complete_output: usize,
+    /// Stops that left temporaries behind (kill -9 only), all removed by the next run.
+    temporaries_left: usize,
+}
+
+/// The `lacs` command for `case`, writing to `out`, with `extra` arguments.
+fn command(case: &Case, out: &Path, extra: &[&str]) -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_lacs"));
+    for a in case.args {
+        if *a == "OUT" {
+            cmd.arg(out);
+        } else {
+            cmd.arg(a);
+        }
+    }
+    cmd.args(extra)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null());
+    cmd
+}
+
+/// Every file under `dir` with its bytes, by relative path (empty if `dir` is absent).
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    fn walk(root: &Path, dir: &Path, into: &mut BTreeMap<PathBuf, Vec<u8>>) {
+        let Ok(entries) = fs::read_dir(dir) else {
+            return;
+        };
+        for e in entries.map(Result::unwrap) {
+            let path = e.path();
+            if e.file_type().unwrap().is_dir() {
+                walk(root, &path, into);
+            } else {
+                let rel = path.strip_prefix(root).unwrap().to_owned();
+                into.insert(rel, fs::read(&path).unwrap());
+            }
+        }
+    }
+    let mut files = BTreeMap::new();
+    walk(dir, dir, &mut files);
+    files
+}
+
+/// The sweep files compared between runs.
+fn sweep_results(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    snapshot(dir)
+        .into_iter()
+        .filter(|(p, _)| SWEEP_RESULTS.iter().any(|r| p == Path::new(r)))
+        .collect()
+}
+
+/// Names of the temporaries (`.NAME.tmp-PID-N…`) directly inside `dir`.
+fn temporaries(dir: &Path) -> Vec<String> {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    entries
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.') && n.contains(".tmp"))
+        .collect()
+}
+
+/// Sends `signal` to the process `pid`.
+fn send(pid: u32, signal: i32) {
+    let pid = libc::pid_t::try_from(pid).unwrap();
+    // SAFETY: kill has no memory effects; the child has not been waited for, so the id is ours.
+    let status = unsafe { libc::kill(pid, signal) };
+    assert_eq!(
+        status,
+        0,
+        "kill failed: {}",
+        std::io::Error::last_os_error()
+    );
+}
+
+/// Starts the command, sends `signal` after `delay`, and returns how it ended.
+fn stop_after(mut cmd: Command, delay: Duration, signal: i32) -> ExitStatus {
+    let mut child = cmd.spawn().unwrap();
+    let deadline = Instant::now() + delay;
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            return status;
+        }
+        let now = Instant::now();
+        if now >= deadline {
+            break;
+        }
+        std::thread::sleep((deadline - now).min(Duration::from_millis(2)));
+    }
+    send(child.id(), signal);
+    child.wait().unwrap()
+}
+
+/// Uninterrupted runs of `case` into `root/reference-<k>/out`, which must agree; returns the
+/// files to compare and the shortest duration (the first run pays for cold caches).
+fn reference(case: &Case, root: &Path) -> (BTreeMap<PathBuf, Vec<u8>>, Duration) {
+    let mut shortest = Duration::MAX;
+    let mut expected = None;
+    for k in 0..REFERENCE_RUNS {
+        let out = root.join(format!("reference-{k}")).join("out");
+        let start = Instant::now();
+        let status = command(case, &out, &[]).status().unwrap();
+        shortest = shortest.min(start.elapsed());
+        assert!(
+            status.success(),
+            "{}: reference run failed: {status}",
+            case.name
+        );
+        let files = if case.atomic {
+            snapshot(&out)
+        } else {
+            sweep_results(&out)
+        };
+        assert!(!files.is_empty());
+        let first = expected.get_or_insert_with(|| files.clone());
+        assert_eq!(first, &files, "{}: uninterrupted runs differ", case.name);
+    }
+    (expected.unwrap_or_default(), shortest)
+}
+
+/// Stops `case` `STOPS` times with `signal` and checks the invariants after each stop.
+fn stop_repeatedly(case: &Case, signal: i32, rng: &mut Rng, root: &Path) -> Tally {
+    let (expected, duration) = reference(case, root);
+    let mut tally = Tally::default();
+    for stop in 0..STOPS {
+        let parent = root.join(format!("stop-{stop}"));
+        let out = parent.join("out");
+        let delay = duration.mul_f64(LATE * rng.unit());
+        let status = stop_after(command(case, &out, &[]), delay, signal);
+        let context = format!("{} stopped by signal {signal} after {delay:?}", case.name);
+        if status.success() {
+            tally.finished += 1;
+        } else {
+            tally.stopped += 1;
+            let by_handler = status.code() == Some(128 + signal);
+            let by_signal = status.signal() == Some(signal);
+            assert!(by_handler || by_signal, "{context}: ended with {status}");
+            if signal == libc::SIGKILL {
+                assert!(by_signal, "{context}: ended with {status}");
+            }
+        }
+
+        // Nothing looks complete that is not.
+        if case.atomic {
+            if out.exists() {
+                tally.complete_output += 1;
+                assert_eq!(
+                    snapshot(&out),
+                    expected,
+                    "{context}: a partial output is in place"
+                );
+            }
+        } else {
+            let results = sweep_results(&out);
+            if results.contains_key(Path::new("results.csv")) {
+                tally.complete_output += 1;
+                assert_eq!(results, expected, "{context}: partial sweep results");
+            }
+        }
+
+        // SIGTERM cleans up at once; kill -9 leaves it to the next run.
+        let left = temporaries(&parent);
+        if signal == libc::SIGKILL {
+            tally.temporaries_left += usize::from(!left.is_empty());
+        } else {
+            assert!(left.is_empty(), "{context}: temporaries {left:?} left");
+        }
+
+        let status = command(case, &out, case.resume).status().unwrap();
+        assert!(status.success(), "{context}: the next run failed: {status}");
+        let again = if case.atomic {
+            snapshot(&out)
+        } else {
+            sweep_results(&out)
+        };
+        assert_eq!(again, expected, "{context}: the next run differs");
+        let left = temporaries(&parent);
+        assert!(left.is_empty(), "{context}: the next run left {left:?}");
+        if !case.atomic {
+            let inside = temporaries(&out);
+            assert!(inside.is_empty(), "{context}: {inside:?} in the sweep");
+        }
+    }
+    tally
+}
+
+#[test]
+fn kill_9_and_sigterm_at_random_moments_leave_no_false_or_stale_output() {
+    let root = tempfile::tempdir().unwrap();
+    let tallies: Vec<(String, Tally)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = CASES
+            .iter()
+            .enumerate()
+            .map(|(k, case)| {
+                let root = root.path().join(case.name);
+                scope.spawn(move || {
+                    let mut rng = Rng(SEED + k as u64);
+                    [("kill -9", libc::SIGKILL), ("SIGTERM", libc::SIGTERM)]
+                        .into_iter()
+                        .map(|(label, signal)| {
+                            let tally = stop_repeatedly(case, signal, &mut rng, &root.join(label));
+                            (format!("{} / {label}", case.name), tally)
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap())
+            .collect()
+    });
+    for (name, tally) in &tallies {
+        eprintln!("{name}: {tally:?}");
+        assert_eq!(tally.finished + tally.stopped, STOPS);
+        assert!(
+            tally.stopped >= STOPS / 4,
+            "{name}: only {} of {STOPS} runs were stopped; the moments miss the work",
+            tally.stopped
+        );
+    }
+}
