@@ -51,6 +51,10 @@ def main() -> None:
             save("expression", s.encode())
     for path in sorted(ROOT.glob("crates/*/tests/data/*.urdf")):
         save("urdf", path.read_bytes())
+    # URDF text written inline in the tests and sources (raw strings r#"<robot …</robot>"#).
+    for path in sorted(ROOT.glob("crates/*/**/*.rs")):
+        for robot in re.findall(r'r#"(<robot.*?</robot>)"#', path.read_text(), re.S):
+            save("urdf", robot.encode())
     for path in sorted((ROOT / "docs").glob("*.md")):
         for block in re.findall(r"```toml\n(.*?)```", path.read_text(), re.S):
             if re.search(r"^edges\s*=", block, re.M):
