@@ -20,7 +20,8 @@
 //!   back and only the missing points are computed; a torn last line (a crash mid-write) is dropped
 //!   and its point recomputed.
 //! - `results.csv`, `results.json`: every point of the shard in index order, written atomically
-//!   (temporary file + rename) once all of them are finished. They hold no wall-clock or
+//!   (temporary file + rename) once all of them are finished, `results.json` first: a
+//!   `results.csv` in place means a finished sweep. They hold no wall-clock or
 //!   thread-dependent value, so they are byte-identical whatever the thread count, however often
 //!   the sweep was interrupted, and — through [`merge`] — however it was sharded.
 //!
@@ -1226,15 +1227,17 @@ struct ResultsJson<'a> {
     rows: Vec<Row<'a>>,
 }
 
-/// Writes `results.csv` and `results.json` of the given points, in index order.
+/// Writes `results.json` and then `results.csv` of the given points, in index order: each file
+/// atomically, and `results.csv` last, so that a sweep stopped in between never shows a
+/// `results.csv` without its `results.json` (`results.csv` marks a finished sweep).
 fn write_results(
     dir: &Path,
     spec: &SweepSpec,
     points: &BTreeMap<usize, Vec<Cell>>,
 ) -> Result<(), SweepError> {
     let (csv, json) = results_files(spec, points)?;
-    write_atomic(dir, RESULTS_CSV, csv.as_bytes())?;
     write_atomic(dir, RESULTS_JSON, &json)?;
+    write_atomic(dir, RESULTS_CSV, csv.as_bytes())?;
     Ok(())
 }
 

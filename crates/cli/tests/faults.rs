@@ -2,6 +2,10 @@
 //! random moments. After each stop: no output directory looks complete without being byte-equal
 //! to an uninterrupted run's, SIGTERM leaves no temporary, kill -9's temporaries are removed by
 //! the next run, and a resumed sweep writes the same bytes as one never interrupted.
+//!
+//! A sweep directory is finished once its `results.csv` is in place (`results.json` is written
+//! before it); the figure `sweep.svg` is drawn from `results.json` afterwards, so a stop in
+//! between leaves a finished sweep without its figure, which `--resume` draws.
 #![cfg(unix)]
 
 use std::collections::BTreeMap;
@@ -58,6 +62,12 @@ struct Case {
 /// (`timing.json` holds wall-clock times, `points.jsonl` is in completion order).
 const SWEEP_RESULTS: &[&str] = &["results.csv", "results.json", "sweep.svg", "sweep.json"];
 
+/// The file whose presence marks a finished sweep.
+const SWEEP_FINISHED: &str = "results.csv";
+
+/// The sweep's figure, drawn after the results are in place.
+const SWEEP_FIGURE: &str = "sweep.svg";
+
 const CASES: &[Case] = &[
     Case {
         name: "run",
@@ -100,6 +110,8 @@ struct Tally {
     stopped: usize,
     /// Stops after which the output directory was in place (and byte-equal to the reference).
     complete_output: usize,
+    /// Sweeps stopped after their results were in place but before their figure was drawn.
+    figure_missing: usize,
     /// Stops that left temporaries behind (kill -9 only), all removed by the next run.
     temporaries_left: usize,
 }
@@ -140,6 +152,32 @@ fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     let mut files = BTreeMap::new();
     walk(dir, dir, &mut files);
     files
+}
+
+/// Panics with the names of the files that are missing, extra or different if `actual` is not
+/// `expected`.
+fn assert_same(
+    actual: &BTreeMap<PathBuf, Vec<u8>>,
+    expected: &BTreeMap<PathBuf, Vec<u8>>,
+    context: &str,
+) {
+    let missing: Vec<_> = expected
+        .keys()
+        .filter(|p| !actual.contains_key(*p))
+        .collect();
+    let extra: Vec<_> = actual
+        .keys()
+        .filter(|p| !expected.contains_key(*p))
+        .collect();
+    let different: Vec<_> = actual
+        .iter()
+        .filter(|(p, bytes)| expected.get(*p).is_some_and(|e| e != *bytes))
+        .map(|(p, _)| p)
+        .collect();
+    assert!(
+        missing.is_empty() && extra.is_empty() && different.is_empty(),
+        "{context}: missing {missing:?}, extra {extra:?}, different {different:?}"
+    );
 }
 
 /// The sweep files compared between runs.
@@ -245,17 +283,39 @@ fn stop_repeatedly(case: &Case, signal: i32, rng: &mut Rng, root: &Path) -> Tall
         if case.atomic {
             if out.exists() {
                 tally.complete_output += 1;
-                assert_eq!(
-                    snapshot(&out),
-                    expected,
-                    "{context}: a partial output is in place"
+                assert_same(
+                    &snapshot(&out),
+                    &expected,
+                    &format!("{context}: a partial output is in place"),
                 );
             }
         } else {
             let results = sweep_results(&out);
-            if results.contains_key(Path::new("results.csv")) {
+            if results.contains_key(Path::new(SWEEP_FINISHED)) {
                 tally.complete_output += 1;
-                assert_eq!(results, expected, "{context}: partial sweep results");
+                let mut expected = expected.clone();
+                if !results.contains_key(Path::new(SWEEP_FIGURE)) {
+                    tally.figure_missing += 1;
+                    expected.remove(Path::new(SWEEP_FIGURE));
+                }
+                assert_same(
+                    &results,
+                    &expected,
+                    &format!("{context}: partial sweep results"),
+                );
+            } else {
+                // An unfinished sweep: its header, and perhaps the results.json written just
+                // before the stop; whatever is there is whole, and no figure yet.
+                assert!(
+                    !results.contains_key(Path::new(SWEEP_FIGURE)),
+                    "{context}: {SWEEP_FIGURE} without {SWEEP_FINISHED}"
+                );
+                let expected: BTreeMap<_, _> = expected
+                    .iter()
+                    .filter(|(p, _)| results.contains_key(*p))
+                    .map(|(p, b)| (p.clone(), b.clone()))
+                    .collect();
+                assert_same(&results, &expected, &format!("{context}: unfinished sweep"));
             }
         }
 
@@ -274,7 +334,11 @@ fn stop_repeatedly(case: &Case, signal: i32, rng: &mut Rng, root: &Path) -> Tall
         } else {
             sweep_results(&out)
         };
-        assert_eq!(again, expected, "{context}: the next run differs");
+        assert_same(
+            &again,
+            &expected,
+            &format!("{context}: the next run differs"),
+        );
         let left = temporaries(&parent);
         assert!(left.is_empty(), "{context}: the next run left {left:?}");
         if !case.atomic {
