@@ -1098,9 +1098,14 @@ fn to_pretty_json<T: Serialize>(v: &T) -> Result<Vec<u8>, SweepError> {
     Ok(s.into_bytes())
 }
 
+/// The temporary file through which [`write_atomic`] writes `dir/name`: `dir/.name.tmp`.
+pub fn atomic_temporary(dir: &Path, name: &str) -> PathBuf {
+    dir.join(format!(".{name}.tmp"))
+}
+
 /// Writes `dir/name` atomically: a temporary file in `dir`, synced, then renamed over the target.
 pub fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> Result<PathBuf, SweepError> {
-    let tmp = dir.join(format!(".{name}.tmp"));
+    let tmp = atomic_temporary(dir, name);
     let target = dir.join(name);
     let mut f = File::create(&tmp).map_err(io_err(&tmp))?;
     f.write_all(bytes)

@@ -5,8 +5,8 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS};
 use lacs_analysis::sweep::{
-    Metric, MetricSpec, Param, Progress, RESULTS_CSV, RESULTS_JSON, RunOptions, Shard, Sweep,
-    merge, write_atomic,
+    HEADER_FILE, Metric, MetricSpec, Param, Progress, RESULTS_CSV, RESULTS_JSON, RunOptions, Shard,
+    Sweep, atomic_temporary, merge, write_atomic,
 };
 use serde_json::json;
 use std::io::IsTerminal;
@@ -114,7 +114,22 @@ pub fn sweep(args: SweepArgs) -> Result<u8> {
     }
 }
 
+/// The files a sweep writes into `dir` through a fixed temporary ([`atomic_temporary`]): their
+/// temporaries are removed on SIGINT, SIGTERM or SIGHUP.
+fn remove_temporaries_on_termination(dir: &Path) {
+    for name in [
+        HEADER_FILE,
+        RESULTS_JSON,
+        RESULTS_CSV,
+        "timing.json",
+        crate::sweep_plot::SWEEP_SVG,
+    ] {
+        lacs_report::output::remove_on_termination(atomic_temporary(dir, name));
+    }
+}
+
 fn merge_dirs(out: &Path, dirs: &[PathBuf]) -> Result<u8> {
+    remove_temporaries_on_termination(out);
     let rep = merge(out, dirs)?;
     crate::sweep_plot::write_sweep_plot(out)?;
     println!(
@@ -153,6 +168,7 @@ fn run(a: SweepRunArgs) -> Result<u8> {
         };
         Path::new("out").join("sweep").join(leaf)
     });
+    remove_temporaries_on_termination(&dir);
     let bar = if a.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {

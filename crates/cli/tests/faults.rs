@@ -26,6 +26,11 @@ const SEED: u64 = 0x5eed_fa17;
 /// runs finish before the signal.
 const LATE: f64 = 1.1;
 
+/// Every other stop is counted from the moment the command starts writing its output (the first
+/// temporary appears) and lands within this window after it: moments drawn over the whole run
+/// rarely hit the short writing phase, where kill -9 leaves temporaries behind.
+const WRITE_WINDOW: Duration = Duration::from_millis(40);
+
 /// Uninterrupted runs per command: the reference files and the duration the moments scale with.
 const REFERENCE_RUNS: usize = 3;
 
@@ -56,6 +61,9 @@ struct Case {
     /// The output directory is written atomically as a whole (run, reproduce) rather than point
     /// by point (sweep: then only the final results are compared).
     atomic: bool,
+    /// Part of the name of the temporary that shows the command writing its result (the stops
+    /// timed from writing count from its appearance).
+    writing: &'static str,
 }
 
 /// Files of a sweep directory that an uninterrupted sweep and a resumed one write identically
@@ -74,6 +82,7 @@ const CASES: &[Case] = &[
         args: &["run", "ship-sine", "--horizon", "1", "--out", "OUT"],
         resume: &[],
         atomic: true,
+        writing: ".out.tmp",
     },
     Case {
         name: "sweep",
@@ -92,12 +101,14 @@ const CASES: &[Case] = &[
         ],
         resume: &["--resume"],
         atomic: false,
+        writing: ".results.json.tmp",
     },
     Case {
         name: "reproduce",
         args: &["reproduce", "--quick", "--only", "fig2.3", "--out", "OUT"],
         resume: &[],
         atomic: true,
+        writing: ".out.tmp",
     },
 ];
 
@@ -108,6 +119,8 @@ struct Tally {
     finished: usize,
     /// The signal stopped it.
     stopped: usize,
+    /// Stops timed from the first temporary (the command was seen writing before the signal).
+    while_writing: usize,
     /// Stops after which the output directory was in place (and byte-equal to the reference).
     complete_output: usize,
     /// Sweeps stopped after their results were in place but before their figure was drawn.
@@ -212,13 +225,34 @@ fn send(pid: u32, signal: i32) {
     );
 }
 
-/// Starts the command, sends `signal` after `delay`, and returns how it ended.
-fn stop_after(mut cmd: Command, delay: Duration, signal: i32) -> ExitStatus {
+/// Starts the command, sends `signal` after `delay`, and returns how it ended and whether a
+/// temporary was seen. With `writing` the delay counts from the moment a temporary whose name
+/// contains the given text appears in one of the directories (if the command ends before, no
+/// signal is sent).
+fn stop_after(
+    mut cmd: Command,
+    delay: Duration,
+    signal: i32,
+    writing: Option<(&[&Path], &str)>,
+) -> (ExitStatus, bool) {
     let mut child = cmd.spawn().unwrap();
+    let mut seen = false;
+    if let Some((dirs, name)) = writing {
+        while !dirs
+            .iter()
+            .any(|d| temporaries(d).iter().any(|t| t.contains(name)))
+        {
+            if let Some(status) = child.try_wait().unwrap() {
+                return (status, false);
+            }
+            std::thread::sleep(Duration::from_micros(500));
+        }
+        seen = true;
+    }
     let deadline = Instant::now() + delay;
     loop {
         if let Some(status) = child.try_wait().unwrap() {
-            return status;
+            return (status, seen);
         }
         let now = Instant::now();
         if now >= deadline {
@@ -227,7 +261,7 @@ fn stop_after(mut cmd: Command, delay: Duration, signal: i32) -> ExitStatus {
         std::thread::sleep((deadline - now).min(Duration::from_millis(2)));
     }
     send(child.id(), signal);
-    child.wait().unwrap()
+    (child.wait().unwrap(), seen)
 }
 
 /// Uninterrupted runs of `case` into `root/reference-<k>/out`, which must agree; returns the
@@ -264,9 +298,29 @@ fn stop_repeatedly(case: &Case, signal: i32, rng: &mut Rng, root: &Path) -> Tall
     for stop in 0..STOPS {
         let parent = root.join(format!("stop-{stop}"));
         let out = parent.join("out");
-        let delay = duration.mul_f64(LATE * rng.unit());
-        let status = stop_after(command(case, &out, &[]), delay, signal);
-        let context = format!("{} stopped by signal {signal} after {delay:?}", case.name);
+        let from_writing = stop % 2 == 1;
+        let delay = if from_writing {
+            WRITE_WINDOW.mul_f64(rng.unit())
+        } else {
+            duration.mul_f64(LATE * rng.unit())
+        };
+        let watched = [parent.as_path(), out.as_path()];
+        let (status, seen) = stop_after(
+            command(case, &out, &[]),
+            delay,
+            signal,
+            from_writing.then_some((&watched[..], case.writing)),
+        );
+        tally.while_writing += usize::from(seen);
+        let context = format!(
+            "{} stopped by signal {signal} {delay:?} after {}",
+            case.name,
+            if from_writing {
+                "the first temporary"
+            } else {
+                "the start"
+            }
+        );
         if status.success() {
             tally.finished += 1;
         } else {
@@ -320,7 +374,8 @@ fn stop_repeatedly(case: &Case, signal: i32, rng: &mut Rng, root: &Path) -> Tall
         }
 
         // SIGTERM cleans up at once; kill -9 leaves it to the next run.
-        let left = temporaries(&parent);
+        let mut left = temporaries(&parent);
+        left.extend(temporaries(&out).into_iter().filter(|_| !case.atomic));
         if signal == libc::SIGKILL {
             tally.temporaries_left += usize::from(!left.is_empty());
         } else {
@@ -378,6 +433,11 @@ fn kill_9_and_sigterm_at_random_moments_leave_no_false_or_stale_output() {
     for (name, tally) in &tallies {
         eprintln!("{name}: {tally:?}");
         assert_eq!(tally.finished + tally.stopped, STOPS);
+        assert!(
+            tally.while_writing >= STOPS / 4,
+            "{name}: only {} stops were timed from the first temporary; is it still named so?",
+            tally.while_writing
+        );
         assert!(
             tally.stopped >= STOPS / 4,
             "{name}: only {} of {STOPS} runs were stopped; the moments miss the work",

@@ -14,7 +14,7 @@ use crate::ReportError;
 
 pub use marked_dir::MarkedDir;
 pub use marker::MARKER_FILE;
-pub use temporaries::remove_temporaries_and_exit;
+pub use temporaries::{remove_on_termination, remove_temporaries_and_exit};
 
 /// An output directory written atomically: files go into a hidden temporary sibling
 /// (`.<name>.tmp-<pid>-<n>`) and `commit` renames it into place, so a failure leaves no

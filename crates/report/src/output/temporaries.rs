@@ -48,6 +48,16 @@ pub fn remove_temporaries_and_exit(code: i32) -> ! {
     std::process::exit(code)
 }
 
+/// Adds `path` to what [`remove_temporaries_and_exit`] removes: a temporary file that another
+/// writer makes under a fixed name (a sweep's `.results.json.tmp`), so that SIGINT or SIGTERM
+/// during its write leaves nothing behind. The path need not exist; one that does not is skipped.
+pub fn remove_on_termination(path: PathBuf) {
+    let mut live = live();
+    if !live.contains(&path) {
+        live.push(path);
+    }
+}
+
 /// Removes the temporaries in `dir` left by processes that no longer run, and this process's
 /// own leftovers of an earlier process with the same id (those not in `live`). Best effort: an
 /// entry that cannot be removed is left for a later run.
