@@ -12,7 +12,8 @@
 # libFuzzer catches on its own.
 #
 # Environment: FUZZ_SECONDS (time per target), FUZZ_RUNS (if set, executions per target instead
-# of a time), FUZZ_JOBS (targets at a time, default 2), FUZZ_TARGETS (default all four).
+# of a time), FUZZ_JOBS (targets at a time, default 2), FUZZ_TARGETS (default all four),
+# FUZZ_ARGS (more libFuzzer options, after the script's own, which they override).
 set -euo pipefail
 cd "$(dirname "$0")"
 seconds="${FUZZ_SECONDS:-60}"
@@ -55,7 +56,7 @@ run_target() {
     mkdir -p "artifacts/$t" "corpus/$t"
     # -rss_limit_mb: an input that makes a reader allocate past 2 GB is a finding too.
     "$bin/$t" "corpus/$t" "$budget" -rss_limit_mb=2048 -timeout=30 \
-        -artifact_prefix="artifacts/$t/" -print_final_stats=1 >"logs/$t.log" 2>&1
+        -artifact_prefix="artifacts/$t/" -print_final_stats=1 ${FUZZ_ARGS:-} >"logs/$t.log" 2>&1
 }
 status=0
 for ((i = 0; i < ${#targets[@]}; i += jobs)); do
@@ -73,8 +74,8 @@ for ((i = 0; i < ${#targets[@]}; i += jobs)); do
     done
 done
 for t in "${targets[@]}"; do
-    runs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "logs/$t.log" | grep -o '[0-9]*$' || echo "?")
-    secs=$(grep -o 'stat::average_exec_per_sec: [0-9]*' "logs/$t.log" | grep -o '[0-9]*$' || echo "?")
+    runs=$(grep -oE 'number_of_executed_units: *[0-9]+' "logs/$t.log" | grep -oE '[0-9]+$' || echo "?")
+    secs=$(grep -oE 'average_exec_per_sec: *[0-9]+' "logs/$t.log" | grep -oE '[0-9]+$' || echo "?")
     echo "fuzz $t: $runs executions ($secs per second)"
 done
 exit "$status"
