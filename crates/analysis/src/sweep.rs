@@ -20,7 +20,8 @@
 //!   back and only the missing points are computed; a torn last line (a crash mid-write) is dropped
 //!   and its point recomputed.
 //! - `results.csv`, `results.json`: every point of the shard in index order, written atomically
-//!   (temporary file + rename) once all of them are finished. They hold no wall-clock or
+//!   (temporary file + rename) once all of them are finished, `results.json` first: a
+//!   `results.csv` in place means a finished sweep. They hold no wall-clock or
 //!   thread-dependent value, so they are byte-identical whatever the thread count, however often
 //!   the sweep was interrupted, and — through [`merge`] — however it was sharded.
 //!
@@ -1101,9 +1102,14 @@ fn to_pretty_json<T: Serialize>(v: &T) -> Result<Vec<u8>, SweepError> {
     Ok(s.into_bytes())
 }
 
+/// The temporary file through which [`write_atomic`] writes `dir/name`: `dir/.name.tmp`.
+pub fn atomic_temporary(dir: &Path, name: &str) -> PathBuf {
+    dir.join(format!(".{name}.tmp"))
+}
+
 /// Writes `dir/name` atomically: a temporary file in `dir`, synced, then renamed over the target.
 pub fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> Result<PathBuf, SweepError> {
-    let tmp = dir.join(format!(".{name}.tmp"));
+    let tmp = atomic_temporary(dir, name);
     let target = dir.join(name);
     let mut f = File::create(&tmp).map_err(io_err(&tmp))?;
     f.write_all(bytes)
@@ -1230,15 +1236,17 @@ struct ResultsJson<'a> {
     rows: Vec<Row<'a>>,
 }
 
-/// Writes `results.csv` and `results.json` of the given points, in index order.
+/// Writes `results.json` and then `results.csv` of the given points, in index order: each file
+/// atomically, and `results.csv` last, so that a sweep stopped in between never shows a
+/// `results.csv` without its `results.json` (`results.csv` marks a finished sweep).
 fn write_results(
     dir: &Path,
     spec: &SweepSpec,
     points: &BTreeMap<usize, Vec<Cell>>,
 ) -> Result<(), SweepError> {
     let (csv, json) = results_files(spec, points)?;
-    write_atomic(dir, RESULTS_CSV, csv.as_bytes())?;
     write_atomic(dir, RESULTS_JSON, &json)?;
+    write_atomic(dir, RESULTS_CSV, csv.as_bytes())?;
     Ok(())
 }
 
