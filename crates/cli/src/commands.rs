@@ -6,7 +6,6 @@ use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
 use lacs_report::output::OutputDir;
 use lacs_report::render_svg;
 use lacs_reproduce::artifacts::{run_figures, trajectory_csv};
-use lacs_reproduce::{Status, StudyContext};
 use lacs_scenario::Kind;
 use lacs_scenario::presets::{NETWORK_PRESETS, PRESETS};
 use serde_json::json;
@@ -173,40 +172,6 @@ pub fn critical(
                 r.delay_s, r.outcome, r.rhs_evaluations, r.peak_r
             );
         }
-    }
-    Ok(0)
-}
-
-/// `lacs reproduce`.
-pub fn reproduce(out: &Path, quick: bool, only: Option<&str>) -> Result<u8> {
-    let start = std::time::Instant::now();
-    let (summary, path) =
-        lacs_reproduce::reproduce(out, &StudyContext { quick }, only, |i, n, s| {
-            eprintln!(
-                "[{}/{}] {} ({:.1} s)",
-                i + 1,
-                n,
-                s.title(),
-                start.elapsed().as_secs_f64()
-            );
-        })?;
-    println!(
-        "{} claims: {} reproduced, {} differ, {} not run — {}",
-        summary.claims.len(),
-        summary.count(Status::Reproduced),
-        summary.count(Status::Differs),
-        summary.count(Status::NotRun),
-        path.join("index.html").display()
-    );
-    for c in summary
-        .claims
-        .iter()
-        .filter(|c| c.status == Status::Differs)
-    {
-        println!(
-            "  differs: {} — paper {}, ours {}",
-            c.id, c.paper, c.measured
-        );
     }
     Ok(0)
 }

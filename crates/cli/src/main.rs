@@ -6,6 +6,7 @@ mod commands;
 mod lti_margin_cmd;
 mod network_cmd;
 mod pade_cmd;
+mod reproduce_cmd;
 mod sweep_cmd;
 mod sweep_plot;
 
@@ -122,18 +123,9 @@ enum Command {
     Sweep(sweep_cmd::SweepArgs),
     #[command(flatten)]
     Net(network_cmd::NetworkCommand),
-    /// Regenerate the dissertation's figures and claims, side by side with the paper.
-    Reproduce {
-        /// Output directory.
-        #[arg(long, default_value = "out/reproduce")]
-        out: PathBuf,
-        /// Cheap subset: claims needing long sweeps are marked not run.
-        #[arg(long)]
-        quick: bool,
-        /// Run only studies whose id starts with this (e.g. `fig4`).
-        #[arg(long)]
-        only: Option<String>,
-    },
+    /// Regenerate the dissertation's figures and claims, side by side with the paper, study by
+    /// study (a rerun recomputes only what changed; a stopped run resumes).
+    Reproduce(reproduce_cmd::ReproduceArgs),
 }
 
 #[derive(Subcommand)]
@@ -254,9 +246,7 @@ fn main() -> ExitCode {
         Command::Analyze { action } => analyze_cmd::run(action),
         Command::Sweep(args) => sweep_cmd::sweep(args),
         Command::Net(cmd) => network_cmd::dispatch(cmd),
-        Command::Reproduce { out, quick, only } => {
-            commands::reproduce(&out, quick, only.as_deref())
-        }
+        Command::Reproduce(args) => reproduce_cmd::run(&args),
     };
     match result {
         Ok(code) => ExitCode::from(code),

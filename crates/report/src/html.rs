@@ -1,4 +1,6 @@
-//! The self-contained HTML page that sets the dissertation's numbers beside ours.
+//! The self-contained HTML page that sets the dissertation's numbers beside ours, laid out like
+//! a paper's appendix: a summary of the verdicts at the top, then one section per chapter and
+//! one block per figure, with the figure next to the table of its claims.
 
 use std::fmt::Write as _;
 use std::path::{Component, Path};
@@ -7,59 +9,56 @@ use serde::{Deserialize, Serialize};
 
 use crate::ReportError;
 
-/// The outcome of checking one claim.
+/// The colour of a verdict word.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Status {
-    /// Our number meets the claim's criterion.
-    Reproduced,
-    /// Our number was measured and does not meet the criterion.
-    Differs,
-    /// The study behind the claim was not run.
-    NotRun,
+pub enum Tone {
+    /// Reproduced (green).
+    Good,
+    /// Differs (red).
+    Bad,
+    /// Differs with a known cause, or undecided (amber).
+    Open,
+    /// The project's own addition (blue).
+    Own,
+    /// Not run or pending (grey).
+    Neutral,
 }
 
-impl Status {
-    /// The word shown in the table ("reproduced", "differs", "not run").
-    pub fn label(self) -> &'static str {
-        match self {
-            Status::Reproduced => "reproduced",
-            Status::Differs => "differs",
-            Status::NotRun => "not run",
-        }
-    }
-
-    /// The CSS class of rows with this status.
+impl Tone {
+    /// The CSS class of this tone.
     fn class(self) -> &'static str {
         match self {
-            Status::Reproduced => "reproduced",
-            Status::Differs => "differs",
-            Status::NotRun => "not-run",
+            Tone::Good => "good",
+            Tone::Bad => "bad",
+            Tone::Open => "open",
+            Tone::Own => "own",
+            Tone::Neutral => "neutral",
         }
     }
 }
 
-/// One row of the claims table: a number from the dissertation and ours.
+/// One row of a claims table: a value of the dissertation and ours.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ClaimRow {
-    /// Stable identifier of the claim (e.g. "fig_2_4_overshoot").
+    /// Stable identifier of the claim (e.g. "fig2.4-max-overshoot").
     pub id: String,
-    /// The study that measures it.
-    pub study: String,
-    /// The dissertation's value, as printed there.
+    /// The dissertation's value, with its unit.
     pub paper: String,
-    /// Our value.
+    /// Our value, with its unit.
     pub measured: String,
-    /// Unit of both values.
-    pub unit: String,
-    /// What counts as reproduced (e.g. "|Δ| ≤ 5 %").
+    /// Whether the two values are numbers (right-aligned) rather than sentences.
+    pub numeric: bool,
+    /// What counts as reproduced (e.g. "< 5 %").
     pub criterion: String,
-    /// The outcome.
-    pub status: Status,
+    /// The verdict word ("reproduced", "differs", "undecided" …).
+    pub verdict: String,
+    /// Its colour.
+    pub tone: Tone,
     /// Anything a reader should know about this row.
     pub note: String,
 }
 
-/// A figure shown in a section: an SVG file next to `index.html`, inlined into the page.
+/// A figure shown in a block: an SVG file next to `index.html`, inlined into the page.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FigureRef {
     /// Caption under the figure.
@@ -68,34 +67,68 @@ pub struct FigureRef {
     pub file_name: String,
 }
 
-/// A titled block of text with figures, after the claims table.
+/// One figure of the paper (one study): its text, figures and claims.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Section {
+pub struct Block {
+    /// Anchor (`id` attribute) of the block, e.g. the study id.
+    pub anchor: String,
     /// Heading.
     pub title: String,
+    /// A word shown beside the heading when the block has no result yet ("pending", "not run").
+    pub state: Option<String>,
     /// Body text; blank lines separate paragraphs.
     pub text: String,
     /// Figures, in order.
     pub figures: Vec<FigureRef>,
+    /// The claims this figure supports.
+    pub rows: Vec<ClaimRow>,
 }
 
-/// Inline style sheet of the page.
+/// A chapter: a heading over its blocks.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Chapter {
+    /// Heading, e.g. "Chapter 2".
+    pub title: String,
+    /// Its blocks, in order.
+    pub blocks: Vec<Block>,
+}
+
+/// One line of the summary: a category, its count, and what falls in it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SummaryLine {
+    /// The category, e.g. "reproduced".
+    pub label: String,
+    /// Its colour.
+    pub tone: Tone,
+    /// How many claims (or studies) it holds.
+    pub count: usize,
+    /// Groups of members: an explanation shared by the group ("" for none) and the members'
+    /// anchors and names.
+    pub groups: Vec<(String, Vec<(String, String)>)>,
+}
+
+/// Inline style sheet of the page: at most 1200 px wide, tables of fixed layout that wrap
+/// long words, so the page fits a 1280 px window.
 const CSS: &str = "\
-body{font-family:system-ui,-apple-system,'Segoe UI',sans-serif;margin:2rem auto;max-width:72rem;\
-padding:0 1rem;color:#1a1a1a;line-height:1.45}\
-h1{font-size:1.6rem;margin-bottom:.3rem}h2{font-size:1.25rem;margin-top:2rem;\
-border-bottom:1px solid #ddd;padding-bottom:.2rem}\
-.totals{font-size:1.05rem}.totals span{padding:.1rem .45rem;border-radius:.3rem;margin-right:.3rem}\
-table{border-collapse:collapse;width:100%;font-size:.92rem}\
-th,td{border:1px solid #ccc;padding:.3rem .5rem;text-align:left;vertical-align:top}\
-th{background:#f3f3f3}td.num{font-variant-numeric:tabular-nums;white-space:nowrap}\
-.reproduced{background:#dcf1e6;color:#045c3c}.differs{background:#fbe1d3;color:#8c3300}\
-.not-run{background:#ececec;color:#4d4d4d}\
-tr.reproduced td,tr.differs td,tr.not-run td{color:#1a1a1a}\
-td.status{font-weight:600}tr.reproduced td.status{color:#045c3c}\
-tr.differs td.status{color:#8c3300}tr.not-run td.status{color:#4d4d4d}\
-figure{margin:1.2rem 0}figure svg{max-width:100%;height:auto;display:block}\
-figcaption{font-size:.9rem;color:#444;margin-top:.3rem}";
+*{box-sizing:border-box}\
+body{font-family:system-ui,-apple-system,'Segoe UI',sans-serif;margin:1.5rem auto;max-width:1200px;\
+padding:0 1rem;color:#1a1a1a;line-height:1.4}\
+h1{font-size:1.6rem;margin-bottom:.3rem}h2{font-size:1.35rem;margin-top:2.2rem;\
+border-bottom:2px solid #ccc;padding-bottom:.2rem}h3{font-size:1.1rem;margin:1.6rem 0 .4rem}\
+.summary{border:1px solid #ccc;border-radius:.4rem;padding:.6rem 1rem;margin:1rem 0}\
+.summary dt{font-weight:600;margin-top:.45rem}.summary dd{margin:.1rem 0 0 1.2rem;font-size:.9rem}\
+.summary dd a{margin-right:.5rem;white-space:nowrap}.why{color:#444}\
+.figures{display:flex;flex-wrap:wrap;gap:1rem}\
+figure{margin:.6rem 0;flex:1 1 30rem;max-width:100%}figure svg{max-width:100%;height:auto;display:block}\
+figcaption{font-size:.85rem;color:#444;margin-top:.3rem}\
+table{border-collapse:collapse;width:100%;table-layout:fixed;font-size:.86rem;margin:.4rem 0 1rem}\
+th,td{border:1px solid #d4d4d4;padding:.25rem .4rem;text-align:left;vertical-align:top;\
+overflow-wrap:anywhere}\
+th{background:#f3f3f3}td.num{text-align:right;font-variant-numeric:tabular-nums}\
+col.id{width:17%}col.val{width:12%}col.crit{width:10%}col.verdict{width:10%}col.note{width:39%}\
+td.note{font-size:.8rem;color:#333}code{font-size:.85em}\
+.good{color:#03673f}.bad{color:#b02a00}.open{color:#8a5a00}.own{color:#1f4e9c}.neutral{color:#5a5a5a}\
+td.verdict{font-weight:600}.state{font-weight:400;font-size:.9rem;margin-left:.5rem}";
 
 /// Substrings (compared in lower case) that would make an inlined SVG run code or fetch
 /// anything, which a self-contained page must not do (event handler attributes are found by
@@ -110,23 +143,22 @@ const FORBIDDEN_IN_SVG: [&str; 7] = [
     "@import",
 ];
 
-/// A self-contained page (inline CSS, no scripts, no external links): a header with totals
-/// (n reproduced / differs / not run), the claims table (status coloured), then the sections
-/// with their figures embedded inline (the SVG files' text, read from `dir`, so the page is
-/// self-contained) and captions. All text is escaped.
+/// A self-contained page (inline CSS, no scripts, no external links): the title, the intro,
+/// the summary (one line per category with links to the blocks), then the chapters, each block
+/// with its figures (the SVG files' text, read from `dir`, inlined) and its claims table. All
+/// text is escaped.
 ///
 /// Errors: a figure name that is not a plain `*.svg` file name, a file that cannot be read, or
 /// one that is not an SVG that can be inlined safely (scripts, event handlers, external
 /// references).
-pub fn claims_page(
+pub fn report_page(
     title: &str,
     intro: &str,
-    rows: &[ClaimRow],
-    sections: &[Section],
+    summary: &[SummaryLine],
+    chapters: &[Chapter],
     dir: &Path,
 ) -> Result<String, ReportError> {
-    let count = |status: Status| rows.iter().filter(|r| r.status == status).count();
-    let mut page = String::with_capacity(16 * 1024);
+    let mut page = String::with_capacity(64 * 1024);
     page.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
     page.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
     push_tag(&mut page, "title", title);
@@ -134,62 +166,106 @@ pub fn claims_page(
     page.push_str(CSS);
     page.push_str("</style>\n</head>\n<body>\n<header>\n");
     push_tag(&mut page, "h1", title);
-    // Writing into a String cannot fail.
-    let _ = writeln!(
-        page,
-        "<p class=\"totals\"><span class=\"reproduced\">{} reproduced</span>\
-         <span class=\"differs\">{} differs</span><span class=\"not-run\">{} not run</span>\
-         of {} claims</p>",
-        count(Status::Reproduced),
-        count(Status::Differs),
-        count(Status::NotRun),
-        rows.len()
-    );
     push_paragraphs(&mut page, intro);
-    page.push_str("</header>\n<main>\n<section>\n<h2>Claims</h2>\n<table>\n<thead><tr>");
-    for heading in [
-        "Claim",
-        "Study",
-        "Paper",
-        "Measured",
-        "Unit",
-        "Criterion",
-        "Status",
-        "Note",
-    ] {
-        push_tag(&mut page, "th", heading);
-    }
-    page.push_str("</tr></thead>\n<tbody>\n");
-    for row in rows {
-        let _ = write!(page, "<tr class=\"{}\"><td><code>", row.status.class());
-        push_escaped(&mut page, &row.id);
-        page.push_str("</code></td>");
-        push_tag(&mut page, "td", &row.study);
-        push_cell(&mut page, "num", &row.paper);
-        push_cell(&mut page, "num", &row.measured);
-        push_tag(&mut page, "td", &row.unit);
-        push_tag(&mut page, "td", &row.criterion);
-        push_cell(&mut page, "status", row.status.label());
-        push_tag(&mut page, "td", &row.note);
-        page.push_str("</tr>\n");
-    }
-    page.push_str("</tbody>\n</table>\n</section>\n");
-    for section in sections {
-        page.push_str("<section>\n");
-        push_tag(&mut page, "h2", &section.title);
-        push_paragraphs(&mut page, &section.text);
-        for figure in &section.figures {
-            let svg = read_inline_svg(dir, &figure.file_name)?;
-            page.push_str("<figure>\n");
-            page.push_str(svg.trim_end());
-            page.push('\n');
-            push_tag(&mut page, "figcaption", &figure.caption);
-            page.push_str("</figure>\n");
+    push_summary(&mut page, summary);
+    page.push_str("</header>\n<main>\n");
+    for chapter in chapters {
+        page.push_str("<section class=\"chapter\">\n");
+        push_tag(&mut page, "h2", &chapter.title);
+        for block in &chapter.blocks {
+            push_block(&mut page, block, dir)?;
         }
         page.push_str("</section>\n");
     }
     page.push_str("</main>\n</body>\n</html>\n");
     Ok(page)
+}
+
+/// Appends the summary list.
+fn push_summary(page: &mut String, summary: &[SummaryLine]) {
+    page.push_str("<dl class=\"summary\">\n");
+    for line in summary {
+        // Writing into a String cannot fail.
+        let _ = write!(page, "<dt class=\"{}\">{} ", line.tone.class(), line.count);
+        push_escaped(page, &line.label);
+        page.push_str("</dt>\n");
+        for (why, members) in &line.groups {
+            page.push_str("<dd>");
+            if !why.is_empty() {
+                page.push_str("<span class=\"why\">");
+                push_escaped(page, why);
+                page.push_str(":</span> ");
+            }
+            for (anchor, name) in members {
+                page.push_str("<a href=\"#");
+                push_escaped(page, anchor);
+                page.push_str("\">");
+                push_escaped(page, name);
+                page.push_str("</a> ");
+            }
+            page.push_str("</dd>\n");
+        }
+    }
+    page.push_str("</dl>\n");
+}
+
+/// Appends one block: heading, text, figures, claims table.
+fn push_block(page: &mut String, block: &Block, dir: &Path) -> Result<(), ReportError> {
+    page.push_str("<section class=\"block\" id=\"");
+    push_escaped(page, &block.anchor);
+    page.push_str("\">\n<h3>");
+    push_escaped(page, &block.title);
+    if let Some(state) = &block.state {
+        page.push_str("<span class=\"state neutral\">");
+        push_escaped(page, state);
+        page.push_str("</span>");
+    }
+    page.push_str("</h3>\n");
+    push_paragraphs(page, &block.text);
+    if !block.figures.is_empty() {
+        page.push_str("<div class=\"figures\">\n");
+        for figure in &block.figures {
+            let svg = read_inline_svg(dir, &figure.file_name)?;
+            page.push_str("<figure>\n");
+            page.push_str(svg.trim_end());
+            page.push('\n');
+            push_tag(page, "figcaption", &figure.caption);
+            page.push_str("</figure>\n");
+        }
+        page.push_str("</div>\n");
+    }
+    if !block.rows.is_empty() {
+        page.push_str(
+            "<table>\n<colgroup><col class=\"id\"><col class=\"val\"><col class=\"val\">\
+             <col class=\"crit\"><col class=\"verdict\"><col class=\"note\"></colgroup>\n<thead><tr>",
+        );
+        for heading in ["Claim", "Paper", "Ours", "Criterion", "Verdict", "Note"] {
+            push_tag(page, "th", heading);
+        }
+        page.push_str("</tr></thead>\n<tbody>\n");
+        for row in &block.rows {
+            push_row(page, row);
+        }
+        page.push_str("</tbody>\n</table>\n");
+    }
+    page.push_str("</section>\n");
+    Ok(())
+}
+
+/// Appends one claims row.
+fn push_row(page: &mut String, row: &ClaimRow) {
+    page.push_str("<tr id=\"");
+    push_escaped(page, &row.id);
+    page.push_str("\"><td><code>");
+    push_escaped(page, &row.id);
+    page.push_str("</code></td>");
+    let value_class = if row.numeric { "num" } else { "text" };
+    push_cell(page, value_class, &row.paper);
+    push_cell(page, value_class, &row.measured);
+    push_cell(page, "crit", &row.criterion);
+    push_cell(page, &format!("verdict {}", row.tone.class()), &row.verdict);
+    push_cell(page, "note", &row.note);
+    page.push_str("</tr>\n");
 }
 
 /// Escapes `&`, `<`, `>`, `"` and `'` for HTML text and attribute values.

@@ -1,7 +1,7 @@
 //! `lacs-report`: the output side of `lacs run` and `lacs reproduce`.
 //!
 //! It renders figures to SVG ([`render_svg`]), builds the self-contained HTML page that sets the
-//! dissertation's numbers beside ours ([`html::claims_page`]), formats CSV tables
+//! dissertation's numbers beside ours ([`html::report_page`]), formats CSV tables
 //! ([`csv_out::write_columns`]) and writes all of it into an output directory that appears
 //! atomically ([`output::OutputDir`]). It knows nothing about control: callers hand it plain
 //! numbers and text.
@@ -20,12 +20,16 @@
 //!   and a 20 000-point trajectory would make a multi-megabyte SVG.
 //! - The CSV writer is ours rather than the `csv` crate's, because the byte-exact float format
 //!   (shortest round trip, `inf`/`NaN` spelled one way) is the point of it and is a dozen lines.
+//! - [`incremental::IncrementalDir`] is the directory `lacs reproduce` fills study by study: each
+//!   file is written to a hidden temporary next to it and renamed into place, so a killed run
+//!   leaves whole files only.
 //! - The output directory's atomic rename is ours: no crate in the dependency list does
 //!   "write into a hidden sibling, then swap it in only if the old one is ours".
 
 pub mod csv_out;
 mod error;
 pub mod html;
+pub mod incremental;
 pub mod output;
 mod plot;
 mod scale;

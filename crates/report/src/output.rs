@@ -11,7 +11,7 @@ use crate::ReportError;
 pub const MARKER_FILE: &str = ".lacs-output";
 
 /// Contents of the marker file.
-const MARKER_TEXT: &[u8] = b"This directory was written by lacs; lacs may replace it.\n";
+pub(crate) const MARKER_TEXT: &[u8] = b"This directory was written by lacs; lacs may replace it.\n";
 
 /// Distinguishes temporary directories made by one process.
 static SEQUENCE: AtomicU64 = AtomicU64::new(0);
@@ -150,13 +150,13 @@ impl Drop for OutputDir {
 }
 
 /// Whether `path` is a real directory (not a symlink) holding the lacs marker file.
-fn is_ours(path: &Path) -> bool {
+pub(crate) fn is_ours(path: &Path) -> bool {
     let is_dir = fs::symlink_metadata(path).is_ok_and(|m| m.is_dir());
     is_dir && fs::symlink_metadata(path.join(MARKER_FILE)).is_ok_and(|m| m.is_file())
 }
 
 /// Writes a file and flushes it to disk.
-fn write_synced(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
+pub(crate) fn write_synced(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
     let mut file = fs::File::create(path).map_err(|e| ReportError::io("creating", path, e))?;
     file.write_all(bytes)
         .map_err(|e| ReportError::io("writing", path, e))?;
@@ -165,7 +165,7 @@ fn write_synced(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
 }
 
 /// Renames `from` to `to`, with both paths in the error.
-fn rename(from: &Path, to: &Path) -> Result<(), ReportError> {
+pub(crate) fn rename(from: &Path, to: &Path) -> Result<(), ReportError> {
     fs::rename(from, to).map_err(|e| {
         ReportError::io(
             "renaming into place",

@@ -32,7 +32,7 @@
 //! loop to the divergence bound instead of creeping along at tiny explicit steps.
 
 use crate::artifacts::{controls_panel, outputs_panel, run_title};
-use crate::claim::{Claim, Criterion};
+use crate::claim::{Basis, Claim, Criterion};
 use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
 use lacs_analysis::{RunMetrics, run_metrics};
 use lacs_plants::Channel;
@@ -44,6 +44,9 @@ use nalgebra::{DMatrix, SymmetricEigen};
 
 /// Tolerance of the overshoot comparison with the paper (percentage points).
 const OVERSHOOT_TOL_PCT: f64 = 1.0;
+/// What an infinite settling time of the 10 s step runs means.
+const NEVER_SETTLES: &str = "never settles in the 2 % band within 10 s";
+
 /// Tolerance of the settling-time comparison with the paper (s).
 const SETTLING_TOL_S: f64 = 0.3;
 /// Tolerance of the RMSD% comparisons with the paper (percentage points).
@@ -265,6 +268,49 @@ fn outcome(m: &RunMetrics) -> String {
     }
 }
 
+/// A "stays bounded" claim of a delayed run, filed by what stopped the run: a divergence inside
+/// the horizon decides it at every resolution, a stop at the step budget leaves it undecided.
+fn bounded_claim(c: Claim, m: &RunMetrics) -> Claim {
+    if m.diverged_at_s.is_some() {
+        c.same_at_every_resolution()
+    } else {
+        c.step_budget(!m.completed)
+    }
+}
+
+/// Files the claims of a controller comparison: the PD and computed-torque baselines are the
+/// project's additions; a difference of an adaptive row is under the reading of u it names.
+fn file_by_variant(mut out: StudyOutput) -> StudyOutput {
+    for c in &mut out.claims {
+        let baseline = c.id.contains("-pd") || c.id.contains("-computed-torque");
+        let taken = if c.id.contains("-inertia-weighted") {
+            Reading::InertiaWeighted
+        } else {
+            Reading::Torque
+        };
+        let other = match taken {
+            Reading::Torque => Reading::InertiaWeighted,
+            Reading::InertiaWeighted => Reading::Torque,
+        };
+        *c = if baseline {
+            c.clone().project()
+        } else if c.basis == Basis::Unexplained && !c.id.ends_with("-k-units") {
+            c.clone().reading(format!(
+                "the paper does not say how the controller output u enters the arm; this row reads it as {}, the row{} reads it as {}",
+                taken.label(),
+                match taken {
+                    Reading::Torque => " with the suffix -inertia-weighted",
+                    Reading::InertiaWeighted => " without the suffix",
+                },
+                other.label()
+            ))
+        } else {
+            c.clone()
+        };
+    }
+    out
+}
+
 fn figure(sc: &Scenario, res: &SimResult, file: &str, caption: &str) -> StudyFigure {
     StudyFigure {
         file_name: file.into(),
@@ -294,7 +340,7 @@ impl Study for Fig2_3 {
         "Fig 2.3 — ship motion in high sea: roll, surge and heave over 20 s"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         // The hull (1e5 kg) hardly feels the 15 kg arm: the cheap computed-torque run gives the
         // same ship motion as the adaptive one (quick mode), the full mode uses the adaptive run.
@@ -362,7 +408,7 @@ impl Study for Fig2_4 {
         "Fig 2.4 — ship arm, steps α (1, 1, 1): overshoot and settling, with PD and computed-torque baselines"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let alphas: &[f64] = if ctx.quick { &ALPHAS[..1] } else { &ALPHAS };
         let mut out = StudyOutput::default();
@@ -439,17 +485,20 @@ impl Study for Fig2_4 {
                     os,
                     format!("{reading}, {scope}, k = 10 rad/s; {detail}"),
                 ));
-                out.claims.push(Claim::numeric(
-                    &format!("fig2.4-max-settling{sfx}"),
-                    study,
-                    "s",
-                    Criterion::Within {
-                        paper: 2.76,
-                        tol: SETTLING_TOL_S,
-                    },
-                    ts,
-                    format!("{reading}, {scope}{unsettled}"),
-                ));
+                out.claims.push(
+                    Claim::numeric(
+                        &format!("fig2.4-max-settling{sfx}"),
+                        study,
+                        "s",
+                        Criterion::Within {
+                            paper: 2.76,
+                            tol: SETTLING_TOL_S,
+                        },
+                        ts,
+                        format!("{reading}, {scope}{unsettled}"),
+                    )
+                    .when_not_finite(NEVER_SETTLES),
+                );
             }
             out.claims.push(Claim::numeric(
                 &format!("fig2.4-overshoot-objective-{id}"),
@@ -459,14 +508,17 @@ impl Study for Fig2_4 {
                 os,
                 format!("design objective, {id} controller, {scope}; {detail}"),
             ));
-            out.claims.push(Claim::numeric(
-                &format!("fig2.4-settling-objective-{id}"),
-                study,
-                "s",
-                Criterion::Below { limit: 3.0 },
-                ts,
-                format!("design objective, {id} controller, {scope}{unsettled}"),
-            ));
+            out.claims.push(
+                Claim::numeric(
+                    &format!("fig2.4-settling-objective-{id}"),
+                    study,
+                    "s",
+                    Criterion::Below { limit: 3.0 },
+                    ts,
+                    format!("design objective, {id} controller, {scope}{unsettled}"),
+                )
+                .when_not_finite(NEVER_SETTLES),
+            );
             text.push_str(&format!("{id}: overshoot {os:.3} %, settling {ts:.3} s. "));
         }
         // The k-units question on the α = 1 step: k = 10 rad/s against k = 2π·10 rad/s, under
@@ -535,7 +587,7 @@ impl Study for Fig2_4 {
             }
         }
         out.text = text;
-        out
+        file_by_variant(out)
     }
 }
 
@@ -551,7 +603,7 @@ impl Study for Fig2_5 {
         "Fig 2.5 — ship arm, sinusoid: RMSD%, with PD and computed-torque baselines"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let mut text = String::from("RMSD% per joint. ");
@@ -635,7 +687,7 @@ impl Study for Fig2_5 {
             text.push_str(&format!("{detail}. "));
         }
         out.text = text;
-        out
+        file_by_variant(out)
     }
 }
 
@@ -676,7 +728,7 @@ impl Study for Fig2_6 {
         "Fig 2.6 — ship arm, sinusoid with 50 ms input delay and velocity noise"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let delayed = DelayedRuns::new(ctx);
@@ -703,13 +755,16 @@ impl Study for Fig2_6 {
                     ""
                 }
             );
-            out.claims.push(Claim::qualitative(
-                &format!("fig2.6-bounded-{id}"),
-                study,
-                "the loop stays bounded with the 50 ms input delay and the velocity noise",
-                &outcome(&m),
-                m.completed,
-                format!("{}; {detail}", delayed.scope()),
+            out.claims.push(bounded_claim(
+                Claim::qualitative(
+                    &format!("fig2.6-bounded-{id}"),
+                    study,
+                    "the loop stays bounded with the 50 ms input delay and the velocity noise",
+                    &outcome(&m),
+                    m.completed,
+                    format!("{}; {detail}", delayed.scope()),
+                ),
+                &m,
             ));
             text.push_str(&format!("{detail}. "));
             if v.adaptive() && v.reading == Reading::InertiaWeighted {
@@ -770,7 +825,7 @@ impl Study for Fig2_6 {
                 ));
             }
             out.text = text;
-            return out;
+            return file_by_variant(out);
         }
         // Why the torque reading cannot hold 50 ms: the reference-system delay bound against k.
         let gain = load("ship-sine", &[])
@@ -824,7 +879,7 @@ impl Study for Fig2_6 {
             }
         }
         out.text = text;
-        out
+        file_by_variant(out)
     }
 }
 
@@ -838,7 +893,7 @@ struct DelayedRuns {
 }
 
 impl DelayedRuns {
-    fn new(ctx: &StudyContext) -> Self {
+    fn new(ctx: &StudyContext<'_>) -> Self {
         if ctx.quick {
             Self {
                 horizon: 3.0,
@@ -890,7 +945,7 @@ impl Study for Fig2_9 {
         "Figs 2.9–2.10 — mobile manipulator on rough terrain: RMSD% of q1, q2, φ_h and s"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let names = ["q1", "q2", "phi_h", "s"];
@@ -919,13 +974,16 @@ impl Study for Fig2_9 {
                 }
             );
             text.push_str(&format!("{detail}. "));
-            out.claims.push(Claim::qualitative(
-                &format!("fig2.9-bounded-{id}"),
-                study,
-                "the rover loop stays bounded with the 50 ms input delay and the velocity noise",
-                &outcome(&m),
-                m.completed,
-                format!("{}; {detail}", delayed.scope()),
+            out.claims.push(bounded_claim(
+                Claim::qualitative(
+                    &format!("fig2.9-bounded-{id}"),
+                    study,
+                    "the rover loop stays bounded with the 50 ms input delay and the velocity noise",
+                    &outcome(&m),
+                    m.completed,
+                    format!("{}; {detail}", delayed.scope()),
+                ),
+                &m,
             ));
             if ctx.quick {
                 if v.adaptive() {
@@ -985,6 +1043,6 @@ impl Study for Fig2_9 {
             }
         }
         out.text = text;
-        out
+        file_by_variant(out)
     }
 }

@@ -271,7 +271,7 @@ impl Study for Sec3_1 {
         "Sec 3.1, Figs 3.1–3.3 — fixed-base arm: delay-induced instability"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let cases: [(&str, &str, f64, f64, &str); 3] = [
@@ -468,7 +468,11 @@ impl Sec3_1 {
                 "largest input delay below the first loss of ‖q_a‖∞ < 10 on [0, 20] s, {grid}; the error oscillation already stops decaying at {onset} (sec3.1-growth-onset-predictor); above the first loss the arm swings by several rad and the bound holds again at grid delays {}{stiff}",
                 fmt(&scan.bounded_again)
             ),
-        ));
+        )
+        .when_not_finite(&format!(
+            "bounded at every delay up to {} s",
+            PREDICTOR_OPTS.d_max
+        )));
         out.claims.push(Claim::numeric(
             ids[1],
             study,
@@ -481,8 +485,37 @@ impl Sec3_1 {
             format!(
                 "smallest input delay at which the error peak-to-peak on [15, 20] s is not below that on [5, 10) s (the decay test of the fig3.x rows; a run settled below {SETTLED_PTP} rad counts as decaying), {grid}; the 10 rad bound is first lost above {critical}{stiff}"
             ),
-        ));
+        )
+        .when_not_finite(&format!(
+            "decaying at every delay up to {} s",
+            PREDICTOR_OPTS.d_max
+        )));
     }
+}
+
+/// Critical delays in milliseconds, one per Γ, as text ("1.20, 0.98 ms"; "none" for a failed
+/// search).
+fn delays_ms(d: &[f64]) -> String {
+    let v: Vec<String> = d
+        .iter()
+        .map(|x| {
+            if x.is_finite() {
+                format!("{:.2}", x * 1e3)
+            } else {
+                "none".into()
+            }
+        })
+        .collect();
+    format!("{} ms", v.join(", "))
+}
+
+/// The critical-delay table of Fig 2.7 as text, one row per bandwidth.
+fn table_ms(ks: &[f64], table: &[Vec<f64>]) -> String {
+    ks.iter()
+        .zip(table)
+        .map(|(k, row)| format!("k = {k} rad/s: {}", delays_ms(row)))
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// Scan of the predictor-delay variant: [0, 1] s, twice the scan range of the other variants.
@@ -509,7 +542,7 @@ impl Study for Fig3_5 {
         "Fig 3.5 — LTI time-delay margin τ_m of the fixed-base arm"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let base = match fixed_arm(&[]) {
@@ -701,7 +734,7 @@ impl Study for Fig2_7 {
         "Fig 2.7 — ship arm: critical delay against the adaptive gain"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let claims = [
@@ -738,18 +771,16 @@ impl Study for Fig2_7 {
             Err(e) => return StudyOutput::failed(study, "fig2.7-setup", &e.to_string()),
         };
         // probe: one run at zero delay must complete before a sweep is worth starting
-        let start = std::time::Instant::now();
         let probe = match run(&base) {
             Ok(r) => r,
             Err(e) => return StudyOutput::failed(study, "fig2.7-setup", &e),
         };
-        let probe_s = start.elapsed().as_secs_f64();
         if !matches!(probe.outcome, Outcome::Completed) {
             not_run(
                 &mut out,
                 &format!(
-                    "a single ship-step run at zero delay did not complete ({}, {:.0} s wall, {} accepted steps), so critical delays cannot be measured yet",
-                    probe.outcome, probe_s, probe.stats.accepted
+                    "a single ship-step run at zero delay did not complete ({}, {} accepted steps), so critical delays cannot be measured yet",
+                    probe.outcome, probe.stats.accepted
                 ),
             );
             return out;
@@ -777,6 +808,8 @@ impl Study for Fig2_7 {
                 c.critical_delay_s
             })
         };
+        let searches = ks.len() * gammas.len() + gammas.len();
+        let mut done = 0;
         for k in ks {
             let mut row = Vec::new();
             for g in gammas {
@@ -785,6 +818,8 @@ impl Study for Fig2_7 {
                 sc.controller.a_sp = None;
                 sc.controller.filter = FilterSpec::FirstOrder { bandwidth: k };
                 row.push(search(&sc, &opts));
+                done += 1;
+                ctx.tick(done, searches);
             }
             panel.series.push(Series::new(
                 format!("k = {k}"),
@@ -815,7 +850,10 @@ impl Study for Fig2_7 {
                 let mut sc = mr_base.clone();
                 sc.controller.gamma = g;
                 sc.controller.a_sp = None;
-                search(&sc, &mr_opts)
+                let d = search(&sc, &mr_opts);
+                done += 1;
+                ctx.tick(done, searches);
+                d
             })
             .collect();
         panel.series.push(Series::new(
@@ -824,16 +862,15 @@ impl Study for Fig2_7 {
             mr.clone(),
             LineStyle::Markers,
         ));
-        let elapsed = start.elapsed().as_secs_f64();
         let note = format!(
-            "Γ ∈ {gammas:?}, k ∈ {ks:?}; {exhausted} run(s) exhausted the step budget inside the bound and count as unstable; {non_monotone} search(es) non-monotone (bounded again above the first loss, which is what is reported); total {elapsed:.0} s"
+            "Γ ∈ {gammas:?}, k ∈ {ks:?}; {exhausted} run(s) exhausted the step budget inside the bound and count as unstable; {non_monotone} search(es) non-monotone (bounded again above the first loss, which is what is reported)"
         );
         let mr_ok = mr.iter().all(|d| *d > 2e-4 && *d < 5e-3);
         out.claims.push(Claim::qualitative(
             claims[0].0,
             study,
             claims[0].1,
-            &format!("{mr:?}"),
+            &delays_ms(&mr),
             mr_ok,
             note.clone(),
         ));
@@ -844,7 +881,7 @@ impl Study for Fig2_7 {
             claims[1].0,
             study,
             claims[1].1,
-            &format!("{table:?}"),
+            &table_ms(&ks, &table),
             filt_ok,
             note.clone(),
         ));
@@ -853,7 +890,7 @@ impl Study for Fig2_7 {
             claims[2].0,
             study,
             claims[2].1,
-            &format!("{table:?}"),
+            &table_ms(&ks, &table),
             mono,
             note,
         ));

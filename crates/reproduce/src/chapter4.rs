@@ -49,7 +49,7 @@ impl Study for Fig4_1 {
         "Fig 4.1 — 3-D example (4.102): tracking at input delay 0.04 s"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let base = match preset() {
             Ok(b) => b,
@@ -116,7 +116,7 @@ impl Study for Fig4_2 {
         "Fig 4.2 — 3-D example (4.102): oscillation near 0.065 s, escape above 0.07 s"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let base = match preset() {
             Ok(b) => b,

@@ -174,7 +174,7 @@ impl Study for Fig4_3 {
         "Fig 4.3 — h(ε, ρ) of (4.103) against h_l(ρ), unbounded example (4.104)–(4.105), ρ = 1000"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let pb = match analysis("ch4-unbounded", DelayModel::Pade(4)) {
             Ok(p) => p,
@@ -418,7 +418,7 @@ impl Study for Fig4_4 {
         "Fig 4.4 — ε_l(k), ε_us(k) and forward-simulation margins, unbounded example (ρ = 1000)"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let pb = match analysis("ch4-unbounded", DelayModel::Pade(4)) {
             Ok(p) => p,
@@ -530,7 +530,7 @@ impl Study for Fig4_5 {
         "Fig 4.5 — finite-range example (4.106): ρ maximising h_l − h(0, ρ), ε_l(k), ε_us(k), simulated margins"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let pb = match analysis("ch4-finite", DelayModel::Pade(4)) {
             Ok(p) => p,

@@ -230,10 +230,9 @@ fn end_time(res: &NetworkResult) -> f64 {
 fn stop_text(res: &NetworkResult) -> String {
     if res.completed {
         format!(
-            "completed {:.0} s in {} steps ({:.1} s wall)",
+            "completed {:.0} s in {} steps",
             end_time(res),
-            res.accepted_steps,
-            res.wall_time_s
+            res.accepted_steps
         )
     } else {
         format!(
@@ -275,7 +274,7 @@ impl Study for Fig6_4 {
         "Fig 6.4: tracking synchronisation of four ship arms, T = 1 s, directed ring fig6-3a"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let sc = match load("net-sync", &[]) {
             Ok(s) => s,
@@ -500,7 +499,7 @@ impl Study for Fig7_2 {
         "Fig 7.2: consensus of four ship arms on fig7-1a, T = 1 s, against the unbiased prediction and the paper"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let info = match lacs_scenario::network::load_graph("fig7-1a")
@@ -709,7 +708,7 @@ impl Study for Fig7_3 {
         "Fig 7.3: leader–follower consensus, constant q_d, T = 1 s (fig7-1b, arm 4 leads)"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         leader_figure(
             self.id(),
             "net-leader-const",
@@ -731,7 +730,7 @@ impl Study for Fig7_4 {
         "Fig 7.4: leader–follower consensus, sinusoidal q_d, T = 0.5 s (fig7-1b, arm 4 leads)"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         leader_figure(
             self.id(),
             "net-leader-sine",
@@ -799,7 +798,7 @@ impl Study for BandwidthTradeOff {
         "Sec 6.9: filter bandwidth trade-off — synchronisation error and delay tolerance against k"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let base = match load("net-sync", &[]) {

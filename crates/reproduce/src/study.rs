@@ -43,11 +43,49 @@ impl StudyOutput {
     }
 }
 
+/// Told how far a long study is (sweep points, bisection runs): `(done, total)`.
+pub type StudyProgress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+
 /// Settings shared by every study.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct StudyContext {
-    /// Run only the cheap part of each study (claims that need long sweeps are marked not run).
+#[derive(Clone, Copy)]
+pub struct StudyContext<'a> {
+    /// Run at the reduced resolution of the default `lacs reproduce` (docs/reproduce.md lists
+    /// what each study reduces; claims that need the long sweeps are marked not run); `false`
+    /// runs the paper's resolution (`--full`).
     pub quick: bool,
+    /// Told the progress of a long study, if anyone listens.
+    pub progress: Option<StudyProgress<'a>>,
+}
+
+impl StudyContext<'static> {
+    /// The reduced resolution, nobody listening.
+    pub const REDUCED: StudyContext<'static> = StudyContext {
+        quick: true,
+        progress: None,
+    };
+    /// The paper's resolution, nobody listening.
+    pub const FULL: StudyContext<'static> = StudyContext {
+        quick: false,
+        progress: None,
+    };
+}
+
+impl StudyContext<'_> {
+    /// Reports that `done` of `total` steps of the running study are finished.
+    pub fn tick(&self, done: usize, total: usize) {
+        if let Some(p) = self.progress {
+            p(done, total);
+        }
+    }
+}
+
+impl std::fmt::Debug for StudyContext<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StudyContext")
+            .field("quick", &self.quick)
+            .field("progress", &self.progress.is_some())
+            .finish()
+    }
 }
 
 /// One registered study.
@@ -57,5 +95,5 @@ pub trait Study: Sync {
     /// Title, e.g. "Fig 4.1 — tracking at ε = 0.04".
     fn title(&self) -> &'static str;
     /// Runs it. Errors are reported as claims with status `differs` and a note, never panics.
-    fn run(&self, ctx: &StudyContext) -> StudyOutput;
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput;
 }

@@ -15,7 +15,7 @@ fn status(claims: &[lacs_reproduce::Claim], id: &str) -> Status {
 
 #[test]
 fn fig_2_3_ship_motion_is_reproduced_in_quick_mode() {
-    let out = Fig2_3.run(&StudyContext { quick: true });
+    let out = Fig2_3.run(&StudyContext::REDUCED);
     for id in ["fig2.3-roll-ptp", "fig2.3-surge-ptp", "fig2.3-heave-ptp"] {
         assert_eq!(status(&out.claims, id), Status::Reproduced, "{id}");
     }
@@ -23,7 +23,7 @@ fn fig_2_3_ship_motion_is_reproduced_in_quick_mode() {
 
 #[test]
 fn fig_2_4_step_objectives_for_the_three_controllers() {
-    let out = Fig2_4.run(&StudyContext { quick: true });
+    let out = Fig2_4.run(&StudyContext::REDUCED);
     let c = &out.claims;
     assert_eq!(
         status(c, "fig2.4-overshoot-objective-adaptive"),

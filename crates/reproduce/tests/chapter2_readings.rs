@@ -14,7 +14,7 @@ fn claim<'a>(claims: &'a [Claim], id: &str) -> &'a Claim {
         .unwrap_or_else(|| panic!("no claim {id}"))
 }
 
-const QUICK: StudyContext = StudyContext { quick: true };
+const QUICK: StudyContext<'static> = StudyContext::REDUCED;
 
 #[test]
 fn fig_2_6_the_50ms_ship_run_stays_bounded_only_under_the_3_3_reading() {

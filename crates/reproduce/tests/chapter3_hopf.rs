@@ -7,7 +7,7 @@ use lacs_reproduce::chapter3_hopf::{Fig3_6, Fig3_7, Fig3_8};
 use lacs_reproduce::{Status, Study, StudyContext};
 
 fn run(study: &dyn Study) -> Vec<(String, Status, String, String)> {
-    let out = study.run(&StudyContext { quick: true });
+    let out = study.run(&StudyContext::REDUCED);
     assert!(!out.figures.is_empty(), "{}: no figure", study.id());
     for f in &out.figures {
         lacs_report::render_svg(&f.figure).unwrap();

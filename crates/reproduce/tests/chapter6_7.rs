@@ -8,7 +8,7 @@ use lacs_reproduce::chapter6_7::{
 use lacs_reproduce::{Status, Study, StudyContext};
 use lacs_scenario::load_network;
 
-const QUICK: StudyContext = StudyContext { quick: true };
+const QUICK: StudyContext<'static> = StudyContext::REDUCED;
 
 fn status(out: &lacs_reproduce::StudyOutput, id: &str) -> Status {
     out.claims
