@@ -17,8 +17,8 @@ pub struct ReproduceArgs {
     /// recomputed).
     #[arg(long, default_value = "out/reproduce")]
     out: std::path::PathBuf,
-    /// Run the paper's resolution (about an hour on two cores) instead of the default reduced
-    /// resolution (`--list` shows both).
+    /// Run the paper's resolution (about half an hour on two cores) instead of the default
+    /// reduced resolution (`--list` shows both).
     #[arg(long)]
     full: bool,
     /// The default reduced resolution (kept for scripts written before `--full`).

@@ -100,9 +100,12 @@ pub fn load_valid(dir: &Path, id: &str, key: &str) -> Option<Entry> {
         .filter(|e| e.key == key && e.figures.iter().all(|f| dir.join(&f.file_name).is_file()))
 }
 
-/// Stores `entry` atomically (its figures must already be written).
-pub fn store(dir: &IncrementalDir, entry: &Entry) -> Result<(), crate::ReproduceError> {
+/// Stores `entry` atomically (its figures must already be written) and returns it as stored,
+/// read back from its JSON: parsing a float may differ from the computed one in the last bit,
+/// so a report always uses the stored values, and a resumed run reports exactly what an
+/// uninterrupted one does.
+pub fn store(dir: &IncrementalDir, entry: &Entry) -> Result<Entry, crate::ReproduceError> {
     let json = serde_json::to_string_pretty(entry)?;
     dir.write(&entry_name(&entry.id), json.as_bytes())?;
-    Ok(())
+    Ok(serde_json::from_str(&json)?)
 }

@@ -343,7 +343,7 @@ impl Study for Fig2_3 {
     fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         // The hull (1e5 kg) hardly feels the 15 kg arm: the cheap computed-torque run gives the
-        // same ship motion as the adaptive one (quick mode), the full mode uses the adaptive run.
+        // same ship motion as the adaptive one (reduced resolution), the full mode uses the adaptive run.
         let ctrl = if ctx.quick {
             Ctrl::ComputedTorque
         } else {
@@ -458,7 +458,7 @@ impl Study for Fig2_4 {
                 }
             }
             let scope = if ctx.quick {
-                "α = 1 only (quick mode)".to_string()
+                "α = 1 only (reduced resolution)".to_string()
             } else {
                 format!("α ∈ {alphas:?}")
             };
@@ -529,7 +529,7 @@ impl Study for Fig2_4 {
                 study,
                 serde_json::Value::String("k = 10 read as rad/s or as 2π·10 rad/s".into()),
                 "",
-                "the α = 1 step at k = 2π·10 rad/s takes 1.6 M steps (≈ 10 s): full mode only",
+                "the α = 1 step at k = 2π·10 rad/s takes 1.6 M steps (≈ 10 s): paper's resolution only (--full)",
             ));
         } else {
             let k_hz = 2.0 * std::f64::consts::PI * 10.0;
@@ -639,7 +639,7 @@ impl Study for Fig2_5 {
                         study,
                         serde_json::json!(3.64),
                         "%",
-                        "the paper's RMSD% is over 20 s; quick mode runs 5 s (see the objective rows)",
+                        "the paper's RMSD% is over 20 s; the reduced resolution runs 5 s (see the objective rows)",
                     ));
                 } else {
                     out.claims.push(Claim::numeric(
@@ -672,7 +672,7 @@ impl Study for Fig2_5 {
                     study,
                     serde_json::Value::String("< 5".into()),
                     "%",
-                    format!("quick mode ran 5 s, where the initial error (q0 = 0.5 against q_d(0) = (0, 0, 1)) dominates the RMSD, so it is not judged: {detail}"),
+                    format!("the reduced resolution ran 5 s, where the initial error (q0 = 0.5 against q_d(0) = (0, 0, 1)) dominates the RMSD, so it is not judged: {detail}"),
                 ));
             } else {
                 out.claims.push(Claim::numeric(
@@ -821,7 +821,7 @@ impl Study for Fig2_6 {
                     study,
                     serde_json::json!(4.21),
                     "%",
-                    "the paper's RMSD% is over 20 s; quick mode runs 3 s (see the fig2.6-bounded-* rows)",
+                    "the paper's RMSD% is over 20 s; the reduced resolution runs 3 s (see the fig2.6-bounded-* rows)",
                 ));
             }
             out.text = text;
@@ -926,7 +926,7 @@ impl DelayedRuns {
             )
         } else {
             format!(
-                "quick mode: bounded read as reaching t = {} s within {} explicit steps below the divergence bound (the paper's run is 20 s; full mode reruns a stalled run with Rodas4)",
+                "reduced resolution: bounded read as reaching t = {} s within {} explicit steps below the divergence bound (the paper's run is 20 s; --full reruns a stalled run with Rodas4)",
                 self.horizon, self.budget
             )
         }
@@ -993,7 +993,7 @@ impl Study for Fig2_9 {
                             study,
                             serde_json::json!(paper[i]),
                             "%",
-                            "the paper's RMSD% is over 20 s; quick mode runs 3 s (see the fig2.9-bounded-* rows)",
+                            "the paper's RMSD% is over 20 s; the reduced resolution runs 3 s (see the fig2.9-bounded-* rows)",
                         ));
                     }
                 }

@@ -358,7 +358,7 @@ impl Study for Sec3_1 {
                     study,
                     serde_json::json!(paper),
                     "s",
-                    format!("critical delay by simulation skipped in quick mode{lti_note}"),
+                    format!("critical delay by simulation not run at reduced resolution{lti_note}"),
                 ));
                 continue;
             }
@@ -408,7 +408,7 @@ impl Sec3_1 {
                     serde_json::json!(0.43),
                     "s",
                     format!(
-                        "a scan of [0, {}] s in {} steps with bisections (≈ 70 runs of 20 s): full mode only",
+                        "a scan of [0, {}] s in {} steps with bisections (≈ 70 runs of 20 s): paper's resolution only (--full)",
                         PREDICTOR_OPTS.d_max, PREDICTOR_OPTS.scan_intervals
                     ),
                 ));
@@ -670,7 +670,7 @@ impl Study for Fig3_5 {
                 serde_json::json!("τ_m < simulated critical delay for every bandwidth 10…40"),
                 "",
                 format!(
-                    "simulated critical delays skipped in quick mode; τ_m at bandwidths {BANDWIDTHS:?}: {}",
+                    "simulated critical delays not run at reduced resolution; τ_m at bandwidths {BANDWIDTHS:?}: {}",
                     fmt(&tau_ct)
                 ),
             ));
@@ -762,7 +762,7 @@ impl Study for Fig2_7 {
         if ctx.quick {
             not_run(
                 &mut out,
-                "the ship-arm sweep takes about 16 min of two cores: skipped in quick mode (the full 52-point sweep, its commands and results are in docs/chapter2.md)",
+                "the ship-arm sweep takes about 16 min of two cores: not run at reduced resolution (the full 52-point sweep, its commands and results are in docs/chapter2.md)",
             );
             return out;
         }

@@ -155,7 +155,7 @@ fn order_claim(
             Criterion::Below { limit: 1e-3 },
             rel,
             format!(
-                "ε_l (s) at k = {k}, ρ = {rho:.1}, bisection to 1e-6 ε_us: {listing}. Measured: the larger relative distance of the n = 4 and n = 6 values (n = 4 alone in quick mode) from the exact-delay ε_l (impulse responses of the delay equations by the trapezoidal rule, an independent route without Padé)."
+                "ε_l (s) at k = {k}, ρ = {rho:.1}, bisection to 1e-6 ε_us: {listing}. Measured: the larger relative distance of the n = 4 and n = 6 values (n = 4 alone at reduced resolution) from the exact-delay ε_l (impulse responses of the delay equations by the trapezoidal rule, an independent route without Padé)."
             ),
         ),
         vals,
@@ -509,7 +509,7 @@ impl Study for Fig4_4 {
             },
         });
         out.text = if ctx.quick {
-            "Quick mode: ε_l at k = 5, 20, 60; one forward-simulation margin (unit step, k = 20); Padé orders 2 and 4 only.".into()
+            "Reduced resolution: ε_l at k = 5, 20, 60; one forward-simulation margin (unit step, k = 20); Padé orders 2 and 4 only.".into()
         } else {
             "ε_l for k = 5 … 110; forward-simulation margins for the unit step and y_d = sin t, in the design (4.4) and printed A(t) readings; Padé orders 2, 4, 6, 8 against the exact delay at k = 10, 50, 110.".into()
         };

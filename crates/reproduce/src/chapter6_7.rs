@@ -343,7 +343,7 @@ impl Study for Fig6_4 {
                 study,
                 serde_json::json!(format!("< {SYNC_LIMIT_RAD}")),
                 "rad",
-                "full mode only: at k = 2π·20 rad/s the estimates ride their projection bands (about 10 s with the auto solver)",
+                "paper's resolution only (--full): at k = 2π·20 rad/s the estimates ride their projection bands (about 10 s with the auto solver)",
             ));
         } else {
             let r20 = load(
@@ -404,7 +404,7 @@ impl Study for Fig6_4 {
 
 /// The frozen-configuration reference loop (7.3)–(7.5) of a consensus or leader preset at
 /// both readings of "20 (Hz)": its spectral abscissa without the consensus modes (negative when
-/// stable) and the critical bandwidth. Milliseconds, so quick mode runs it too.
+/// stable) and the critical bandwidth. Milliseconds, so the reduced resolution runs it too.
 fn reference_claims(study: &str, preset: &str, out: &mut StudyOutput) {
     let sc = match load(preset, &[]) {
         Ok(s) => s,
@@ -561,11 +561,11 @@ impl Study for Fig7_2 {
                     study,
                     serde_json::json!(paper),
                     "rad",
-                    "full mode only: the ship-arm consensus runs take about 20 s",
+                    "paper's resolution only (--full): the ship-arm consensus runs take about 20 s",
                 ));
             }
             out.text =
-                "Quick mode: graph facts, the unbiased prediction and the reference-loop condition only."
+                "Reduced resolution: graph facts, the unbiased prediction and the reference-loop condition only."
                     .into();
             return out;
         }
@@ -758,7 +758,7 @@ fn leader_figure(
                 study,
                 serde_json::Value::Null,
                 if what == "follower-lag" { "s" } else { "rad" },
-                "full mode only: the ship-arm leader–follower runs take 20 s or more",
+                "paper's resolution only (--full): the ship-arm leader–follower runs take 20 s or more",
             ));
         }
         return out;
@@ -840,14 +840,14 @@ impl Study for BandwidthTradeOff {
                 study,
                 serde_json::json!("higher bandwidth, better synchronisation"),
                 "",
-                "full mode only: one 20 s ship-arm run per bandwidth",
+                "paper's resolution only (--full): one 20 s ship-arm run per bandwidth",
             ));
             out.claims.push(Claim::not_run(
                 "sec6.9-simulated-delay-tolerance",
                 study,
                 serde_json::json!("higher bandwidth, smaller delay tolerance"),
                 "",
-                "full mode only: a delay scan per bandwidth",
+                "paper's resolution only (--full): a delay scan per bandwidth",
             ));
             return out;
         }

@@ -38,7 +38,7 @@ pub enum Status {
     Reproduced,
     /// Measured, but outside the criterion.
     Differs,
-    /// Not measured in this run (e.g. skipped by `--quick`).
+    /// Not measured in this run (e.g. not run at the default reduced resolution).
     NotRun,
 }
 

@@ -304,8 +304,7 @@ fn run_study(
         figures,
         claims,
     };
-    cache::store(dir, &entry)?;
-    Ok(entry)
+    cache::store(dir, &entry)
 }
 
 /// The summary of a report in progress.
