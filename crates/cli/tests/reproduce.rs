@@ -1,10 +1,12 @@
 //! `lacs reproduce` end to end: a run killed (SIGKILL) after its first study resumes to the
-//! same summary.json as an uninterrupted run, and the report renders in a 1280 px window in
-//! headless Chromium (skipped with a notice when Chromium is not installed).
+//! same summary.json as an uninterrupted run, and the report reads as words (no `inf`, no debug
+//! text) and renders in a 1280 px window in headless Chromium (that part skipped with a notice
+//! when Chromium is not installed).
 
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
+#[allow(dead_code)] // `json` is for the other test files
 mod common;
 use common::{assert_exit, lacs};
 
@@ -20,7 +22,13 @@ fn finished_studies(out: &Path) -> usize {
 fn a_killed_reproduce_resumes_to_the_same_summary() {
     let dir = tempfile::tempdir().unwrap();
     let (whole, killed) = (dir.path().join("whole"), dir.path().join("killed"));
-    let o = lacs(&["reproduce", "--only", "fig4", "--out", whole.to_str().unwrap()]);
+    let o = lacs(&[
+        "reproduce",
+        "--only",
+        "fig4",
+        "--out",
+        whole.to_str().unwrap(),
+    ]);
     assert_exit(&o, 0, "uninterrupted run");
 
     let mut child = Command::new(env!("CARGO_BIN_EXE_lacs"))
@@ -52,7 +60,13 @@ fn a_killed_reproduce_resumes_to_the_same_summary() {
             .any(|s| s["state"] == "pending")
     );
 
-    let o = lacs(&["reproduce", "--only", "fig4", "--out", killed.to_str().unwrap()]);
+    let o = lacs(&[
+        "reproduce",
+        "--only",
+        "fig4",
+        "--out",
+        killed.to_str().unwrap(),
+    ]);
     assert_exit(&o, 0, "resumed run");
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(
@@ -77,7 +91,10 @@ fn list_prints_every_study_with_both_resolutions_and_costs() {
     assert_exit(&o, 0, "");
     let text = String::from_utf8_lossy(&o.stdout);
     for id in ["fig2.3", "fig4.4", "fig2.7", "sec6.9-bandwidth"] {
-        assert!(text.lines().any(|l| l.starts_with(id)), "{id} missing:\n{text}");
+        assert!(
+            text.lines().any(|l| l.starts_with(id)),
+            "{id} missing:\n{text}"
+        );
     }
     assert_eq!(text.matches("default: ").count(), 21);
     assert_eq!(text.matches("--full:  ").count(), 21);
@@ -126,16 +143,66 @@ document.getElementById('f').addEventListener('load', function () {
 });
 </script></body></html>"#;
 
+/// The words of the page outside its inline SVG figures and its tags.
+fn page_words(html: &str) -> Vec<String> {
+    let mut text = String::new();
+    let mut rest = html;
+    while let Some(start) = rest.find("<svg") {
+        text.push_str(&rest[..start]);
+        rest = rest[start..]
+            .find("</svg>")
+            .map_or("", |end| &rest[start + end + 6..]);
+    }
+    text.push_str(rest);
+    let mut plain = String::new();
+    let mut in_tag = false;
+    for c in text.chars() {
+        match c {
+            '<' => in_tag = true,
+            '>' => {
+                in_tag = false;
+                plain.push(' ');
+            }
+            c if !in_tag => plain.push(c),
+            _ => {}
+        }
+    }
+    plain
+        .split(|c: char| !(c.is_alphanumeric() || c == '(' || c == ':'))
+        .filter(|w| !w.is_empty())
+        .map(str::to_string)
+        .collect()
+}
+
 #[test]
 fn the_report_fits_a_1280_px_window_in_headless_chromium() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rep");
+    // Fig 2.4 has runs that never settle: they read as words, never as `inf` or debug text.
+    let o = lacs(&[
+        "reproduce",
+        "--only",
+        "fig2.4",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_exit(&o, 0, "reproduce");
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(html.contains("never"), "the unsettled runs are in the page");
+    let words = page_words(&html);
+    assert!(words.len() > 500, "{} words", words.len());
+    for bad in ["inf", "NaN", "None", "Some(", "Ok(", "Err("] {
+        assert!(
+            !words
+                .iter()
+                .any(|w| w == bad || w.starts_with(bad) && bad.ends_with('(')),
+            "`{bad}` in the report's text"
+        );
+    }
     let Some(browser) = chromium() else {
         eprintln!("notice: Chromium is not installed; the browser test of the report is skipped");
         return;
     };
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("rep");
-    let o = lacs(&["reproduce", "--only", "fig2.4", "--out", out.to_str().unwrap()]);
-    assert_exit(&o, 0, "reproduce");
     std::fs::write(out.join("probe.html"), PROBE).unwrap();
     let dom = Command::new(&browser)
         .args([
@@ -159,7 +226,17 @@ fn the_report_fits_a_1280_px_window_in_headless_chromium() {
     assert!(m["figures"].as_u64().unwrap() >= 1, "{m}");
     let viewport = m["viewport"].as_f64().unwrap();
     assert!(viewport > 1200.0 && viewport <= 1280.0, "{m}");
-    assert!(m["right"].as_f64().unwrap() <= viewport, "table wider than the window: {m}");
-    assert!(m["scrollWidth"].as_f64().unwrap() <= viewport, "page scrolls sideways: {m}");
-    assert_eq!(m["broken"], serde_json::json!([]), "figures that did not render: {m}");
+    assert!(
+        m["right"].as_f64().unwrap() <= viewport,
+        "table wider than the window: {m}"
+    );
+    assert!(
+        m["scrollWidth"].as_f64().unwrap() <= viewport,
+        "page scrolls sideways: {m}"
+    );
+    assert_eq!(
+        m["broken"],
+        serde_json::json!([]),
+        "figures that did not render: {m}"
+    );
 }

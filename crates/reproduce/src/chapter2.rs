@@ -249,12 +249,24 @@ fn max_of(v: &[Option<f64>]) -> Option<f64> {
         .try_fold(f64::NEG_INFINITY, |a, x| x.map(|x| a.max(x)))
 }
 
-fn fmt_list(v: &[Option<f64>]) -> String {
+/// Per-joint values to three decimals, `missing` where a joint has none.
+fn fmt_list_or(v: &[Option<f64>], missing: &str) -> String {
     let items: Vec<String> = v
         .iter()
-        .map(|x| x.map_or("none".into(), |x| format!("{x:.3}")))
+        .map(|x| x.map_or(missing.into(), |x| format!("{x:.3}")))
         .collect();
     format!("[{}]", items.join(", "))
+}
+
+/// Per-joint values to three decimals, "—" where a joint has none.
+fn fmt_list(v: &[Option<f64>]) -> String {
+    fmt_list_or(v, "—")
+}
+
+/// A worst-case value in words: "1.194 %", or `missing` when there is none.
+fn worst_text(x: Option<f64>, unit: &str, missing: &str) -> String {
+    x.filter(|x| x.is_finite())
+        .map_or(missing.to_string(), |x| format!("{x:.3} {unit}"))
 }
 
 fn outcome(m: &RunMetrics) -> String {
@@ -436,7 +448,7 @@ impl Study for Fig2_4 {
                 rows.push(format!(
                     "α = {alpha}: overshoot {} %, settling {} s, final error {:?}, {}",
                     fmt_list(&m.overshoot_pct),
-                    fmt_list(&m.settling_time_s),
+                    fmt_list_or(&m.settling_time_s, "never"),
                     m.final_error
                         .iter()
                         .map(|e| (e * 1e4).round() / 1e4)
@@ -519,7 +531,11 @@ impl Study for Fig2_4 {
                 )
                 .when_not_finite(NEVER_SETTLES),
             );
-            text.push_str(&format!("{id}: overshoot {os:.3} %, settling {ts:.3} s. "));
+            text.push_str(&format!(
+                "{id}: overshoot {}, settling {}. ",
+                worst_text(worst_os, "%", "not measured (the run did not complete)"),
+                worst_text(worst_ts, "s", "never within the 10 s run")
+            ));
         }
         // The k-units question on the α = 1 step: k = 10 rad/s against k = 2π·10 rad/s, under
         // both readings of u.
@@ -560,16 +576,19 @@ impl Study for Fig2_4 {
                     Ok((os_hi, ts_hi)),
                 ] => {
                     let rad_closer = (os_r - 4.1).abs() < (os_h - 4.1).abs();
+                    let never = |t: f64| worst_text(Some(t), "s", "never settles");
+                    let (ts_r, ts_h, ts_ri, ts_hi) =
+                        (never(ts_r), never(ts_h), never(ts_ri), never(ts_hi));
                     out.claims.push(Claim::qualitative(
                         "fig2.4-k-units",
                         study,
                         "k = 10 is the pole of k/(s + k) in rad/s (the text says \"10 (Hz)\")",
                         &format!(
-                            "u as torque: k = 10 rad/s: max overshoot {os_r:.3} %, max settling {ts_r:.3} s; k = 2π·10 rad/s: {os_h:.3} %, {ts_h:.3} s"
+                            "u as torque: k = 10 rad/s: max overshoot {os_r:.3} %, max settling {ts_r}; k = 2π·10 rad/s: {os_h:.3} %, {ts_h}"
                         ),
                         rad_closer,
                         format!(
-                            "paper 4.1 %, 2.76 s (∞: some joint never settles). With u as torque neither reading reproduces the overshoot and the rad/s reading is the closer one. With the (3.3) torque: k = 10 rad/s {os_ri:.3} %, {ts_ri:.3} s; k = 2π·10 rad/s {os_hi:.3} %, {ts_hi:.3} s. The delay results decide: the 50 ms runs of Figs 2.6 and 2.9 can only stay bounded if k·0.05 s < π/2 under (3.3), i.e. k < 31 rad/s (see fig2.6-k-units-inertia-weighted). We use k in rad/s throughout."
+                            "paper 4.1 %, 2.76 s. With u as torque neither reading reproduces the overshoot and the rad/s reading is the closer one. With the (3.3) torque: k = 10 rad/s {os_ri:.3} %, {ts_ri}; k = 2π·10 rad/s {os_hi:.3} %, {ts_hi}. The delay results decide: the 50 ms runs of Figs 2.6 and 2.9 can only stay bounded if k·0.05 s < π/2 under (3.3), i.e. k < 31 rad/s (see fig2.6-k-units-inertia-weighted). We use k in rad/s throughout."
                         ),
                     ));
                 }

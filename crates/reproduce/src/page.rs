@@ -119,17 +119,31 @@ fn verdict(c: &Claim, quick: bool) -> (String, Tone) {
     }
 }
 
-/// The note of a row: the basis of a difference first, then the study's note.
+/// The note of a row: the basis of a difference first (a reading is stated once above the
+/// block's table, see [`readings`]), then the study's note.
 fn note(c: &Claim) -> String {
     let lead = match (&c.basis, c.status) {
         (Basis::PaperError(e), Status::Differs) => format!("Paper in error: {e}. "),
-        (Basis::Reading(r), Status::Differs) => format!("Our reading: {r}. "),
         (Basis::StepBudget, Status::Differs) => {
             "The run stopped at the step budget before the horizon. ".into()
         }
         _ => String::new(),
     };
     format!("{lead}{}", c.note)
+}
+
+/// The readings of ambiguous passages behind the differing claims of one study, each once, in
+/// order of first use: stated above the study's table instead of in every row.
+fn readings(claims: &[Claim]) -> Vec<&str> {
+    let mut out: Vec<&str> = Vec::new();
+    for c in claims {
+        if let (Basis::Reading(r), Status::Differs) = (&c.basis, c.status) {
+            if !out.contains(&r.as_str()) {
+                out.push(r);
+            }
+        }
+    }
+    out
 }
 
 /// One claims row.
@@ -252,9 +266,15 @@ pub fn render(
                 anchor: study.id().to_string(),
                 title: study.title().to_string(),
                 state: None,
-                text: match resolution {
-                    Some(r) if quick => format!("{}\n\nReduced resolution: {r}.", e.text),
-                    _ => e.text.clone(),
+                text: {
+                    let mut text = match resolution {
+                        Some(r) if quick => format!("{}\n\nReduced resolution: {r}.", e.text),
+                        _ => e.text.clone(),
+                    };
+                    for r in readings(&e.claims) {
+                        text.push_str(&format!("\n\nOur reading, for the rows marked so: {r}."));
+                    }
+                    text
                 },
                 figures: e.figures.clone(),
                 rows: e.claims.iter().map(|c| row(c, quick)).collect(),

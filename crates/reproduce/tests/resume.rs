@@ -20,8 +20,12 @@ fn a_run_stopped_after_one_study_resumes_to_the_uninterrupted_summary() {
         ..Options::default()
     };
     let (uninterrupted, _) = reproduce(&whole, &opts, &|_| ControlFlow::Continue(())).unwrap();
-    assert!(uninterrupted.studies.iter().all(|s| s.id.starts_with("fig3")
-        == (s.state == StudyState::Done)));
+    assert!(
+        uninterrupted
+            .studies
+            .iter()
+            .all(|s| s.id.starts_with("fig3") == (s.state == StudyState::Done))
+    );
 
     let (partial, _) = reproduce(&parts, &opts, &|e| match e {
         Event::Finished { .. } => ControlFlow::Break(()),
@@ -31,7 +35,10 @@ fn a_run_stopped_after_one_study_resumes_to_the_uninterrupted_summary() {
     assert_eq!(partial.count_studies(StudyState::Done), 1);
     assert_eq!(partial.count_studies(StudyState::Pending), 3);
     let page = read(&parts, "index.html");
-    assert!(page.contains(">pending</span>"), "pending studies are shown");
+    assert!(
+        page.contains(">pending</span>"),
+        "pending studies are shown"
+    );
     assert_eq!(
         serde_json::from_str::<lacs_reproduce::Summary>(&read(&parts, "summary.json")).unwrap(),
         partial
