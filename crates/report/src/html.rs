@@ -107,8 +107,8 @@ pub struct SummaryLine {
     pub groups: Vec<(String, Vec<(String, String)>)>,
 }
 
-/// Inline style sheet of the page: at most 1200 px wide, tables of fixed layout that wrap
-/// long words, so the page fits a 1280 px window.
+/// Inline style sheet of the page: at most 1200 px wide, figures two to a row at one scale,
+/// tables of fixed layout that wrap long words, so the page fits a 1280 px window.
 const CSS: &str = "\
 *{box-sizing:border-box}\
 body{font-family:system-ui,-apple-system,'Segoe UI',sans-serif;margin:1.5rem auto;max-width:1200px;\
@@ -119,13 +119,13 @@ border-bottom:2px solid #ccc;padding-bottom:.2rem}h3{font-size:1.1rem;margin:1.6
 .summary dt{font-weight:600;margin-top:.45rem}.summary dd{margin:.1rem 0 0 1.2rem;font-size:.9rem}\
 .summary dd a{margin-right:.5rem;white-space:nowrap}.why{color:#444}\
 .figures{display:flex;flex-wrap:wrap;gap:1rem}\
-figure{margin:.6rem 0;flex:1 1 30rem;max-width:100%}figure svg{max-width:100%;height:auto;display:block}\
+figure{margin:.6rem 0;flex:0 1 calc(50% - .5rem);min-width:0}@media (max-width:900px){figure{flex-basis:100%}}figure svg{width:100%;height:auto;display:block}\
 figcaption{font-size:.85rem;color:#444;margin-top:.3rem}\
 table{border-collapse:collapse;width:100%;table-layout:fixed;font-size:.86rem;margin:.4rem 0 1rem}\
 th,td{border:1px solid #d4d4d4;padding:.25rem .4rem;text-align:left;vertical-align:top;\
 overflow-wrap:anywhere}\
 th{background:#f3f3f3}td.num{text-align:right;font-variant-numeric:tabular-nums}\
-col.id{width:17%}col.val{width:12%}col.crit{width:10%}col.verdict{width:10%}col.note{width:39%}\
+col.id{width:15%}col.val{width:14%}col.crit{width:9%}col.verdict{width:10%}col.note{width:38%}\
 td.note{font-size:.8rem;color:#333}code{font-size:.85em}\
 .good{color:#03673f}.bad{color:#b02a00}.open{color:#8a5a00}.own{color:#1f4e9c}.neutral{color:#5a5a5a}\
 td.verdict{font-weight:600}.state{font-weight:400;font-size:.9rem;margin-left:.5rem}";

@@ -295,26 +295,13 @@ fn bounded_claim(c: Claim, m: &RunMetrics) -> Claim {
 fn file_by_variant(mut out: StudyOutput) -> StudyOutput {
     for c in &mut out.claims {
         let baseline = c.id.contains("-pd") || c.id.contains("-computed-torque");
-        let taken = if c.id.contains("-inertia-weighted") {
-            Reading::InertiaWeighted
-        } else {
-            Reading::Torque
-        };
-        let other = match taken {
-            Reading::Torque => Reading::InertiaWeighted,
-            Reading::InertiaWeighted => Reading::Torque,
-        };
         *c = if baseline {
             c.clone().project()
         } else if c.basis == Basis::Unexplained && !c.id.ends_with("-k-units") {
             c.clone().reading(format!(
-                "the paper does not say how the controller output u enters the arm; this row reads it as {}, the row{} reads it as {}",
-                taken.label(),
-                match taken {
-                    Reading::Torque => " with the suffix -inertia-weighted",
-                    Reading::InertiaWeighted => " without the suffix",
-                },
-                other.label()
+                "the paper does not say how the controller output u enters the arm: the rows without a suffix read it as {}, the rows with the suffix -inertia-weighted as {}",
+                Reading::Torque.label(),
+                Reading::InertiaWeighted.label()
             ))
         } else {
             c.clone()

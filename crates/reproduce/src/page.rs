@@ -272,7 +272,7 @@ pub fn render(
                         _ => e.text.clone(),
                     };
                     for r in readings(&e.claims) {
-                        text.push_str(&format!("\n\nOur reading, for the rows marked so: {r}."));
+                        text.push_str(&format!("\n\nReading of an ambiguous passage: {r}."));
                     }
                     text
                 },
