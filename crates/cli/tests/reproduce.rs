@@ -117,8 +117,8 @@ fn chromium() -> Option<String> {
 }
 
 /// A page that loads the report in a 1280 px frame and writes what it measured into its own
-/// DOM: the right edge of the widest table, the page's scroll width, and the figures that did
-/// not render (no size, or an image that failed).
+/// DOM: the right edge of the widest table, the page's scroll width, the figures that did not
+/// render (no size, or an image that failed) and the widths of the widest and narrowest figure.
 const PROBE: &str = r#"<!DOCTYPE html><html><body style="margin:0">
 <iframe id="f" src="index.html" style="width:1280px;height:800px;border:0"></iframe>
 <pre id="result">pending</pre>
@@ -128,9 +128,11 @@ document.getElementById('f').addEventListener('load', function () {
   d.querySelectorAll('table').forEach(function (t) {
     right = Math.max(right, t.getBoundingClientRect().right);
   });
+  var widths = [];
   d.querySelectorAll('figure').forEach(function (f, i) {
     var g = f.querySelector('svg, img'), r = g ? g.getBoundingClientRect() : null;
     if (!g || r.width < 100 || r.height < 50 || (g.tagName === 'IMG' && !g.naturalWidth)) broken.push(i);
+    if (g) widths.push(r.width);
   });
   document.getElementById('result').textContent = JSON.stringify({
     tables: d.querySelectorAll('table').length,
@@ -138,7 +140,9 @@ document.getElementById('f').addEventListener('load', function () {
     right: right,
     scrollWidth: d.documentElement.scrollWidth,
     viewport: d.documentElement.clientWidth,
-    broken: broken
+    broken: broken,
+    widest: Math.max.apply(null, widths),
+    narrowest: Math.min.apply(null, widths)
   });
 });
 </script></body></html>"#;
@@ -238,5 +242,13 @@ fn the_report_fits_a_1280_px_window_in_headless_chromium() {
         m["broken"],
         serde_json::json!([]),
         "figures that did not render: {m}"
+    );
+    let (widest, narrowest) = (
+        m["widest"].as_f64().unwrap(),
+        m["narrowest"].as_f64().unwrap(),
+    );
+    assert!(
+        widest - narrowest <= 2.0 && widest <= 0.55 * viewport,
+        "figures two to a row, all at one scale: {m}"
     );
 }
