@@ -192,7 +192,13 @@ fn the_report_fits_a_1280_px_window_in_headless_chromium() {
     ]);
     assert_exit(&o, 0, "reproduce");
     // Sec 3.1 has three figures, so one sits alone in its row.
-    let o = lacs(&["reproduce", "--only", "sec3.1", "--out", out.to_str().unwrap()]);
+    let o = lacs(&[
+        "reproduce",
+        "--only",
+        "sec3.1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_exit(&o, 0, "reproduce");
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
     assert!(html.contains("id=\"fig2.4\"") && html.contains("id=\"sec3.1\""));

@@ -137,10 +137,10 @@ fn note(c: &Claim) -> String {
 fn readings(claims: &[Claim]) -> Vec<&str> {
     let mut out: Vec<&str> = Vec::new();
     for c in claims {
-        if let (Basis::Reading(r), Status::Differs) = (&c.basis, c.status) {
-            if !out.contains(&r.as_str()) {
-                out.push(r);
-            }
+        if let (Basis::Reading(r), Status::Differs) = (&c.basis, c.status)
+            && !out.contains(&r.as_str())
+        {
+            out.push(r);
         }
     }
     out
