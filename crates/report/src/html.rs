@@ -125,7 +125,7 @@ table{border-collapse:collapse;width:100%;table-layout:fixed;font-size:.86rem;ma
 th,td{border:1px solid #d4d4d4;padding:.25rem .4rem;text-align:left;vertical-align:top;\
 overflow-wrap:anywhere}\
 th{background:#f3f3f3}td.num{text-align:right;font-variant-numeric:tabular-nums}\
-col.id{width:15%}col.val{width:14%}col.crit{width:9%}col.verdict{width:10%}col.note{width:38%}\
+col.id{width:14%}col.val{width:14%}col.crit{width:11%}col.verdict{width:10%}col.note{width:37%}\
 td.note{font-size:.8rem;color:#333}code{font-size:.85em}\
 .good{color:#03673f}.bad{color:#b02a00}.open{color:#8a5a00}.own{color:#1f4e9c}.neutral{color:#5a5a5a}\
 td.verdict{font-weight:600}.state{font-weight:400;font-size:.9rem;margin-left:.5rem}";
