@@ -1,7 +1,7 @@
 //! `lacs-report`: the output side of `lacs run` and `lacs reproduce`.
 //!
 //! It renders figures to SVG ([`render_svg`]), builds the self-contained HTML page that sets the
-//! dissertation's numbers beside ours ([`html::claims_page`]), formats CSV tables
+//! dissertation's numbers beside ours ([`html::report_page`]), formats CSV tables
 //! ([`csv_out::write_columns`]) and writes all of it into an output directory that appears
 //! atomically ([`output::OutputDir`]) or file by file ([`output::MarkedDir`]), replacing only
 //! files it wrote. It knows nothing about control: callers hand it plain

@@ -32,7 +32,7 @@
 //! loop to the divergence bound instead of creeping along at tiny explicit steps.
 
 use crate::artifacts::{controls_panel, outputs_panel, run_title};
-use crate::claim::{Claim, Criterion};
+use crate::claim::{Basis, Claim, Criterion};
 use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
 use lacs_analysis::columns::SignalUnits;
 use lacs_analysis::{RunMetrics, run_metrics};
@@ -45,6 +45,9 @@ use nalgebra::{DMatrix, SymmetricEigen};
 
 /// Tolerance of the overshoot comparison with the paper (percentage points).
 const OVERSHOOT_TOL_PCT: f64 = 1.0;
+/// What an infinite settling time of the 10 s step runs means.
+const NEVER_SETTLES: &str = "never settles in the 2 % band within 10 s";
+
 /// Tolerance of the settling-time comparison with the paper (s).
 const SETTLING_TOL_S: f64 = 0.3;
 /// Tolerance of the RMSD% comparisons with the paper (percentage points).
@@ -247,12 +250,24 @@ fn max_of(v: &[Option<f64>]) -> Option<f64> {
         .try_fold(f64::NEG_INFINITY, |a, x| x.map(|x| a.max(x)))
 }
 
-fn fmt_list(v: &[Option<f64>]) -> String {
+/// Per-joint values to three decimals, `missing` where a joint has none.
+fn fmt_list_or(v: &[Option<f64>], missing: &str) -> String {
     let items: Vec<String> = v
         .iter()
-        .map(|x| x.map_or("none".into(), |x| format!("{x:.3}")))
+        .map(|x| x.map_or(missing.into(), |x| format!("{x:.3}")))
         .collect();
     format!("[{}]", items.join(", "))
+}
+
+/// Per-joint values to three decimals, "—" where a joint has none.
+fn fmt_list(v: &[Option<f64>]) -> String {
+    fmt_list_or(v, "—")
+}
+
+/// A worst-case value in words: "1.194 %", or `missing` when there is none.
+fn worst_text(x: Option<f64>, unit: &str, missing: &str) -> String {
+    x.filter(|x| x.is_finite())
+        .map_or(missing.to_string(), |x| format!("{x:.3} {unit}"))
 }
 
 fn outcome(m: &RunMetrics) -> String {
@@ -264,6 +279,36 @@ fn outcome(m: &RunMetrics) -> String {
             m.final_time_s
         ),
     }
+}
+
+/// A "stays bounded" claim of a delayed run, filed by what stopped the run: a divergence inside
+/// the horizon decides it at every resolution, a stop at the step budget leaves it undecided.
+fn bounded_claim(c: Claim, m: &RunMetrics) -> Claim {
+    if m.diverged_at_s.is_some() {
+        c.same_at_every_resolution()
+    } else {
+        c.step_budget(!m.completed)
+    }
+}
+
+/// Files the claims of a controller comparison: the PD and computed-torque baselines are the
+/// project's additions; a difference of an adaptive row is under the reading of u it names.
+fn file_by_variant(mut out: StudyOutput) -> StudyOutput {
+    for c in &mut out.claims {
+        let baseline = c.id.contains("-pd") || c.id.contains("-computed-torque");
+        *c = if baseline {
+            c.clone().project()
+        } else if c.basis == Basis::Unexplained && !c.id.ends_with("-k-units") {
+            c.clone().reading(format!(
+                "the paper does not say how the controller output u enters the arm: the rows without a suffix read it as {}, the rows with the suffix -inertia-weighted as {}",
+                Reading::Torque.label(),
+                Reading::InertiaWeighted.label()
+            ))
+        } else {
+            c.clone()
+        };
+    }
+    out
 }
 
 fn figure(sc: &Scenario, res: &SimResult, file: &str, caption: &str) -> StudyFigure {
@@ -298,10 +343,10 @@ impl Study for Fig2_3 {
         "Fig 2.3 — ship motion in high sea: roll, surge and heave over 20 s"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         // The hull (1e5 kg) hardly feels the 15 kg arm: the cheap computed-torque run gives the
-        // same ship motion as the adaptive one (quick mode), the full mode uses the adaptive run.
+        // same ship motion as the adaptive one (reduced resolution), the full mode uses the adaptive run.
         let ctrl = if ctx.quick {
             Ctrl::ComputedTorque
         } else {
@@ -366,7 +411,7 @@ impl Study for Fig2_4 {
         "Fig 2.4 — ship arm, steps α (1, 1, 1): overshoot and settling, with PD and computed-torque baselines"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let alphas: &[f64] = if ctx.quick { &ALPHAS[..1] } else { &ALPHAS };
         let mut out = StudyOutput::default();
@@ -394,7 +439,7 @@ impl Study for Fig2_4 {
                 rows.push(format!(
                     "α = {alpha}: overshoot {} %, settling {} s, final error {:?}, {}",
                     fmt_list(&m.overshoot_pct),
-                    fmt_list(&m.settling_time_s),
+                    fmt_list_or(&m.settling_time_s, "never"),
                     m.final_error
                         .iter()
                         .map(|e| (e * 1e4).round() / 1e4)
@@ -416,7 +461,7 @@ impl Study for Fig2_4 {
                 }
             }
             let scope = if ctx.quick {
-                "α = 1 only (quick mode)".to_string()
+                "α = 1 only (reduced resolution)".to_string()
             } else {
                 format!("α ∈ {alphas:?}")
             };
@@ -443,17 +488,20 @@ impl Study for Fig2_4 {
                     os,
                     format!("{reading}, {scope}, k = 10 rad/s; {detail}"),
                 ));
-                out.claims.push(Claim::numeric(
-                    &format!("fig2.4-max-settling{sfx}"),
-                    study,
-                    "s",
-                    Criterion::Within {
-                        paper: 2.76,
-                        tol: SETTLING_TOL_S,
-                    },
-                    ts,
-                    format!("{reading}, {scope}{unsettled}"),
-                ));
+                out.claims.push(
+                    Claim::numeric(
+                        &format!("fig2.4-max-settling{sfx}"),
+                        study,
+                        "s",
+                        Criterion::Within {
+                            paper: 2.76,
+                            tol: SETTLING_TOL_S,
+                        },
+                        ts,
+                        format!("{reading}, {scope}{unsettled}"),
+                    )
+                    .when_not_finite(NEVER_SETTLES),
+                );
             }
             out.claims.push(Claim::numeric(
                 &format!("fig2.4-overshoot-objective-{id}"),
@@ -463,15 +511,22 @@ impl Study for Fig2_4 {
                 os,
                 format!("design objective, {id} controller, {scope}; {detail}"),
             ));
-            out.claims.push(Claim::numeric(
-                &format!("fig2.4-settling-objective-{id}"),
-                study,
-                "s",
-                Criterion::Below { limit: 3.0 },
-                ts,
-                format!("design objective, {id} controller, {scope}{unsettled}"),
+            out.claims.push(
+                Claim::numeric(
+                    &format!("fig2.4-settling-objective-{id}"),
+                    study,
+                    "s",
+                    Criterion::Below { limit: 3.0 },
+                    ts,
+                    format!("design objective, {id} controller, {scope}{unsettled}"),
+                )
+                .when_not_finite(NEVER_SETTLES),
+            );
+            text.push_str(&format!(
+                "{id}: overshoot {}, settling {}. ",
+                worst_text(worst_os, "%", "not measured (the run did not complete)"),
+                worst_text(worst_ts, "s", "never within the 10 s run")
             ));
-            text.push_str(&format!("{id}: overshoot {os:.3} %, settling {ts:.3} s. "));
         }
         // The k-units question on the α = 1 step: k = 10 rad/s against k = 2π·10 rad/s, under
         // both readings of u.
@@ -481,7 +536,7 @@ impl Study for Fig2_4 {
                 study,
                 serde_json::Value::String("k = 10 read as rad/s or as 2π·10 rad/s".into()),
                 "",
-                "the α = 1 step at k = 2π·10 rad/s takes 1.6 M steps (≈ 10 s): full mode only",
+                "the α = 1 step at k = 2π·10 rad/s takes 1.6 M steps (≈ 10 s): paper's resolution only (--full)",
             ));
         } else {
             let k_hz = 2.0 * std::f64::consts::PI * 10.0;
@@ -512,16 +567,19 @@ impl Study for Fig2_4 {
                     Ok((os_hi, ts_hi)),
                 ] => {
                     let rad_closer = (os_r - 4.1).abs() < (os_h - 4.1).abs();
+                    let never = |t: f64| worst_text(Some(t), "s", "never settles");
+                    let (ts_r, ts_h, ts_ri, ts_hi) =
+                        (never(ts_r), never(ts_h), never(ts_ri), never(ts_hi));
                     out.claims.push(Claim::qualitative(
                         "fig2.4-k-units",
                         study,
                         "k = 10 is the pole of k/(s + k) in rad/s (the text says \"10 (Hz)\")",
                         &format!(
-                            "u as torque: k = 10 rad/s: max overshoot {os_r:.3} %, max settling {ts_r:.3} s; k = 2π·10 rad/s: {os_h:.3} %, {ts_h:.3} s"
+                            "u as torque: k = 10 rad/s: max overshoot {os_r:.3} %, max settling {ts_r}; k = 2π·10 rad/s: {os_h:.3} %, {ts_h}"
                         ),
                         rad_closer,
                         format!(
-                            "paper 4.1 %, 2.76 s (∞: some joint never settles). With u as torque neither reading reproduces the overshoot and the rad/s reading is the closer one. With the (3.3) torque: k = 10 rad/s {os_ri:.3} %, {ts_ri:.3} s; k = 2π·10 rad/s {os_hi:.3} %, {ts_hi:.3} s. The delay results decide: the 50 ms runs of Figs 2.6 and 2.9 can only stay bounded if k·0.05 s < π/2 under (3.3), i.e. k < 31 rad/s (see fig2.6-k-units-inertia-weighted). We use k in rad/s throughout."
+                            "paper 4.1 %, 2.76 s. With u as torque neither reading reproduces the overshoot and the rad/s reading is the closer one. With the (3.3) torque: k = 10 rad/s {os_ri:.3} %, {ts_ri}; k = 2π·10 rad/s {os_hi:.3} %, {ts_hi}. The delay results decide: the 50 ms runs of Figs 2.6 and 2.9 can only stay bounded if k·0.05 s < π/2 under (3.3), i.e. k < 31 rad/s (see fig2.6-k-units-inertia-weighted). We use k in rad/s throughout."
                         ),
                     ));
                 }
@@ -539,7 +597,7 @@ impl Study for Fig2_4 {
             }
         }
         out.text = text;
-        out
+        file_by_variant(out)
     }
 }
 
@@ -555,7 +613,7 @@ impl Study for Fig2_5 {
         "Fig 2.5 — ship arm, sinusoid: RMSD%, with PD and computed-torque baselines"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let mut text = String::from("RMSD% per joint. ");
@@ -591,7 +649,7 @@ impl Study for Fig2_5 {
                         study,
                         serde_json::json!(3.64),
                         "%",
-                        "the paper's RMSD% is over 20 s; quick mode runs 5 s (see the objective rows)",
+                        "the paper's RMSD% is over 20 s; the reduced resolution runs 5 s (see the objective rows)",
                     ));
                 } else {
                     out.claims.push(Claim::numeric(
@@ -624,7 +682,7 @@ impl Study for Fig2_5 {
                     study,
                     serde_json::Value::String("< 5".into()),
                     "%",
-                    format!("quick mode ran 5 s, where the initial error (q0 = 0.5 against q_d(0) = (0, 0, 1)) dominates the RMSD, so it is not judged: {detail}"),
+                    format!("the reduced resolution ran 5 s, where the initial error (q0 = 0.5 against q_d(0) = (0, 0, 1)) dominates the RMSD, so it is not judged: {detail}"),
                 ));
             } else {
                 out.claims.push(Claim::numeric(
@@ -639,7 +697,7 @@ impl Study for Fig2_5 {
             text.push_str(&format!("{detail}. "));
         }
         out.text = text;
-        out
+        file_by_variant(out)
     }
 }
 
@@ -680,7 +738,7 @@ impl Study for Fig2_6 {
         "Fig 2.6 — ship arm, sinusoid with 50 ms input delay and velocity noise"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let delayed = DelayedRuns::new(ctx);
@@ -707,13 +765,16 @@ impl Study for Fig2_6 {
                     ""
                 }
             );
-            out.claims.push(Claim::qualitative(
-                &format!("fig2.6-bounded-{id}"),
-                study,
-                "the loop stays bounded with the 50 ms input delay and the velocity noise",
-                &outcome(&m),
-                m.completed,
-                format!("{}; {detail}", delayed.scope()),
+            out.claims.push(bounded_claim(
+                Claim::qualitative(
+                    &format!("fig2.6-bounded-{id}"),
+                    study,
+                    "the loop stays bounded with the 50 ms input delay and the velocity noise",
+                    &outcome(&m),
+                    m.completed,
+                    format!("{}; {detail}", delayed.scope()),
+                ),
+                &m,
             ));
             text.push_str(&format!("{detail}. "));
             if v.adaptive() && v.reading == Reading::InertiaWeighted {
@@ -770,11 +831,11 @@ impl Study for Fig2_6 {
                     study,
                     serde_json::json!(4.21),
                     "%",
-                    "the paper's RMSD% is over 20 s; quick mode runs 3 s (see the fig2.6-bounded-* rows)",
+                    "the paper's RMSD% is over 20 s; the reduced resolution runs 3 s (see the fig2.6-bounded-* rows)",
                 ));
             }
             out.text = text;
-            return out;
+            return file_by_variant(out);
         }
         // Why the torque reading cannot hold 50 ms: the reference-system delay bound against k.
         let gain = load("ship-sine", &[])
@@ -828,7 +889,7 @@ impl Study for Fig2_6 {
             }
         }
         out.text = text;
-        out
+        file_by_variant(out)
     }
 }
 
@@ -842,7 +903,7 @@ struct DelayedRuns {
 }
 
 impl DelayedRuns {
-    fn new(ctx: &StudyContext) -> Self {
+    fn new(ctx: &StudyContext<'_>) -> Self {
         if ctx.quick {
             Self {
                 horizon: 3.0,
@@ -875,7 +936,7 @@ impl DelayedRuns {
             )
         } else {
             format!(
-                "quick mode: bounded read as reaching t = {} s within {} explicit steps below the divergence bound (the paper's run is 20 s; full mode reruns a stalled run with Rodas4)",
+                "reduced resolution: bounded read as reaching t = {} s within {} explicit steps below the divergence bound (the paper's run is 20 s; --full reruns a stalled run with Rodas4)",
                 self.horizon, self.budget
             )
         }
@@ -894,7 +955,7 @@ impl Study for Fig2_9 {
         "Figs 2.9–2.10 — mobile manipulator on rough terrain: RMSD% of q1, q2, φ_h and s"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let names = ["q1", "q2", "phi_h", "s"];
@@ -923,13 +984,16 @@ impl Study for Fig2_9 {
                 }
             );
             text.push_str(&format!("{detail}. "));
-            out.claims.push(Claim::qualitative(
-                &format!("fig2.9-bounded-{id}"),
-                study,
-                "the rover loop stays bounded with the 50 ms input delay and the velocity noise",
-                &outcome(&m),
-                m.completed,
-                format!("{}; {detail}", delayed.scope()),
+            out.claims.push(bounded_claim(
+                Claim::qualitative(
+                    &format!("fig2.9-bounded-{id}"),
+                    study,
+                    "the rover loop stays bounded with the 50 ms input delay and the velocity noise",
+                    &outcome(&m),
+                    m.completed,
+                    format!("{}; {detail}", delayed.scope()),
+                ),
+                &m,
             ));
             if ctx.quick {
                 if v.adaptive() {
@@ -939,7 +1003,7 @@ impl Study for Fig2_9 {
                             study,
                             serde_json::json!(paper[i]),
                             "%",
-                            "the paper's RMSD% is over 20 s; quick mode runs 3 s (see the fig2.9-bounded-* rows)",
+                            "the paper's RMSD% is over 20 s; the reduced resolution runs 3 s (see the fig2.9-bounded-* rows)",
                         ));
                     }
                 }
@@ -989,6 +1053,6 @@ impl Study for Fig2_9 {
             }
         }
         out.text = text;
-        out
+        file_by_variant(out)
     }
 }

@@ -273,7 +273,7 @@ impl Study for Sec3_1 {
         "Sec 3.1, Figs 3.1–3.3 — fixed-base arm: delay-induced instability"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let cases: [(&str, &str, f64, f64, &str); 3] = [
@@ -360,7 +360,7 @@ impl Study for Sec3_1 {
                     study,
                     serde_json::json!(paper),
                     "s",
-                    format!("critical delay by simulation skipped in quick mode{lti_note}"),
+                    format!("critical delay by simulation not run at reduced resolution{lti_note}"),
                 ));
                 continue;
             }
@@ -410,7 +410,7 @@ impl Sec3_1 {
                     serde_json::json!(0.43),
                     "s",
                     format!(
-                        "a scan of [0, {}] s in {} steps with bisections (≈ 70 runs of 20 s): full mode only",
+                        "a scan of [0, {}] s in {} steps with bisections (≈ 70 runs of 20 s): paper's resolution only (--full)",
                         PREDICTOR_OPTS.d_max, PREDICTOR_OPTS.scan_intervals
                     ),
                 ));
@@ -470,7 +470,11 @@ impl Sec3_1 {
                 "largest input delay below the first loss of ‖q_a‖∞ < 10 on [0, 20] s, {grid}; the error oscillation already stops decaying at {onset} (sec3.1-growth-onset-predictor); above the first loss the arm swings by several rad and the bound holds again at grid delays {}{stiff}",
                 fmt(&scan.bounded_again)
             ),
-        ));
+        )
+        .when_not_finite(&format!(
+            "bounded at every delay up to {} s",
+            PREDICTOR_OPTS.d_max
+        )));
         out.claims.push(Claim::numeric(
             ids[1],
             study,
@@ -483,8 +487,37 @@ impl Sec3_1 {
             format!(
                 "smallest input delay at which the error peak-to-peak on [15, 20] s is not below that on [5, 10) s (the decay test of the fig3.x rows; a run settled below {SETTLED_PTP} rad counts as decaying), {grid}; the 10 rad bound is first lost above {critical}{stiff}"
             ),
-        ));
+        )
+        .when_not_finite(&format!(
+            "decaying at every delay up to {} s",
+            PREDICTOR_OPTS.d_max
+        )));
     }
+}
+
+/// Critical delays in milliseconds, one per Γ, as text ("1.20, 0.98 ms"; "none" for a failed
+/// search).
+fn delays_ms(d: &[f64]) -> String {
+    let v: Vec<String> = d
+        .iter()
+        .map(|x| {
+            if x.is_finite() {
+                format!("{:.2}", x * 1e3)
+            } else {
+                "none".into()
+            }
+        })
+        .collect();
+    format!("{} ms", v.join(", "))
+}
+
+/// The critical-delay table of Fig 2.7 as text, one row per bandwidth.
+fn table_ms(ks: &[f64], table: &[Vec<f64>]) -> String {
+    ks.iter()
+        .zip(table)
+        .map(|(k, row)| format!("k = {k} rad/s: {}", delays_ms(row)))
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// Scan of the predictor-delay variant: [0, 1] s, twice the scan range of the other variants.
@@ -511,7 +544,7 @@ impl Study for Fig3_5 {
         "Fig 3.5 — LTI time-delay margin τ_m of the fixed-base arm"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let base = match fixed_arm(&[]) {
@@ -639,7 +672,7 @@ impl Study for Fig3_5 {
                 serde_json::json!("τ_m < simulated critical delay for every bandwidth 10…40"),
                 "",
                 format!(
-                    "simulated critical delays skipped in quick mode; τ_m at bandwidths {BANDWIDTHS:?}: {}",
+                    "simulated critical delays not run at reduced resolution; τ_m at bandwidths {BANDWIDTHS:?}: {}",
                     fmt(&tau_ct)
                 ),
             ));
@@ -703,7 +736,7 @@ impl Study for Fig2_7 {
         "Fig 2.7 — ship arm: critical delay against the adaptive gain"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let claims = [
@@ -731,7 +764,7 @@ impl Study for Fig2_7 {
         if ctx.quick {
             not_run(
                 &mut out,
-                "the ship-arm sweep takes about 16 min of two cores: skipped in quick mode (the full 52-point sweep, its commands and results are in docs/chapter2.md)",
+                "the ship-arm sweep takes about 16 min of two cores: not run at reduced resolution (the full 52-point sweep, its commands and results are in docs/chapter2.md)",
             );
             return out;
         }
@@ -740,18 +773,16 @@ impl Study for Fig2_7 {
             Err(e) => return StudyOutput::failed(study, "fig2.7-setup", &e.to_string()),
         };
         // probe: one run at zero delay must complete before a sweep is worth starting
-        let start = std::time::Instant::now();
         let probe = match run(&base) {
             Ok(r) => r,
             Err(e) => return StudyOutput::failed(study, "fig2.7-setup", &e),
         };
-        let probe_s = start.elapsed().as_secs_f64();
         if !matches!(probe.outcome, Outcome::Completed) {
             not_run(
                 &mut out,
                 &format!(
-                    "a single ship-step run at zero delay did not complete ({}, {:.0} s wall, {} accepted steps), so critical delays cannot be measured yet",
-                    probe.outcome, probe_s, probe.stats.accepted
+                    "a single ship-step run at zero delay did not complete ({}, {} accepted steps), so critical delays cannot be measured yet",
+                    probe.outcome, probe.stats.accepted
                 ),
             );
             return out;
@@ -779,6 +810,8 @@ impl Study for Fig2_7 {
                 c.critical_delay_s
             })
         };
+        let searches = ks.len() * gammas.len() + gammas.len();
+        let mut done = 0;
         for k in ks {
             let mut row = Vec::new();
             for g in gammas {
@@ -787,6 +820,8 @@ impl Study for Fig2_7 {
                 sc.controller.a_sp = None;
                 sc.controller.filter = FilterSpec::FirstOrder { bandwidth: k };
                 row.push(search(&sc, &opts));
+                done += 1;
+                ctx.tick(done, searches);
             }
             panel.series.push(Series::new(
                 format!("k = {k}"),
@@ -817,7 +852,10 @@ impl Study for Fig2_7 {
                 let mut sc = mr_base.clone();
                 sc.controller.gamma = g;
                 sc.controller.a_sp = None;
-                search(&sc, &mr_opts)
+                let d = search(&sc, &mr_opts);
+                done += 1;
+                ctx.tick(done, searches);
+                d
             })
             .collect();
         panel.series.push(Series::new(
@@ -826,16 +864,15 @@ impl Study for Fig2_7 {
             mr.clone(),
             LineStyle::Markers,
         ));
-        let elapsed = start.elapsed().as_secs_f64();
         let note = format!(
-            "Γ ∈ {gammas:?}, k ∈ {ks:?}; {exhausted} run(s) exhausted the step budget inside the bound and count as unstable; {non_monotone} search(es) non-monotone (bounded again above the first loss, which is what is reported); total {elapsed:.0} s"
+            "Γ ∈ {gammas:?}, k ∈ {ks:?}; {exhausted} run(s) exhausted the step budget inside the bound and count as unstable; {non_monotone} search(es) non-monotone (bounded again above the first loss, which is what is reported)"
         );
         let mr_ok = mr.iter().all(|d| *d > 2e-4 && *d < 5e-3);
         out.claims.push(Claim::qualitative(
             claims[0].0,
             study,
             claims[0].1,
-            &format!("{mr:?}"),
+            &delays_ms(&mr),
             mr_ok,
             note.clone(),
         ));
@@ -846,7 +883,7 @@ impl Study for Fig2_7 {
             claims[1].0,
             study,
             claims[1].1,
-            &format!("{table:?}"),
+            &table_ms(&ks, &table),
             filt_ok,
             note.clone(),
         ));
@@ -855,7 +892,7 @@ impl Study for Fig2_7 {
             claims[2].0,
             study,
             claims[2].1,
-            &format!("{table:?}"),
+            &table_ms(&ks, &table),
             mono,
             note,
         ));

@@ -250,10 +250,9 @@ fn end_time(res: &NetworkResult) -> f64 {
 fn stop_text(res: &NetworkResult) -> String {
     if res.completed {
         format!(
-            "completed {:.0} s in {} steps ({:.1} s wall)",
+            "completed {:.0} s in {} steps",
             end_time(res),
-            res.accepted_steps,
-            res.wall_time_s
+            res.accepted_steps
         )
     } else {
         format!(
@@ -295,7 +294,7 @@ impl Study for Fig6_4 {
         "Fig 6.4: tracking synchronisation of four ship arms, T = 1 s, directed ring fig6-3a"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let sc = match load("net-sync", &[]) {
             Ok(s) => s,
@@ -364,7 +363,7 @@ impl Study for Fig6_4 {
                 study,
                 serde_json::json!(format!("< {SYNC_LIMIT_RAD}")),
                 "rad",
-                "full mode only: at k = 2π·20 rad/s the estimates ride their projection bands (about 10 s with the auto solver)",
+                "paper's resolution only (--full): at k = 2π·20 rad/s the estimates ride their projection bands (about 10 s with the auto solver)",
             ));
         } else {
             let r20 = load(
@@ -425,7 +424,7 @@ impl Study for Fig6_4 {
 
 /// The frozen-configuration reference loop (7.3)–(7.5) of a consensus or leader preset at
 /// both readings of "20 (Hz)": its spectral abscissa without the consensus modes (negative when
-/// stable) and the critical bandwidth. Milliseconds, so quick mode runs it too.
+/// stable) and the critical bandwidth. Milliseconds, so the reduced resolution runs it too.
 fn reference_claims(study: &str, preset: &str, out: &mut StudyOutput) {
     let sc = match load(preset, &[]) {
         Ok(s) => s,
@@ -520,7 +519,7 @@ impl Study for Fig7_2 {
         "Fig 7.2: consensus of four ship arms on fig7-1a, T = 1 s, against the unbiased prediction and the paper"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let info = match lacs_scenario::network::load_graph("fig7-1a")
@@ -582,11 +581,11 @@ impl Study for Fig7_2 {
                     study,
                     serde_json::json!(paper),
                     "rad",
-                    "full mode only: the ship-arm consensus runs take about 20 s",
+                    "paper's resolution only (--full): the ship-arm consensus runs take about 20 s",
                 ));
             }
             out.text =
-                "Quick mode: graph facts, the unbiased prediction and the reference-loop condition only."
+                "Reduced resolution: graph facts, the unbiased prediction and the reference-loop condition only."
                     .into();
             return out;
         }
@@ -729,7 +728,7 @@ impl Study for Fig7_3 {
         "Fig 7.3: leader–follower consensus, constant q_d, T = 1 s (fig7-1b, arm 4 leads)"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         leader_figure(
             self.id(),
             "net-leader-const",
@@ -751,7 +750,7 @@ impl Study for Fig7_4 {
         "Fig 7.4: leader–follower consensus, sinusoidal q_d, T = 0.5 s (fig7-1b, arm 4 leads)"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         leader_figure(
             self.id(),
             "net-leader-sine",
@@ -779,7 +778,7 @@ fn leader_figure(
                 study,
                 serde_json::Value::Null,
                 if what == "follower-lag" { "s" } else { "rad" },
-                "full mode only: the ship-arm leader–follower runs take 20 s or more",
+                "paper's resolution only (--full): the ship-arm leader–follower runs take 20 s or more",
             ));
         }
         return out;
@@ -819,7 +818,7 @@ impl Study for BandwidthTradeOff {
         "Sec 6.9: filter bandwidth trade-off — synchronisation error and delay tolerance against k"
     }
 
-    fn run(&self, ctx: &StudyContext) -> StudyOutput {
+    fn run(&self, ctx: &StudyContext<'_>) -> StudyOutput {
         let study = self.id();
         let mut out = StudyOutput::default();
         let base = match load("net-sync", &[]) {
@@ -861,14 +860,14 @@ impl Study for BandwidthTradeOff {
                 study,
                 serde_json::json!("higher bandwidth, better synchronisation"),
                 "",
-                "full mode only: one 20 s ship-arm run per bandwidth",
+                "paper's resolution only (--full): one 20 s ship-arm run per bandwidth",
             ));
             out.claims.push(Claim::not_run(
                 "sec6.9-simulated-delay-tolerance",
                 study,
                 serde_json::json!("higher bandwidth, smaller delay tolerance"),
                 "",
-                "full mode only: a delay scan per bandwidth",
+                "paper's resolution only (--full): a delay scan per bandwidth",
             ));
             return out;
         }
