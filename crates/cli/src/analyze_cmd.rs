@@ -1,6 +1,7 @@
 //! `lacs analyze`: analyses of linear delay systems — characteristic roots (`spectrum`) and
 //! curves of critical delays by Hopf continuation (`hopf`).
 
+use crate::stdout::{errln, outln};
 use anyhow::{Context, Result, bail};
 use lacs_analysis::dde_spectrum::{
     LinearSystem, delay_intervals, load_system, unstable_roots, unstable_roots_without_delay,
@@ -177,17 +178,19 @@ fn spectrum(args: SpectrumArgs) -> Result<u8> {
             .iter()
             .map(|r| json!({"re": r.re, "im": r.im, "residual": r.residual}))
             .collect();
-        println!("{}", json!({ "roots": list }));
+        outln!("{}", json!({ "roots": list }))?;
     } else {
-        println!("{} — rightmost characteristic roots", sys.name);
-        println!(
+        outln!("{} — rightmost characteristic roots", sys.name)?;
+        outln!(
             "{:>14} {:>14} {:>10}",
-            "Re λ [1/s]", "Im λ [rad/s]", "residual"
-        );
+            "Re λ [1/s]",
+            "Im λ [rad/s]",
+            "residual"
+        )?;
         for r in &roots {
             // a collocation eigenvalue far from the origin may not be refined to a root
             let converged = r.residual <= 1e-6 * (1.0 + r.re.hypot(r.im));
-            println!(
+            outln!(
                 "{:>14.6} {:>14.6} {:>10.1e}{}",
                 r.re,
                 r.im,
@@ -197,19 +200,19 @@ fn spectrum(args: SpectrumArgs) -> Result<u8> {
                 } else {
                     "  not converged: raise --collocation"
                 }
-            );
+            )?;
         }
         let unstable = roots.iter().filter(|r| r.re > 0.0).count();
-        println!(
+        outln!(
             "{}",
             if unstable == 0 {
                 "all listed roots in the left half plane: stable".to_string()
             } else {
                 format!("{unstable} root(s) in the right half plane: unstable")
             }
-        );
+        )?;
         if let Some(dir) = &args.out {
-            println!("wrote {}/roots.csv and roots.svg", dir.display());
+            outln!("wrote {}/roots.csv and roots.svg", dir.display())?;
         }
     }
     Ok(0)
@@ -333,7 +336,7 @@ fn hopf(args: HopfArgs) -> Result<u8> {
             })
             .collect();
         if !missed.is_empty() {
-            eprintln!(
+            errln!(
                 "warning: a Hopf curve was missed ({}); raise --seeds / --roots",
                 missed.join("; ")
             );
@@ -345,9 +348,9 @@ fn hopf(args: HopfArgs) -> Result<u8> {
     )?;
     let dir = out.commit()?;
     if args.json {
-        println!("{summary}");
+        outln!("{summary}")?;
     } else {
-        println!(
+        outln!(
             "{}: {} Hopf branch(es) over {name} ∈ [{}, {}], τ ≤ {} s; {} fold(s)",
             sys.name,
             branches.len(),
@@ -355,14 +358,14 @@ fn hopf(args: HopfArgs) -> Result<u8> {
             range.1,
             args.tau_max,
             folds.len()
-        );
+        )?;
         for (p, tau) in &folds {
-            println!("  fold at {name} = {p:.4}, τ = {tau:.5} s");
+            outln!("  fold at {name} = {p:.4}, τ = {tau:.5} s")?;
         }
         if let Some((at, cuts, intervals, _)) = &line {
-            println!("along {name} = {at}:");
+            outln!("along {name} = {at}:")?;
             for c in cuts {
-                println!(
+                outln!(
                     "  cut at τ = {:.5} s, Ω = {:.4} rad/s, {}",
                     c.tau,
                     c.omega,
@@ -371,22 +374,22 @@ fn hopf(args: HopfArgs) -> Result<u8> {
                     } else {
                         "regains stability"
                     }
-                );
+                )?;
             }
             for iv in intervals {
-                println!(
+                outln!(
                     "  τ ∈ [{:.5}, {:.5}] s: {} ({} right-half-plane roots)",
                     iv.from_s,
                     iv.to_s,
                     if iv.is_stable() { "stable" } else { "unstable" },
                     iv.unstable_roots
-                );
+                )?;
             }
         }
-        println!(
+        outln!(
             "wrote {}/branches.csv, branches.svg, hopf.json",
             dir.display()
-        );
+        )?;
     }
     Ok(0)
 }

@@ -1,5 +1,6 @@
 //! The commands: each parses its input, calls into the libraries, and prints or writes results.
 
+use crate::stdout::{errln, out, outln};
 use crate::{EXIT_DIVERGED, Overrides};
 use anyhow::{Context, Result};
 use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
@@ -43,19 +44,19 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
     if as_json {
         let mut r = report;
         r["output_dir"] = json!(written.display().to_string());
-        println!("{}", serde_json::to_string(&r)?);
+        outln!("{}", serde_json::to_string(&r)?)?;
     } else {
-        println!("{}: {} ({})", sc.name, res.outcome.status(), res.outcome);
+        outln!("{}: {} ({})", sc.name, res.outcome.status(), res.outcome)?;
         let fmt = |v: &[Option<f64>]| {
             v.iter()
                 .map(|x| x.map_or("—".to_string(), |x| format!("{x:.3}")))
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        println!("  overshoot %      [{}]", fmt(&metrics.overshoot_pct));
-        println!("  settling time s  [{}]", fmt(&metrics.settling_time_s));
-        println!("  RMSD %           [{}]", fmt(&metrics.rmsd_pct));
-        println!(
+        outln!("  overshoot %      [{}]", fmt(&metrics.overshoot_pct))?;
+        outln!("  settling time s  [{}]", fmt(&metrics.settling_time_s))?;
+        outln!("  RMSD %           [{}]", fmt(&metrics.rmsd_pct))?;
+        outln!(
             "  final error      [{}]",
             metrics
                 .final_error
@@ -63,8 +64,8 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
                 .map(|e| format!("{e:.3e}"))
                 .collect::<Vec<_>>()
                 .join(", ")
-        );
-        println!(
+        )?;
+        outln!(
             "  max |u|          [{}]",
             metrics
                 .max_abs_u
@@ -72,13 +73,15 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
                 .map(|e| format!("{e:.3}"))
                 .collect::<Vec<_>>()
                 .join(", ")
-        );
-        println!("  max ‖r̃‖∞         {:.3e}", metrics.max_prediction_error);
-        println!(
+        )?;
+        outln!("  max ‖r̃‖∞         {:.3e}", metrics.max_prediction_error)?;
+        outln!(
             "  {} accepted / {} rejected steps, {} rhs evaluations, {wall:.2} s",
-            res.stats.accepted, res.stats.rejected, res.stats.rhs_evals
-        );
-        println!("  wrote {}", written.display());
+            res.stats.accepted,
+            res.stats.rejected,
+            res.stats.rhs_evals
+        )?;
+        outln!("  wrote {}", written.display())?;
     }
     Ok(if !res.outcome.is_completed() {
         EXIT_DIVERGED
@@ -91,24 +94,24 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
 pub fn list_scenarios() -> Result<u8> {
     for p in PRESETS {
         let sc = lacs_scenario::parse(&format!("preset:{}", p.name), p.toml)?;
-        println!("{:<22} {}", p.name, sc.description);
+        outln!("{:<22} {}", p.name, sc.description)?;
     }
     for p in NETWORK_PRESETS {
         let sc = lacs_scenario::parse_network(&format!("preset:{}", p.name), p.toml)?;
-        println!("{:<22} {}", p.name, sc.description);
+        outln!("{:<22} {}", p.name, sc.description)?;
     }
-    println!(
+    outln!(
         "\nplant models ([plant] model = …; `lacs scenario show <preset>` prints every parameter):"
-    );
+    )?;
     for e in lacs_scenario::catalog::CATALOG {
-        println!("  {:<20} {}", e.model, e.summary);
+        outln!("  {:<20} {}", e.model, e.summary)?;
     }
     Ok(0)
 }
 
 /// `lacs scenario show` (either kind).
 pub fn show_scenario(name: &str) -> Result<u8> {
-    print!("{}", lacs_scenario::show(name)?);
+    out!("{}", lacs_scenario::show(name)?)?;
     Ok(0)
 }
 
@@ -128,20 +131,21 @@ pub fn critical(
     } = opts;
     let cd = critical_delay(&sc, &opts)?;
     if as_json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string(
                 &json!({"scenario": sc.name, "options": opts, "result": cd, "critical_delay_s": cd.critical_delay_s})
             )?
-        );
+        )?;
     } else {
-        println!(
+        outln!(
             "{}: critical input delay {:.4} s",
-            sc.name, cd.critical_delay_s
-        );
+            sc.name,
+            cd.critical_delay_s
+        )?;
         match cd.first_unstable_s {
-            Some(d) => println!("  first unstable delay {d:.4} s (bound {bound} over {horizon} s)"),
-            None => println!("  stable over the whole scanned range [0, {max_delay}] s"),
+            Some(d) => outln!("  first unstable delay {d:.4} s (bound {bound} over {horizon} s)")?,
+            None => outln!("  stable over the whole scanned range [0, {max_delay}] s")?,
         }
         if cd.non_monotone {
             let back: Vec<String> = cd
@@ -150,28 +154,31 @@ pub fn critical(
                 .filter(|w| !w[0].1 && w[1].1)
                 .map(|w| format!("{:.4}", w[1].0))
                 .collect();
-            println!("  non-monotone: stable again from {} s", back.join(", "));
+            outln!("  non-monotone: stable again from {} s", back.join(", "))?;
         }
-        println!(
+        outln!(
             "  {} simulations, {} right-hand-side evaluations",
             cd.simulations,
             cd.rhs_evaluations()
-        );
+        )?;
         let exhausted = cd.budget_exhausted();
         if exhausted > 0 {
-            println!(
+            outln!(
                 "  {exhausted} run(s) exhausted the step budget (--max-steps {}) inside the bound and count as unstable; a larger budget decides them",
                 opts.max_steps
-            );
+            )?;
         }
         if let Some(r) = cd.runs.iter().max_by_key(|r| r.rhs_evaluations) {
             let ringing = r.adaptation_loop_rad_s.map_or(String::new(), |w| {
                 format!(", adaptation loop at {w:.3e} rad/s")
             });
-            println!(
+            outln!(
                 "  costliest: delay {:.4} s, {} ({} evaluations, ‖r_t‖∞ = {:.3e}{ringing})",
-                r.delay_s, r.outcome, r.rhs_evaluations, r.peak_r
-            );
+                r.delay_s,
+                r.outcome,
+                r.rhs_evaluations,
+                r.peak_r
+            )?;
         }
     }
     Ok(0)
@@ -182,7 +189,7 @@ pub fn reproduce(out: &Path, quick: bool, only: Option<&str>) -> Result<u8> {
     let start = std::time::Instant::now();
     let (summary, path) =
         lacs_reproduce::reproduce(out, &StudyContext { quick }, only, |i, n, s| {
-            eprintln!(
+            errln!(
                 "[{}/{}] {} ({:.1} s)",
                 i + 1,
                 n,
@@ -190,23 +197,25 @@ pub fn reproduce(out: &Path, quick: bool, only: Option<&str>) -> Result<u8> {
                 start.elapsed().as_secs_f64()
             );
         })?;
-    println!(
+    outln!(
         "{} claims: {} reproduced, {} differ, {} not run — {}",
         summary.claims.len(),
         summary.count(Status::Reproduced),
         summary.count(Status::Differs),
         summary.count(Status::NotRun),
         path.join("index.html").display()
-    );
+    )?;
     for c in summary
         .claims
         .iter()
         .filter(|c| c.status == Status::Differs)
     {
-        println!(
+        outln!(
             "  differs: {} — paper {}, ours {}",
-            c.id, c.paper, c.measured
-        );
+            c.id,
+            c.paper,
+            c.measured
+        )?;
     }
     Ok(0)
 }
@@ -214,12 +223,12 @@ pub fn reproduce(out: &Path, quick: bool, only: Option<&str>) -> Result<u8> {
 /// `lacs model list`.
 pub fn list_models(markdown: bool) -> Result<u8> {
     if markdown {
-        print!("{}", lacs_scenario::catalog::markdown());
+        out!("{}", lacs_scenario::catalog::markdown())?;
         return Ok(0);
     }
     for e in lacs_scenario::catalog::CATALOG {
-        println!("{:<16} {}", e.model, e.summary);
-        println!("{:<16} keys: {}", "", e.keys.join(", "));
+        outln!("{:<16} {}", e.model, e.summary)?;
+        outln!("{:<16} keys: {}", "", e.keys.join(", "))?;
     }
     Ok(0)
 }
@@ -237,7 +246,7 @@ pub fn inspect_model(model: &str, q: &[f64], qd: &[f64], as_json: bool) -> Resul
         .inspect(q, &qd)
         .with_context(|| format!("inspecting `{model}` ({})", spec.model()))?;
     if as_json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string(&json!({
                 "coordinates": ins.coordinates,
@@ -246,29 +255,29 @@ pub fn inspect_model(model: &str, q: &[f64], qd: &[f64], as_json: bool) -> Resul
                 "kinetic_energy": ins.kinetic_energy,
                 "potential_energy": ins.potential_energy,
             }))?
-        );
+        )?;
     } else {
-        println!("coordinates: {}", ins.coordinates.join(", "));
-        println!("M(q):");
+        outln!("coordinates: {}", ins.coordinates.join(", "))?;
+        outln!("M(q):")?;
         for row in &ins.m {
-            println!(
+            outln!(
                 "  {}",
                 row.iter()
                     .map(|v| format!("{v:12.5e}"))
                     .collect::<Vec<_>>()
                     .join(" ")
-            );
+            )?;
         }
-        println!(
+        outln!(
             "h(q, qd): {}",
             ins.h
                 .iter()
                 .map(|v| format!("{v:.5e}"))
                 .collect::<Vec<_>>()
                 .join(", ")
-        );
-        println!("kinetic energy   {:.6e} J", ins.kinetic_energy);
-        println!("potential energy {:.6e} J", ins.potential_energy);
+        )?;
+        outln!("kinetic energy   {:.6e} J", ins.kinetic_energy)?;
+        outln!("potential energy {:.6e} J", ins.potential_energy)?;
     }
     Ok(0)
 }

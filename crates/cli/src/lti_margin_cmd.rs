@@ -2,6 +2,7 @@
 //! scenario — ω_gc, β_σ, φ_m (3.17), τ_m (3.18) — with the singular-value plots of Fig 3.5 and
 //! the exact delay margin of the same linear loop.
 
+use crate::stdout::outln;
 use crate::{EXIT_DIVERGED, Overrides};
 use anyhow::Result;
 use lacs_analysis::linearize::{InputForm, linearize_scenario};
@@ -124,23 +125,24 @@ pub fn run(args: LtiMarginArgs) -> Result<u8> {
         report["output_dir"] = json!(written.display().to_string());
     }
     if args.json {
-        println!("{}", serde_json::to_string(&report)?);
+        outln!("{}", serde_json::to_string(&report)?)?;
     } else {
         let opt = |x: Option<f64>, p: usize| x.map_or("—".to_string(), |v| format!("{v:.p$}"));
-        println!("{}: LTI time-delay margin (Sec 3.2)", sc.name);
-        println!("  ω_gc  {} rad/s", opt(m.omega_gc_rad_s, 3));
-        println!("  β_σ   {:.3} dB ({:.4})", m.beta_sigma_db, m.beta_sigma);
-        println!("  φ_m   {:.4} rad", m.phi_m_rad);
-        println!("  τ_m   {} s", opt(m.tau_m_s, 4));
-        println!(
+        outln!("{}: LTI time-delay margin (Sec 3.2)", sc.name)?;
+        outln!("  ω_gc  {} rad/s", opt(m.omega_gc_rad_s, 3))?;
+        outln!("  β_σ   {:.3} dB ({:.4})", m.beta_sigma_db, m.beta_sigma)?;
+        outln!("  φ_m   {:.4} rad", m.phi_m_rad)?;
+        outln!("  τ_m   {} s", opt(m.tau_m_s, 4))?;
+        outln!(
             "  exact delay margin of the linear loop {} s",
             opt(exact, 4)
-        );
+        )?;
         if !m.nominally_stable {
-            println!(
+            outln!(
                 "  the linear loop is unstable without delay (pole {:.3} ± {:.3}i): τ_m is no margin",
-                m.nominal_spectral_abscissa, m.nominal_rightmost_im
-            );
+                m.nominal_spectral_abscissa,
+                m.nominal_rightmost_im
+            )?;
         }
     }
     Ok(if m.nominally_stable { 0 } else { EXIT_DIVERGED })

@@ -6,6 +6,7 @@ mod commands;
 mod lti_margin_cmd;
 mod network_cmd;
 mod pade_cmd;
+mod stdout;
 mod sweep_cmd;
 mod sweep_plot;
 
@@ -261,7 +262,7 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("error: {e}");
+            stdout::errln!("error: {e:#}");
             ExitCode::from(EXIT_BAD_INPUT)
         }
     }

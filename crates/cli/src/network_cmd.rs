@@ -1,6 +1,7 @@
 //! Networks of arms on one ship (Chapters 6–7): `lacs graph info`, `lacs network conditions`,
 //! and `lacs run` of network scenarios (dispatched here from [`crate::commands::run`]).
 
+use crate::stdout::outln;
 use crate::{EXIT_DIVERGED, Overrides};
 use anyhow::{Result, bail};
 use clap::Subcommand;
@@ -93,27 +94,27 @@ fn vec_text(v: &[f64]) -> String {
 fn info(graph: &str, as_json: bool) -> Result<u8> {
     let g: GraphInfo = load_graph(graph)?.info()?;
     if as_json {
-        println!("{}", serde_json::to_string(&g)?);
+        outln!("{}", serde_json::to_string(&g)?)?;
         return Ok(0);
     }
-    println!("{}: {} nodes, {} edges", g.name, g.nodes, g.edges.len());
+    outln!("{}: {} nodes, {} edges", g.name, g.nodes, g.edges.len())?;
     for (i, s) in g.in_neighbours.iter().enumerate() {
         let s: Vec<String> = s.iter().map(|j| j.to_string()).collect();
-        println!("  S_{} = {{{}}}", i + 1, s.join(", "));
+        outln!("  S_{} = {{{}}}", i + 1, s.join(", "))?;
     }
-    println!("  strongly connected  {}", yes_no(g.strongly_connected));
-    println!("  balanced            {}", yes_no(g.balanced));
-    println!("  spanning tree       {}", yes_no(g.has_spanning_tree));
+    outln!("  strongly connected  {}", yes_no(g.strongly_connected))?;
+    outln!("  balanced            {}", yes_no(g.balanced))?;
+    outln!("  spanning tree       {}", yes_no(g.has_spanning_tree))?;
     if let Some(l) = g.leader {
-        println!(
+        outln!(
             "  leader              {l} (reaches every node: {})",
             yes_no(g.leader_is_root.unwrap_or(false))
-        );
+        )?;
     }
-    println!("  Laplacian L = D − A_d:");
+    outln!("  Laplacian L = D − A_d:")?;
     for row in &g.laplacian {
         let r: Vec<String> = row.iter().map(|x| format!("{x:5.1}")).collect();
-        println!("    [{}]", r.join(" "));
+        outln!("    [{}]", r.join(" "))?;
     }
     let eig: Vec<String> = g
         .laplacian_eigenvalues
@@ -126,10 +127,10 @@ fn info(graph: &str, as_json: bool) -> Result<u8> {
             }
         })
         .collect();
-    println!("  eig(L)              {}", eig.join(", "));
+    outln!("  eig(L)              {}", eig.join(", "))?;
     match &g.left_null_vector {
-        Some(l) => println!("  left null vector    {}", vec_text(l)),
-        None => println!("  left null vector    none (no spanning tree)"),
+        Some(l) => outln!("  left null vector    {}", vec_text(l))?,
+        None => outln!("  left null vector    none (no spanning tree)")?,
     }
     Ok(0)
 }
@@ -138,14 +139,14 @@ fn conditions(scenario: &str, as_json: bool, set: &[String]) -> Result<u8> {
     let sc = lacs_scenario::load_network(scenario, set)?;
     let c: Conditions = network_conditions(&sc)?;
     if as_json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string(&json!({"scenario": sc.name, "conditions": c}))?
-        );
+        )?;
         return Ok(0);
     }
     let verdict = |h: bool| if h { "holds" } else { "fails" };
-    println!(
+    outln!(
         "{}: graph {}, k = {} rad/s, T = {} s, ω ∈ [{}, {}], {:?} design",
         sc.name,
         sc.graph.name(),
@@ -154,7 +155,7 @@ fn conditions(scenario: &str, as_json: bool, set: &[String]) -> Result<u8> {
         sc.omega_l,
         sc.omega_h,
         c.design
-    );
+    )?;
     for (label, r) in [
         (
             "Razumikhin, perfect cancellation (6.18)",
@@ -162,23 +163,23 @@ fn conditions(scenario: &str, as_json: bool, set: &[String]) -> Result<u8> {
         ),
         ("Razumikhin, adaptive network (6.55)", &c.razumikhin),
     ] {
-        println!(
+        outln!(
             "  {label}: {} — a = {:.4} vs threshold {:.4} (margin {:+.4})",
             verdict(r.holds),
             r.a,
             r.threshold,
             r.margin
-        );
+        )?;
     }
     let k = &c.krasovskii;
-    println!(
+    outln!(
         "  Lyapunov–Krasovskii LMI (6.67): {} — largest eigenvalue {:.4e} (margin {:+.4e}); (6.69) {:.4e}, (6.70) {:.4e}",
         verdict(k.holds),
         k.lmi_max_eigenvalue,
         k.margin,
         k.cond_6_69_max_eigenvalue,
         k.cond_6_70_max_eigenvalue
-    );
+    )?;
     Ok(0)
 }
 
@@ -232,50 +233,53 @@ pub fn run(sc: &NetworkScenario, out: Option<PathBuf>, as_json: bool) -> Result<
     if as_json {
         let mut r = rep;
         r["output_dir"] = json!(written.display().to_string());
-        println!("{}", serde_json::to_string(&r)?);
+        outln!("{}", serde_json::to_string(&r)?)?;
     } else {
         let m = &res.metrics;
-        println!(
+        outln!(
             "{}: {} ({}, graph {}, T = {} s)",
             sc.name,
             rep["status"].as_str().unwrap_or(""),
             res.outcome,
             sc.graph.name(),
             delay_s
-        );
+        )?;
         if let Some(e) = m.sync_error {
-            println!("  sync error (last 5 s)   {e:.4} rad");
+            outln!("  sync error (last 5 s)   {e:.4} rad")?;
         }
         let rmsd: Vec<String> = m
             .tracking_rmsd_pct
             .iter()
             .map(|x| x.map_or("—".into(), |x| format!("{x:.2}")))
             .collect();
-        println!("  tracking RMSD %         [{}]", rmsd.join(", "));
+        outln!("  tracking RMSD %         [{}]", rmsd.join(", "))?;
         if m.consensus_reached.is_some() {
-            println!(
+            outln!(
                 "  consensus reached       {}",
                 opt_vec(&m.consensus_reached)
-            );
-            println!(
+            )?;
+            outln!(
                 "  consensus predicted     {}",
                 opt_vec(&m.consensus_predicted)
-            );
+            )?;
         }
         if let Some(lag) = &m.follower_lag_s {
             let l: Vec<String> = lag
                 .iter()
                 .map(|x| x.map_or("leader".into(), |x| format!("{x:.3}")))
                 .collect();
-            println!("  follower lag s          [{}]", l.join(", "));
+            outln!("  follower lag s          [{}]", l.join(", "))?;
         }
         let u: Vec<String> = m.max_abs_u.iter().map(|x| format!("{x:.1}")).collect();
-        println!("  max |u| N m             [{}]", u.join(", "));
-        println!(
+        outln!("  max |u| N m             [{}]", u.join(", "))?;
+        outln!(
             "  {} accepted / {} rejected steps, {} rhs evaluations, {:.2} s",
-            res.accepted_steps, res.rejected_steps, res.rhs_evals, res.wall_time_s
-        );
-        println!("  wrote {}", written.display());
+            res.accepted_steps,
+            res.rejected_steps,
+            res.rhs_evals,
+            res.wall_time_s
+        )?;
+        outln!("  wrote {}", written.display())?;
     }
     Ok(if completed { 0 } else { EXIT_DIVERGED })
 }

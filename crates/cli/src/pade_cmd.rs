@@ -1,6 +1,7 @@
 //! `lacs analyze pade-bound`: the Padé lower bound ε_l on the time-delay margin of the Chapter 4
 //! examples (Sec 4.5), beside its upper bound ε_us (4.59), and the critical bandwidth at ε = 0.
 
+use crate::stdout::outln;
 use anyhow::{Context, Result, bail};
 use lacs_analysis::pade_bound::{
     Bracket, DelayModel, PadeBound, RhoChoice, SearchOptions, example,
@@ -118,11 +119,11 @@ pub fn run(args: PadeBoundArgs) -> Result<u8> {
                 "h_l": bracket_json(&r.h_l),
             })).collect::<Vec<_>>(),
         });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        outln!("{}", serde_json::to_string_pretty(&out)?)?;
         return Ok(0);
     }
     let fmt = |x: Option<f64>| x.map_or("—".to_string(), |v| format!("{v:.6}"));
-    println!(
+    outln!(
         "{}: {} delay, ρ_ic ∈ [{:.6}, {:.6}], Z = {}, b_d = {}, b_ic = {}",
         ex.id,
         if args.exact {
@@ -135,18 +136,23 @@ pub fn run(args: PadeBoundArgs) -> Result<u8> {
         ex.spec.z,
         ex.spec.b_d,
         ex.spec.b_ic
-    );
-    println!(
+    )?;
+    outln!(
         "critical k at ε = 0 (condition (4.103) holds above): {} (estimate {})",
         fmt(ck[0]),
         fmt(ck[1])
-    );
-    println!(
+    )?;
+    outln!(
         "{:>8} {:>10} {:>12} {:>12} {:>10} {:>10}",
-        "k", "ρ_ref", "ε_l (safe)", "ε_us", "ε_l/ε_us", "h(0)"
-    );
+        "k",
+        "ρ_ref",
+        "ε_l (safe)",
+        "ε_us",
+        "ε_l/ε_us",
+        "h(0)"
+    )?;
     for r in &rows {
-        println!(
+        outln!(
             "{:>8.3} {:>10.3} {:>12} {:>12.6} {:>10} {:>10.5}",
             r.k,
             r.rho,
@@ -156,7 +162,7 @@ pub fn run(args: PadeBoundArgs) -> Result<u8> {
                 .safe
                 .map_or("—".to_string(), |e| format!("{:.4}", e / r.eps_us)),
             r.at_zero.h.upper
-        );
+        )?;
     }
     Ok(0)
 }

@@ -1,6 +1,7 @@
 //! `lacs sweep`: a parameter sweep of a scenario (critical delay and run metrics over a grid), with
 //! a progress bar, resume, shards, and `lacs sweep merge`.
 
+use crate::stdout::{errln, outln};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS};
@@ -117,12 +118,12 @@ pub fn sweep(args: SweepArgs) -> Result<u8> {
 fn merge_dirs(out: &Path, dirs: &[PathBuf]) -> Result<u8> {
     let rep = merge(out, dirs)?;
     crate::sweep_plot::write_sweep_plot(out)?;
-    println!(
+    outln!(
         "merged {} points from {} directories into {}",
         rep.points,
         dirs.len(),
         out.display()
-    );
+    )?;
     Ok(0)
 }
 
@@ -197,7 +198,7 @@ fn run(a: SweepRunArgs) -> Result<u8> {
     let mut bytes = serde_json::to_vec_pretty(&timing)?;
     bytes.push(b'\n');
     write_atomic(&dir, "timing.json", &bytes)?;
-    eprintln!(
+    errln!(
         "{} points computed, {} reused, {} simulations in {wall:.2} s on {} thread(s){}",
         report.computed,
         report.reused,
@@ -209,14 +210,14 @@ fn run(a: SweepRunArgs) -> Result<u8> {
         )),
     );
     if report.dropped_torn_line {
-        eprintln!("  dropped a torn last line of points.jsonl (its point was recomputed)");
+        errln!("  dropped a torn last line of points.jsonl (its point was recomputed)");
     }
     if report.complete {
         let plot = match crate::sweep_plot::write_sweep_plot(&dir)? {
             Some(p) => format!(" and {}", p.display()),
             None => String::new(),
         };
-        println!(
+        outln!(
             "{}: {} of {} points{} — wrote {}, {}{plot}",
             sw.spec().scenario_name,
             report.shard_points,
@@ -228,15 +229,15 @@ fn run(a: SweepRunArgs) -> Result<u8> {
             },
             dir.join(RESULTS_CSV).display(),
             dir.join(RESULTS_JSON).display()
-        );
+        )?;
     } else {
-        println!(
+        outln!(
             "{}: {} of {} points of this shard finished — continue with --resume --out {}",
             sw.spec().scenario_name,
             report.reused + report.computed,
             report.shard_points,
             dir.display()
-        );
+        )?;
     }
     Ok(0)
 }
