@@ -20,7 +20,7 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
             let sc = lacs_scenario::load_network(scenario, &crate::network_cmd::overrides(ov)?)?;
             return crate::network_cmd::run(&sc, out, as_json);
         }
-        Kind::Robot => lacs_scenario::load(scenario, &ov.to_set_list())?,
+        Kind::Robot => lacs_scenario::load(scenario, &ov.to_set_list()?)?,
     };
     let start = std::time::Instant::now();
     let record = lacs_analysis::run(&sc).context("building the closed loop")?;
@@ -122,7 +122,7 @@ pub fn critical(
     as_json: bool,
     ov: &Overrides,
 ) -> Result<u8> {
-    let sc = lacs_scenario::load(scenario, &ov.to_set_list())?;
+    let sc = lacs_scenario::load(scenario, &ov.to_set_list()?)?;
     let CriticalDelayOptions {
         d_max: max_delay,
         bound,

@@ -59,7 +59,7 @@ pub struct LtiMarginArgs {
 
 /// Runs `lacs analyze lti-margin`; exit code 1 when the linear loop is unstable without delay.
 pub fn run(args: LtiMarginArgs) -> Result<u8> {
-    let sc = lacs_scenario::load(&args.scenario, &args.overrides.to_set_list())?;
+    let sc = lacs_scenario::load(&args.scenario, &args.overrides.to_set_list()?)?;
     let form = match args.input_form {
         Some(InputFormArg::Torque) => InputForm::Torque,
         Some(InputFormArg::ComputedTorque) => InputForm::ComputedTorque,

@@ -60,25 +60,54 @@ pub struct Overrides {
 
 impl Overrides {
     /// All overrides as `key.path=value` strings, first-class flags first.
-    pub fn to_set_list(&self) -> Vec<String> {
+    ///
+    /// # Errors
+    /// A flag and a `--set` of the same key (`--gamma 3 --set controller.gamma=4`): which one
+    /// is meant is not clear, so neither wins.
+    pub fn to_set_list(&self) -> anyhow::Result<Vec<String>> {
+        let flags = [
+            (
+                "--input-delay",
+                "delay.input_s",
+                self.input_delay.map(toml_float),
+            ),
+            ("--gamma", "controller.gamma", self.gamma.map(toml_float)),
+            (
+                "--bandwidth",
+                "controller.bandwidth_rad_s",
+                self.bandwidth.map(toml_float),
+            ),
+            (
+                "--horizon",
+                "simulation.horizon_s",
+                self.horizon.map(toml_float),
+            ),
+            ("--seed", "noise.seed", self.seed.map(|s| s.to_string())),
+        ];
         let mut v = Vec::new();
-        if let Some(x) = self.input_delay {
-            v.push(format!("delay.input_s={x:?}"));
-        }
-        if let Some(x) = self.gamma {
-            v.push(format!("controller.gamma={x:?}"));
-        }
-        if let Some(x) = self.bandwidth {
-            v.push(format!("controller.bandwidth_rad_s={x:?}"));
-        }
-        if let Some(x) = self.horizon {
-            v.push(format!("simulation.horizon_s={x:?}"));
-        }
-        if let Some(x) = self.seed {
-            v.push(format!("noise.seed={x}"));
+        for (flag, key, value) in flags {
+            let Some(value) = value else { continue };
+            if let Some(set) = self
+                .set
+                .iter()
+                .find(|s| s.split_once('=').is_some_and(|(k, _)| k.trim() == key))
+            {
+                anyhow::bail!("`{flag} {value}` and `--set {set}` both set `{key}`; give one");
+            }
+            v.push(format!("{key}={value}"));
         }
         v.extend(self.set.iter().cloned());
-        v
+        Ok(v)
+    }
+}
+
+/// A float as a TOML value (`nan`, `inf` and `-inf` spelled the TOML way).
+fn toml_float(x: f64) -> String {
+    match x {
+        x if x.is_nan() => "nan".to_string(),
+        f64::INFINITY => "inf".to_string(),
+        f64::NEG_INFINITY => "-inf".to_string(),
+        x => format!("{x:?}"),
     }
 }
 

@@ -193,18 +193,7 @@ pub fn overrides(ov: &Overrides) -> Result<Vec<String>> {
     if ov.seed.is_some() {
         bail!("--seed: network scenarios have no measurement noise");
     }
-    let mut v = Vec::new();
-    if let Some(x) = ov.gamma {
-        v.push(format!("controller.gamma={x:?}"));
-    }
-    if let Some(x) = ov.bandwidth {
-        v.push(format!("controller.bandwidth_rad_s={x:?}"));
-    }
-    if let Some(x) = ov.horizon {
-        v.push(format!("simulation.horizon_s={x:?}"));
-    }
-    v.extend(ov.set.iter().cloned());
-    Ok(v)
+    ov.to_set_list()
 }
 
 fn opt_vec(v: &Option<Vec<f64>>) -> String {

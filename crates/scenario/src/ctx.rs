@@ -25,12 +25,47 @@ impl Ctx<'_> {
         ScenarioError::at(self.source, self.text, Some(span), key, msg)
     }
 
+    /// The scenario `name`, or `default` when the file gives none. The name becomes the
+    /// default output directory `out/NAME`, so it must be one plain path component: not empty,
+    /// not `.` or `..`, no `/` or `\\`, no control characters.
+    pub(crate) fn name(
+        &self,
+        v: Option<&Spanned<String>>,
+        default: &str,
+    ) -> Result<String, ScenarioError> {
+        let Some(v) = v else {
+            return Ok(default.to_string());
+        };
+        let name = v.get_ref();
+        let why = if name.is_empty() {
+            Some("is empty")
+        } else if name == "." || name == ".." {
+            Some("is `.` or `..`")
+        } else if name.contains(['/', '\\']) {
+            Some("contains a path separator (`/` or `\\`)")
+        } else if name.chars().any(char::is_control) {
+            Some("contains a control character")
+        } else {
+            None
+        };
+        match why {
+            Some(why) => Err(self.err(
+                v.span(),
+                "name",
+                format!(
+                    "{why}: the name is the output directory out/NAME, one plain path component"
+                ),
+            )),
+            None => Ok(name.clone()),
+        }
+    }
+
     pub(crate) fn finite(&self, v: &Spanned<f64>, key: &str) -> Result<f64, ScenarioError> {
         let x = *v.get_ref();
         if x.is_finite() {
             Ok(x)
         } else {
-            Err(self.err(v.span(), key, format!("must be a finite number, got {x}")))
+            Err(self.err(v.span(), key, format!("must be a finite number, got {x:?}")))
         }
     }
 
@@ -39,7 +74,21 @@ impl Ctx<'_> {
         if x > 0.0 {
             Ok(x)
         } else {
-            Err(self.err(v.span(), key, format!("must be > 0, got {x}")))
+            Err(self.err(v.span(), key, format!("must be > 0, got {x:?}")))
+        }
+    }
+
+    /// A tolerance: in (0, 1) (a relative or absolute error of 1 or more accepts any step).
+    pub(crate) fn tolerance(&self, v: &Spanned<f64>, key: &str) -> Result<f64, ScenarioError> {
+        let x = self.positive(v, key)?;
+        if x < 1.0 {
+            Ok(x)
+        } else {
+            Err(self.err(
+                v.span(),
+                key,
+                format!("must be below 1 (a tolerance of 1 or more accepts any step), got {x:?}"),
+            ))
         }
     }
 
@@ -48,7 +97,7 @@ impl Ctx<'_> {
         if x >= 0.0 {
             Ok(x)
         } else {
-            Err(self.err(v.span(), key, format!("must be ≥ 0, got {x}")))
+            Err(self.err(v.span(), key, format!("must be ≥ 0, got {x:?}")))
         }
     }
 
@@ -80,7 +129,11 @@ impl Ctx<'_> {
             ));
         }
         if let Some(bad) = x.iter().find(|e| !e.is_finite()) {
-            return Err(self.err(v.span(), key, format!("entries must be finite, got {bad}")));
+            return Err(self.err(
+                v.span(),
+                key,
+                format!("entries must be finite, got {bad:?}"),
+            ));
         }
         Ok(x.clone())
     }

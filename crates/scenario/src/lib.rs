@@ -22,6 +22,7 @@ pub mod presets;
 pub mod scenario;
 pub mod schema;
 mod sections;
+mod shape;
 
 pub use error::ScenarioError;
 pub use lacs_network::NetworkScenario;
@@ -113,8 +114,11 @@ pub fn load_network(
         return network::parse(&source, &text);
     }
     let effective = apply_overrides(&source, &text, overrides)?;
-    network::parse(&format!("{source} (with --set overrides)"), &effective)
+    network::parse(&format!("{source}{OVERRIDDEN}"), &effective)
 }
+
+/// What the source name of a document with `--set` overrides applied ends with.
+pub(crate) const OVERRIDDEN: &str = " (with --set overrides)";
 
 use catalog::PlantInput;
 use ctx::Ctx;
@@ -162,7 +166,7 @@ pub fn load(preset_or_path: &str, overrides: &[String]) -> Result<Scenario, Scen
         return parse(&source, &text);
     }
     let effective = apply_overrides(&source, &text, overrides)?;
-    parse(&format!("{source} (with --set overrides)"), &effective)
+    parse(&format!("{source}{OVERRIDDEN}"), &effective)
 }
 
 /// The TOML text of a preset (of either kind) or file, with the name to use in errors.
@@ -184,10 +188,25 @@ pub fn source_text(preset_or_path: &str) -> Result<(String, String), ScenarioErr
             ),
         ));
     }
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        ScenarioError::at(preset_or_path, "", None, "", format!("cannot read: {e}"))
-    })?;
-    Ok((preset_or_path.to_string(), text))
+    Ok((preset_or_path.to_string(), read_text(preset_or_path)?))
+}
+
+/// The text of file `path`; a read error, or bytes that are not UTF-8 (with the position of
+/// the first bad byte), name the file.
+pub(crate) fn read_text(path: &str) -> Result<String, ScenarioError> {
+    let fail = |msg: String| ScenarioError::at(path, "", None, "", msg);
+    let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read: {e}")))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let good = &e.as_bytes()[..at];
+        let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
+        let line_start = good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        let column = String::from_utf8_lossy(&good[line_start..]).chars().count() + 1;
+        fail(format!(
+            "not UTF-8 text: invalid byte 0x{:02x} at byte offset {at} (line {line}, column {column})",
+            e.as_bytes()[at]
+        ))
+    })
 }
 
 /// Applies `a.b.c=value` overrides to the document and returns the effective TOML text.
@@ -199,13 +218,28 @@ pub fn apply_overrides(
     let cx = Ctx { source, text };
     let mut doc: toml::Table =
         toml::from_str(text).map_err(|e| document::toml_error(&cx, &e, ""))?;
+    let mut seen: Vec<(&str, &str)> = Vec::new();
     for ov in overrides {
-        let bad = |msg: String| ScenarioError::at(&format!("--set {ov}"), "", None, "", msg);
+        let bad = |msg: String| {
+            ScenarioError::at(&format!("--set {}", ov.escape_debug()), "", None, "", msg)
+        };
+        if ov.chars().any(char::is_control) {
+            return Err(bad(
+                "contains a line break or another control character; give one key.path=value per --set"
+                    .to_string(),
+            ));
+        }
         let (path, value) = ov
             .split_once('=')
             .ok_or_else(|| bad("expected key.path=value".to_string()))?;
         let path = path.trim();
         let value = value.trim();
+        if let Some((_, first)) = seen.iter().find(|(p, _)| *p == path) {
+            return Err(bad(format!(
+                "`{path}` is given twice (`--set {first}` and `--set {ov}`); give it once"
+            )));
+        }
+        seen.push((path, ov));
         let parsed: toml::Value = toml::from_str::<toml::Table>(&format!("v = {value}"))
             .ok()
             .and_then(|mut t| t.remove("v"))

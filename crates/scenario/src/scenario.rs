@@ -363,10 +363,7 @@ pub(crate) fn validate<'t>(
     };
 
     Ok(Scenario {
-        name: raw
-            .name
-            .as_ref()
-            .map_or_else(|| model.to_string(), |n| n.get_ref().clone()),
+        name: cx.name(raw.name.as_ref(), model)?,
         description: raw
             .description
             .as_ref()

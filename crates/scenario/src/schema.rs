@@ -6,9 +6,8 @@ use serde::Deserialize;
 use toml::Spanned;
 
 /// A matrix given in full (`[[a, b], [c, d]]`), as its diagonal (`[a, b]`), or as a scalar
-/// multiple of the identity (`a`).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
+/// multiple of the identity (`a`); read by hand (`crate::shape`).
+#[derive(Debug, Clone)]
 pub enum RawMatrix {
     /// Rows.
     Full(Vec<Vec<f64>>),
@@ -18,9 +17,9 @@ pub enum RawMatrix {
     Scalar(f64),
 }
 
-/// A vector given in full (`[a, b, c]`) or as one value for every entry (`a`).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
+/// A vector given in full (`[a, b, c]`) or as one value for every entry (`a`); read by hand
+/// (`crate::shape`).
+#[derive(Debug, Clone)]
 pub enum RawVector {
     /// One value per entry.
     Full(Vec<f64>),

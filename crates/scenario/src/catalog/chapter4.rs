@@ -4,6 +4,7 @@
 use super::common::checked;
 use super::params::{Param, ParamValue};
 use super::{PlantInput, PlantModel, PlantSpec};
+use crate::ctx::Ctx;
 use crate::error::ScenarioError;
 use crate::schema::RawMatrix;
 use lacs_plants::Plant;
@@ -107,7 +108,7 @@ pub(super) fn read(input: &PlantInput) -> Result<PlantSpec, ScenarioError> {
         },
     };
     let omega = match &raw.omega {
-        Some(o) => cx.matrix(o, "plant.omega", example.m())?,
+        Some(o) => nonsingular(cx, o, cx.matrix(o, "plant.omega", example.m())?)?,
         None => example.omega(),
     };
     checked(
@@ -118,4 +119,25 @@ pub(super) fn read(input: &PlantInput) -> Result<PlantSpec, ScenarioError> {
             omega,
         },
     )
+}
+
+/// The input gain ω of (4.1) if it is nonsingular: with a singular ω some direction of u never
+/// reaches the plant, and no controller tracks every reference.
+fn nonsingular(
+    cx: &Ctx,
+    raw: &Spanned<RawMatrix>,
+    omega: DMatrix<f64>,
+) -> Result<DMatrix<f64>, ScenarioError> {
+    let sv = omega.singular_values();
+    let (lo, hi) = (sv.min(), sv.max());
+    if hi > 0.0 && lo > 1e-12 * hi {
+        return Ok(omega);
+    }
+    Err(cx.err(
+        raw.span(),
+        "plant.omega",
+        format!(
+            "the input gain ω must be nonsingular (some input direction would never reach the plant); its smallest singular value is {lo:.3e}, the largest {hi:.3e}"
+        ),
+    ))
 }

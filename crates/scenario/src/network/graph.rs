@@ -126,19 +126,19 @@ pub fn load_graph(preset_or_path: &str) -> Result<Digraph, ScenarioError> {
     if let Some(g) = Digraph::preset(preset_or_path) {
         return Ok(g);
     }
-    let path = std::path::Path::new(preset_or_path);
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        ScenarioError::at(
+    if !std::path::Path::new(preset_or_path).exists() {
+        return Err(ScenarioError::at(
             preset_or_path,
             "",
             None,
             "",
             format!(
-                "no such graph preset ({}) or readable file: {e}",
+                "no such graph preset ({}) or file",
                 GRAPH_PRESETS.join(", ")
             ),
-        )
-    })?;
+        ));
+    }
+    let text = crate::read_text(preset_or_path)?;
     let cx = Ctx {
         source: preset_or_path,
         text: &text,

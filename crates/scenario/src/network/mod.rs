@@ -238,10 +238,9 @@ pub fn parse(source_name: &str, text: &str) -> Result<NetworkScenario, ScenarioE
         let span = cond.p.as_ref().map_or(raw.mode.span(), |v| v.span());
         return Err(cx.err(span, "conditions.p", "Razumikhin's p must be at least 1"));
     }
+    let name = cx.name(raw.name.as_ref(), &default_name(source_name))?;
     Ok(NetworkScenario {
-        name: raw
-            .name
-            .map_or_else(|| source_name.to_string(), Spanned::into_inner),
+        name,
         description: raw
             .description
             .map_or_else(String::new, Spanned::into_inner),
@@ -258,4 +257,13 @@ pub fn parse(source_name: &str, text: &str) -> Result<NetworkScenario, ScenarioE
         omega_h,
         p,
     })
+}
+
+/// The name of a network file that gives none: the file's stem (`dir/team.toml` → `team`).
+fn default_name(source_name: &str) -> String {
+    let path = source_name.trim_end_matches(crate::OVERRIDDEN);
+    std::path::Path::new(path).file_stem().map_or_else(
+        || "network".to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    )
 }

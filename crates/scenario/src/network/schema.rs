@@ -6,9 +6,9 @@ use crate::schema::{RawController, RawDelay, RawReference, RawSimulation};
 use serde::Deserialize;
 use toml::Spanned;
 
-/// An edge as written: `[from, to]` or `{ from, to, delay_s }` (1-based).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
+/// An edge as written: `[from, to]` or `{ from, to, delay_s }` (1-based); read by hand, other
+/// keys refused (`crate::shape`).
+#[derive(Debug, Clone)]
 pub enum RawEdge {
     /// `[from, to]`.
     Pair([i64; 2]),

@@ -83,15 +83,7 @@ pub(crate) fn common(
     let sigma_b = cx.opt(&c.sigma_b, "controller.sigma_b", 100.0, Ctx::positive)?;
     let eps = cx.opt(&c.eps, "controller.eps", 0.1, Ctx::positive)?;
     if eps >= theta_b.min(sigma_b) {
-        let span = c.eps.as_ref().map_or(c_span.clone(), |s| s.span());
-        return Err(cx.err(
-            span,
-            "controller.eps",
-            format!(
-                "must be smaller than θ_b and σ_b ({})",
-                theta_b.min(sigma_b)
-            ),
-        ));
+        return Err(eps_conflict(cx, c, c_span, [eps, theta_b, sigma_b]));
     }
     let filter = match &c.filter {
         Some(f) => {
@@ -381,4 +373,43 @@ fn controller_kind<'t>(
         a_m,
         lambda,
     })
+}
+
+/// The error for ε ≥ min(θ_b, σ_b) (the projection band must lie inside the bound), at the
+/// key that is most likely wrong: of those the file writes, the one farthest (in decades) from
+/// its default ε = 0.1, θ_b = σ_b = 100.
+fn eps_conflict(
+    cx: &Ctx,
+    c: &RawController,
+    c_span: &Range<usize>,
+    [eps, theta_b, sigma_b]: [f64; 3],
+) -> ScenarioError {
+    let (bound_key, bound_name, bound, bound_raw) = if theta_b <= sigma_b {
+        ("controller.theta_b", "θ_b", theta_b, &c.theta_b)
+    } else {
+        ("controller.sigma_b", "σ_b", sigma_b, &c.sigma_b)
+    };
+    let decades = |x: f64, default: f64| (x / default).log10().abs();
+    let blame_bound = match (&c.eps, bound_raw) {
+        (_, None) => false,
+        (None, Some(_)) => true,
+        (Some(_), Some(_)) => decades(bound, 100.0) > decades(eps, 0.1),
+    };
+    if blame_bound {
+        let span = bound_raw.as_ref().map_or(c_span.clone(), |s| s.span());
+        cx.err(
+            span,
+            bound_key,
+            format!(
+                "{bound_name} = {bound:?} must exceed the projection tolerance ε = {eps:?} (`controller.eps`)"
+            ),
+        )
+    } else {
+        let span = c.eps.as_ref().map_or(c_span.clone(), |s| s.span());
+        cx.err(
+            span,
+            "controller.eps",
+            format!("ε = {eps:?} must be smaller than {bound_name} = {bound:?} (`{bound_key}`)"),
+        )
+    }
 }

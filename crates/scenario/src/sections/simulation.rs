@@ -79,8 +79,8 @@ pub(crate) fn read(
             d.dt_out_s,
             Ctx::positive,
         )?,
-        rtol: cx.opt(&s.rtol, "simulation.rtol", d.rtol, Ctx::positive)?,
-        atol: cx.opt(&s.atol, "simulation.atol", d.atol, Ctx::positive)?,
+        rtol: cx.opt(&s.rtol, "simulation.rtol", d.rtol, Ctx::tolerance)?,
+        atol: cx.opt(&s.atol, "simulation.atol", d.atol, Ctx::tolerance)?,
         h_max_s: cx.opt(&s.h_max_s, "simulation.h_max_s", d.h_max_s, Ctx::positive)?,
         divergence_bound,
         max_steps: match &s.max_steps {
