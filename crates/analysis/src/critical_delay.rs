@@ -47,6 +47,35 @@ impl Default for CriticalDelayOptions {
     }
 }
 
+impl CriticalDelayOptions {
+    /// Checks every option, naming the first out of range by its `lacs delay critical` flag:
+    /// the max delay, tolerance, horizon and bound must be positive and finite, the scan size
+    /// and the step budget positive.
+    ///
+    /// # Errors
+    /// The message naming the option and its value.
+    pub fn check(&self) -> Result<(), String> {
+        let positive = |what: &str, x: f64| {
+            if x > 0.0 && x.is_finite() {
+                Ok(())
+            } else {
+                Err(format!("{what} must be positive and finite, got {x:?}"))
+            }
+        };
+        positive("the largest delay scanned (--max-delay)", self.d_max)?;
+        positive("the bisection tolerance (--tol)", self.tol)?;
+        positive("the horizon (--horizon)", self.horizon)?;
+        positive("the bound (--bound)", self.bound)?;
+        if self.scan_intervals == 0 {
+            return Err("the number of scan intervals (--scan) must be at least 1".into());
+        }
+        if self.max_steps == 0 {
+            return Err("the step budget (--max-steps) must be at least 1".into());
+        }
+        Ok(())
+    }
+}
+
 /// The result of a critical-delay search.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CriticalDelay {
@@ -163,16 +192,7 @@ pub fn critical_delay(
     base: &Scenario,
     options: &CriticalDelayOptions,
 ) -> Result<CriticalDelay, CriticalDelayError> {
-    if !(options.d_max > 0.0
-        && options.tol > 0.0
-        && options.scan_intervals > 0
-        && options.horizon > 0.0
-        && options.max_steps > 0)
-    {
-        return Err(CriticalDelayError::Options(
-            "d_max, tol, horizon, the scan size and the step budget must be positive".into(),
-        ));
-    }
+    options.check().map_err(CriticalDelayError::Options)?;
     let n = options.scan_intervals;
     let delays: Vec<f64> = (0..=n)
         .map(|k| options.d_max * k as f64 / n as f64)

@@ -455,20 +455,9 @@ impl MetricSpec {
         let wants_cd = metrics.contains(&Metric::CriticalDelay);
         let wants_run = metrics.iter().any(|m| m.is_run_metric());
         if wants_cd {
-            let o = &critical_delay;
-            if !(o.d_max > 0.0
-                && o.tol > 0.0
-                && o.scan_intervals > 0
-                && o.horizon > 0.0
-                && o.bound > 0.0
-                && o.max_steps > 0)
-                || !(o.d_max.is_finite() && o.horizon.is_finite() && o.bound.is_finite())
-            {
-                return Err(SweepError::Definition(
-                    "critical delay: max delay, tol, horizon, bound, scan and step budget must be positive and finite"
-                        .into(),
-                ));
-            }
+            critical_delay
+                .check()
+                .map_err(|e| SweepError::Definition(format!("critical delay: {e}")))?;
         }
         let run_horizon_s = if wants_run { run_horizon_s } else { None };
         if let Some(h) = run_horizon_s

@@ -235,6 +235,11 @@ pub fn list_models(markdown: bool) -> Result<u8> {
 
 /// `lacs model inspect`.
 pub fn inspect_model(model: &str, q: &[f64], qd: &[f64], as_json: bool) -> Result<u8> {
+    for (flag, v) in [("--q", q), ("--qd", qd)] {
+        if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            anyhow::bail!("{flag}: entry {} is {x:?}; the state must be finite", i + 1);
+        }
+    }
     let qd: Vec<f64> = if qd.is_empty() {
         vec![0.0; q.len()]
     } else {

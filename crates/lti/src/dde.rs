@@ -260,16 +260,33 @@ impl Newton {
     }
 }
 
+/// The largest row sum of coefficient magnitudes [`rightmost_roots`] takes (about the square
+/// root of the largest double, so that products of two coefficients stay finite).
+pub const MAX_COEFFICIENT: f64 = 1e100;
+
 /// The `count` rightmost characteristic roots of `sys`, sorted by decreasing real part
 /// (for equal real parts, decreasing imaginary part), from the collocation eigenvalues with
 /// `n_collocation` Chebyshev intervals (10–40 is typical; larger N resolves roots farther
 /// from the origin) refined by Newton's method. Complex roots of a real system appear in
 /// conjugate pairs. Without delays (or all delays zero) these are the eigenvalues of
 /// `A₀ + Σ A_k`.
+///
+/// # Errors
+/// [`LtiError::InvalidArgument`] when a coefficient matrix has a row sum of magnitudes above
+/// [`MAX_COEFFICIENT`] (or not finite): the collocation matrix and Δ(λ) would overflow.
 pub fn rightmost_roots(sys: &DdeLinear, count: usize, n_collocation: usize) -> Result<Vec<Root>> {
     let n = sys.dim();
     if n == 0 || count == 0 {
         return Ok(Vec::new());
+    }
+    let largest = std::iter::once(&sys.a0)
+        .chain(sys.delayed.iter().map(|(_, a)| a))
+        .map(Matrix::norm_inf)
+        .fold(0.0, f64::max);
+    if !(largest <= MAX_COEFFICIENT) {
+        return Err(LtiError::InvalidArgument(format!(
+            "the system's coefficients reach {largest:.3e} in magnitude (row sum); the root finder takes at most {MAX_COEFFICIENT:e}, beyond which its matrices overflow: rescale time or the state"
+        )));
     }
     let candidates: Vec<c64> = if sys.max_delay() == 0.0 {
         let mut a = sys.a0.clone();

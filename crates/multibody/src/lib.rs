@@ -43,6 +43,7 @@ pub mod model;
 pub mod prescribed;
 pub mod spatial;
 pub mod urdf;
+pub mod urdf_check;
 
 pub use algorithms::{
     bias_forces, coriolis_forces, crba, forward_dynamics, forward_dynamics_forced,

@@ -13,6 +13,7 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 use crate::error::{Error, Result};
 use crate::model::{BodyId, BodyInertia, JointKind, Model, ModelBuilder, WORLD};
 use crate::spatial::Se3;
+use crate::urdf_check;
 
 /// Reads a URDF file into a fixed-base [`Model`] with gravity (0, 0, −9.81) m/s².
 pub fn model_from_urdf_file(path: impl AsRef<Path>) -> Result<Model> {
@@ -21,7 +22,15 @@ pub fn model_from_urdf_file(path: impl AsRef<Path>) -> Result<Model> {
         file: path.to_path_buf(),
         message,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+    let bytes = std::fs::read(path).map_err(|e| err(e.to_string()))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        err(format!(
+            "not UTF-8 text: invalid byte 0x{:02x} at byte offset {at} (line {line})",
+            e.as_bytes()[at]
+        ))
+    })?;
     model_from_urdf_str(&text, path)
 }
 
@@ -32,7 +41,15 @@ pub fn model_from_urdf_str(text: &str, source: impl AsRef<Path>) -> Result<Model
         file: file.clone(),
         message,
     };
+    urdf_check::nesting(text).map_err(err)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| err(e.to_string()))?;
+    urdf_check::unique_names(&robot).map_err(err)?;
+    for link in &robot.links {
+        urdf_check::inertial(link).map_err(err)?;
+    }
+    for joint in &robot.joints {
+        urdf_check::limits(joint).map_err(err)?;
+    }
     let mut builder = ModelBuilder::new();
     import(&robot, &mut builder).map_err(|e| match e {
         Error::Urdf { message, .. } => err(message),
