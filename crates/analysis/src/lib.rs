@@ -1,6 +1,7 @@
 //! Analyses of simulated closed loops: performance metrics, delay margins by simulation, and
 //! parallel, resumable, shardable parameter sweeps of both.
 
+pub mod budget;
 pub mod critical_delay;
 pub mod dde_spectrum;
 pub mod linearize;

@@ -192,6 +192,10 @@ pub fn resolve_key(name: &str) -> &str {
         .map_or(name, |(_, key)| key)
 }
 
+/// The most points one range `a..b:lin:n` may have: its values are held as text, and each
+/// point is one or more simulations, so a larger range cannot finish anyway.
+pub const MAX_RANGE_POINTS: usize = 10_000_000;
+
 /// One swept scenario key and its values, as the TOML value texts that are applied.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Param {
@@ -259,6 +263,14 @@ impl Param {
                 return Err(param_err(
                     spec,
                     "a range needs at least 2 points (a single value is name=v)",
+                ));
+            }
+            if n > MAX_RANGE_POINTS {
+                return Err(param_err(
+                    spec,
+                    format!(
+                        "{n} points: a range takes at most {MAX_RANGE_POINTS} (each point is at least one simulation)"
+                    ),
                 ));
             }
             if a == b {
@@ -492,8 +504,13 @@ pub struct SweepSpec {
 
 impl SweepSpec {
     /// Number of grid points (the product of the value counts).
+    ///
+    /// Saturates at `usize::MAX` instead of wrapping.
     pub fn point_count(&self) -> usize {
-        self.params.iter().map(|p| p.values.len()).product()
+        self.params
+            .iter()
+            .try_fold(1usize, |n, p| n.checked_mul(p.values.len()))
+            .unwrap_or(usize::MAX)
     }
 
     /// Value index of each parameter at grid point `index` (first parameter slowest).

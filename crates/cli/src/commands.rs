@@ -22,6 +22,10 @@ pub fn run(scenario: &str, out: Option<PathBuf>, as_json: bool, ov: &Overrides) 
         }
         Kind::Robot => lacs_scenario::load(scenario, &ov.to_set_list()?)?,
     };
+    crate::budget::check(
+        &format!("lacs run {scenario}"),
+        lacs_analysis::budget::run(&sc)?,
+    )?;
     let start = std::time::Instant::now();
     let record = lacs_analysis::run(&sc).context("building the closed loop")?;
     let wall = start.elapsed().as_secs_f64();
@@ -129,6 +133,11 @@ pub fn critical(
         horizon,
         ..
     } = opts;
+    opts.check().map_err(anyhow::Error::msg)?;
+    crate::budget::check(
+        &format!("lacs delay critical {scenario}"),
+        lacs_analysis::budget::critical_delay(&sc, &opts, lacs_analysis::budget::threads())?,
+    )?;
     let cd = critical_delay(&sc, &opts)?;
     if as_json {
         outln!(

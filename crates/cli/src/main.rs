@@ -2,6 +2,7 @@
 //! analyse its delay robustness, and reproduce the dissertation's figures.
 
 mod analyze_cmd;
+mod budget;
 mod commands;
 mod lti_margin_cmd;
 mod network_cmd;
@@ -29,6 +30,10 @@ pub const EXIT_DIVERGED: u8 = 1;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Memory budget (GB): an input whose estimated memory exceeds it is refused before
+    /// anything runs, with the estimate (exit code 2); `inf` lifts the limit.
+    #[arg(long, global = true, value_name = "GB", default_value_t = 2.0)]
+    max_memory: f64,
 }
 
 /// Scenario overrides shared by the commands that run a scenario.
@@ -238,6 +243,10 @@ enum DelayAction {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = budget::set(cli.max_memory) {
+        stdout::errln!("error: {e:#}");
+        return ExitCode::from(EXIT_BAD_INPUT);
+    }
     let result = match cli.command {
         Command::Run {
             scenario,

@@ -92,7 +92,12 @@ fn vec_text(v: &[f64]) -> String {
 }
 
 fn info(graph: &str, as_json: bool) -> Result<u8> {
-    let g: GraphInfo = load_graph(graph)?.info()?;
+    let g = load_graph(graph)?;
+    crate::budget::check(
+        &format!("lacs graph info {graph}"),
+        lacs_analysis::budget::graph(g.nodes()),
+    )?;
+    let g: GraphInfo = g.info()?;
     if as_json {
         outln!("{}", serde_json::to_string(&g)?)?;
         return Ok(0);
@@ -137,6 +142,10 @@ fn info(graph: &str, as_json: bool) -> Result<u8> {
 
 fn conditions(scenario: &str, as_json: bool, set: &[String]) -> Result<u8> {
     let sc = lacs_scenario::load_network(scenario, set)?;
+    crate::budget::check(
+        &format!("lacs network conditions {scenario}"),
+        lacs_analysis::budget::graph(sc.graph.nodes()),
+    )?;
     let c: Conditions = network_conditions(&sc)?;
     if as_json {
         outln!(
@@ -204,6 +213,10 @@ fn opt_vec(v: &Option<Vec<f64>>) -> String {
 /// plots; exit 0 when the horizon is reached, 1 when the run stopped early (diverged, step-size
 /// collapse or step cap — results up to the stop are still written).
 pub fn run(sc: &NetworkScenario, out: Option<PathBuf>, as_json: bool) -> Result<u8> {
+    crate::budget::check(
+        &format!("lacs run {}", sc.name),
+        lacs_analysis::budget::network_run(sc),
+    )?;
     let res = run_network(sc)?;
     let rep = serde_json::to_value(network_summary(&res, sc))?;
     let delay_s = rep["delay"]["max_link_s"].as_f64().unwrap_or(0.0);

@@ -144,6 +144,7 @@ fn run(a: SweepRunArgs) -> Result<u8> {
     };
     let metric = MetricSpec::new(&a.metrics, cd, a.horizon)?;
     let sw = Sweep::new(&scenario, &base, a.params, metric)?;
+    check_budget(&scenario, &sw)?;
     let shard = a.shard.unwrap_or_default();
     let dir = a.out.unwrap_or_else(|| {
         let name = &sw.spec().scenario_name;
@@ -240,6 +241,53 @@ fn run(a: SweepRunArgs) -> Result<u8> {
         )?;
     }
     Ok(0)
+}
+
+/// Refuses a sweep whose grid and concurrent points exceed the memory budget. A point's
+/// memory depends on its values (a swept horizon or output step), so every corner of the grid
+/// (each parameter at its first or last value; of the first [`CORNER_PARAMS`] parameters) is
+/// estimated and the largest counts.
+fn check_budget(scenario: &str, sw: &Sweep) -> Result<()> {
+    use lacs_analysis::budget;
+    let spec = sw.spec();
+    let points: f64 = spec.params.iter().map(|p| p.values.len() as f64).product();
+    let what = format!("lacs sweep {scenario}");
+    let grid_only = budget::sweep(points, &budget::Estimate::default(), 1);
+    crate::budget::check(&what, grid_only)?;
+    let mut worst: Option<budget::Estimate> = None;
+    for index in corner_indices(&spec.params.iter().map(|p| p.values.len()).collect::<Vec<_>>()) {
+        let sc = sw.point_scenario(index)?;
+        let e = match &spec.metric.critical_delay {
+            Some(cd) => budget::critical_delay(&sc, cd, 1)?,
+            None => budget::run(&sc)?,
+        };
+        if worst.as_ref().is_none_or(|w| e.bytes() > w.bytes()) {
+            worst = Some(e);
+        }
+    }
+    crate::budget::check(
+        &what,
+        budget::sweep(points, &worst.unwrap_or_default(), budget::threads()),
+    )
+}
+
+/// Parameters whose first and last values [`check_budget`] combines (2⁶ = 64 corners); later
+/// parameters stay at their first value.
+const CORNER_PARAMS: usize = 6;
+
+/// Flat grid indices (first parameter slowest) of the corners of a grid with these value
+/// counts.
+fn corner_indices(lens: &[usize]) -> Vec<usize> {
+    let k = lens.len().min(CORNER_PARAMS);
+    (0..1usize << k)
+        .map(|mask| {
+            lens.iter().enumerate().fold(0usize, |flat, (i, &n)| {
+                let at_last = i < k && mask & (1 << i) != 0;
+                flat.saturating_mul(n)
+                    .saturating_add(if at_last { n.saturating_sub(1) } else { 0 })
+            })
+        })
+        .collect()
 }
 
 #[cfg(test)]

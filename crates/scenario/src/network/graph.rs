@@ -8,6 +8,10 @@ use crate::error::ScenarioError;
 use lacs_network::graph::{Digraph, Edge, GRAPH_PRESETS};
 use toml::Spanned;
 
+/// The most nodes a graph may have. The reader holds a neighbour list per node; what the
+/// analyses hold (dense n × n matrices) is checked against the memory budget before they run.
+pub const MAX_GRAPH_NODES: i64 = 1_000_000;
+
 /// The graph of a `[graph]` table (or graph file); `key` prefixes error keys.
 pub(crate) fn build_graph(
     cx: &Ctx,
@@ -62,6 +66,16 @@ pub(crate) fn build_graph(
         if from < 1 || to < 1 {
             return Err(cx.err(e.span(), &ekey, "nodes are numbered from 1"));
         }
+        if from.max(to) > MAX_GRAPH_NODES {
+            return Err(cx.err(
+                e.span(),
+                &ekey,
+                format!(
+                    "node {}: a graph has at most {MAX_GRAPH_NODES} nodes",
+                    from.max(to)
+                ),
+            ));
+        }
         if let Some(d) = delay
             && !(d.is_finite() && d >= 0.0)
         {
@@ -79,6 +93,16 @@ pub(crate) fn build_graph(
         });
     }
     let nodes = match &raw.nodes {
+        Some(n) if *n.get_ref() > MAX_GRAPH_NODES => {
+            return Err(cx.err(
+                n.span(),
+                &k("nodes"),
+                format!(
+                    "{} nodes: a graph has at most {MAX_GRAPH_NODES} (each node is one robot arm)",
+                    n.get_ref()
+                ),
+            ));
+        }
         Some(n) if *n.get_ref() >= largest && *n.get_ref() >= 1 => *n.get_ref() as usize,
         Some(n) => {
             return Err(cx.err(

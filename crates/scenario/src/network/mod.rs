@@ -31,7 +31,7 @@
 mod graph;
 pub mod schema;
 
-pub use graph::load_graph;
+pub use graph::{MAX_GRAPH_NODES, load_graph};
 
 use crate::Kind;
 use crate::ctx::Ctx;

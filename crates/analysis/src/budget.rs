@@ -1,0 +1,334 @@
+//! Memory budgets: what a run, a critical-delay search, a sweep or a graph will hold, estimated
+//! from the validated input before anything is allocated, so an input that passes validation
+//! but would exhaust memory (a horizon of 10⁶ s at 5 ms output, a noise hold of 10⁻³²⁰ s, a
+//! 10¹²-point scan) is refused with the estimate instead of aborting the process.
+//!
+//! The estimates are upper-bound-style counts of the large buffers, each one named: output rows
+//! (the solution, the sampled trajectory and its CSV text: about 40 bytes per state component
+//! and row), the dense delay history (5 coefficients per component for every step inside the
+//! longest delay, at the largest or fixed step), the noise hold boundaries (one breakpoint per
+//! hold), scan and grid points. `docs/bad-input.md` documents the default budget.
+
+use crate::critical_delay::{CriticalDelayOptions, DelayRun, OUTPUT_SAMPLES};
+use lacs_scenario::{BuildError, Scenario};
+use lacs_dde::DdeProblem;
+
+/// The default memory budget (bytes): 2 GB, a hundred times what the largest preset run
+/// needs.
+pub const DEFAULT_MAX_BYTES: f64 = 2e9;
+
+/// Bytes per state component and output row: the solution (8), the trajectory copy (8) and
+/// about 24 characters of CSV text.
+const BYTES_PER_ROW_VALUE: f64 = 40.0;
+/// Bytes per state component and history step: five coefficients of the continuous extension.
+const BYTES_PER_HISTORY_VALUE: f64 = 40.0;
+/// Bytes per noise hold boundary (one breakpoint).
+const BYTES_PER_BREAKPOINT: f64 = 8.0;
+/// Bytes per grid point of a sweep besides its runs: its result row and bookkeeping.
+const BYTES_PER_SWEEP_POINT: f64 = 512.0;
+/// Bytes per node² of a graph: the dense adjacency, degree and Laplacian matrices and their
+/// eigen-decomposition workspace.
+const BYTES_PER_GRAPH_ENTRY: f64 = 64.0;
+
+/// The number of runs a critical-delay search or a sweep holds at once: the threads of the
+/// pool it runs in.
+pub fn threads() -> usize {
+    rayon::current_num_threads()
+}
+
+/// One large buffer of an estimate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Item {
+    /// What is counted, e.g. `output rows (horizon / dt_out)`.
+    pub what: String,
+    /// How many.
+    pub count: f64,
+    /// Bytes it takes.
+    pub bytes: f64,
+}
+
+/// The memory an input needs, as a list of its large buffers.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Estimate {
+    /// The buffers.
+    pub items: Vec<Item>,
+}
+
+impl Estimate {
+    /// Adds `count` items of `bytes_each` bytes, described by `what`.
+    fn add(&mut self, what: impl Into<String>, count: f64, bytes_each: f64) {
+        self.items.push(Item {
+            what: what.into(),
+            count,
+            bytes: count * bytes_each,
+        });
+    }
+
+    /// The total (bytes; `inf` when a count overflows).
+    pub fn bytes(&self) -> f64 {
+        self.items.iter().map(|i| i.bytes).sum()
+    }
+
+    /// Every item of `other`, each multiplied by `factor` and prefixed by `label`.
+    fn add_scaled(&mut self, other: &Estimate, factor: f64, label: &str) {
+        for i in &other.items {
+            self.items.push(Item {
+                what: format!("{label}{}", i.what),
+                count: i.count * factor,
+                bytes: i.bytes * factor,
+            });
+        }
+    }
+
+    /// Refuses the estimate when it exceeds `max_bytes`, with every item in the message.
+    ///
+    /// # Errors
+    /// [`OverBudget`] with this estimate and the budget.
+    pub fn check(self, max_bytes: f64) -> Result<(), OverBudget> {
+        if self.bytes().is_nan() || self.bytes() > max_bytes {
+            return Err(OverBudget {
+                estimate: self,
+                max_bytes,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// An input whose estimated memory exceeds the budget.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverBudget {
+    /// The estimate.
+    pub estimate: Estimate,
+    /// The budget (bytes).
+    pub max_bytes: f64,
+}
+
+/// A byte count with a decimal unit (`25.6 GB`).
+pub fn human_bytes(b: f64) -> String {
+    if !b.is_finite() {
+        return "an uncountable amount".into();
+    }
+    let units = [("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3)];
+    match units.iter().find(|(_, u)| b >= *u) {
+        Some((name, u)) => format!("{:.1} {name}", b / u),
+        None => format!("{b:.0} B"),
+    }
+}
+
+impl std::fmt::Display for OverBudget {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "needs about {} of memory, over the budget of {}, for",
+            human_bytes(self.estimate.bytes()),
+            human_bytes(self.max_bytes)
+        )?;
+        let mut items: Vec<&Item> = self.estimate.items.iter().collect();
+        items.sort_by(|a, b| b.bytes.total_cmp(&a.bytes));
+        for i in items {
+            write!(f, " {} {:.3e} ({});", i.what, i.count, human_bytes(i.bytes))?;
+        }
+        write!(
+            f,
+            " shorten the horizon or coarsen the grid, or raise the budget with --max-memory GB"
+        )
+    }
+}
+
+impl std::error::Error for OverBudget {}
+
+/// The estimate of one simulation of `sc` (see the module doc).
+///
+/// # Errors
+/// The [`BuildError`] when the scenario's loop cannot be built (its dimension is needed).
+pub fn run(sc: &Scenario) -> Result<Estimate, BuildError> {
+    let dim = sc.build_loop()?.dim() as f64;
+    let s = &sc.simulation;
+    let mut e = Estimate::default();
+    e.add(
+        "output rows (horizon / dt_out)",
+        (s.t_end / s.dt_out).floor() + 1.0,
+        BYTES_PER_ROW_VALUE * (dim + 1.0),
+    );
+    let delay = sc.input_delay_s.max(sc.predictor_delay_s);
+    let step = s.fixed_step.unwrap_or(s.h_max);
+    if delay > 0.0 {
+        e.add(
+            "delay-history steps (delay / step)",
+            (delay / step).ceil() + 1.0,
+            BYTES_PER_HISTORY_VALUE * dim,
+        );
+    }
+    if let Some(n) = &sc.noise {
+        e.add(
+            "noise holds (horizon / hold)",
+            (s.t_end / n.hold_s).floor(),
+            BYTES_PER_BREAKPOINT,
+        );
+    }
+    Ok(e)
+}
+
+/// The estimate of a critical-delay search of `sc`: its scan, and one run at the largest
+/// delay per thread (`threads` run at once).
+///
+/// # Errors
+/// As [`run`].
+pub fn critical_delay(
+    sc: &Scenario,
+    options: &CriticalDelayOptions,
+    threads: usize,
+) -> Result<Estimate, BuildError> {
+    let mut one = sc.clone();
+    one.input_delay_s = options.d_max;
+    one.simulation.t_end = options.horizon;
+    one.simulation.dt_out = options.horizon / OUTPUT_SAMPLES as f64;
+    let mut e = Estimate::default();
+    e.add(
+        "scan points (--scan + 1)",
+        options.scan_intervals as f64 + 1.0,
+        (std::mem::size_of::<DelayRun>() + 2 * std::mem::size_of::<f64>()) as f64,
+    );
+    let per_run = run(&one)?;
+    e.add_scaled(&per_run, threads as f64, &format!("{threads} concurrent runs: "));
+    Ok(e)
+}
+
+/// The estimate of a sweep of `points` grid points, each as `per_point` estimates one, with
+/// `threads` points at once.
+pub fn sweep(points: f64, per_point: &Estimate, threads: usize) -> Estimate {
+    let mut e = Estimate::default();
+    e.add("sweep grid points", points, BYTES_PER_SWEEP_POINT);
+    e.add_scaled(per_point, threads as f64, &format!("{threads} concurrent points: "));
+    e
+}
+
+/// State components per arm of a network run assumed by [`network_run`] (joint angles and
+/// rates, filters, estimates and the predictor of each arm, generously).
+const NETWORK_STATE_PER_ARM: f64 = 64.0;
+
+/// The estimate of one network run: its output rows and its graph.
+pub fn network_run(sc: &lacs_network::NetworkScenario) -> Estimate {
+    let s = &sc.simulation;
+    let nodes = sc.graph.nodes();
+    let mut e = graph(nodes);
+    e.add(
+        "output rows (horizon / dt)",
+        (s.horizon_s / s.dt_s).floor() + 1.0,
+        BYTES_PER_ROW_VALUE * (NETWORK_STATE_PER_ARM * nodes as f64 + 1.0),
+    );
+    e
+}
+
+/// The estimate of a graph of `nodes` nodes (its dense matrices).
+pub fn graph(nodes: usize) -> Estimate {
+    let mut e = Estimate::default();
+    let n = nodes as f64;
+    e.add("graph matrix entries (nodes²)", n * n, BYTES_PER_GRAPH_ENTRY);
+    e
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lacs_scenario::presets::{NETWORK_PRESETS, PRESETS};
+
+    fn preset(name: &str, set: &[&str]) -> Scenario {
+        let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+        lacs_scenario::load(name, &set).unwrap()
+    }
+
+    fn item<'a>(e: &'a Estimate, what: &str) -> &'a Item {
+        e.items.iter().find(|i| i.what.starts_with(what)).unwrap()
+    }
+
+    #[test]
+    fn every_preset_fits_a_hundredth_of_the_default_budget() {
+        for p in PRESETS {
+            let e = run(&preset(p.name, &[])).unwrap();
+            assert!(
+                e.bytes() < DEFAULT_MAX_BYTES / 100.0,
+                "{}: {}",
+                p.name,
+                human_bytes(e.bytes())
+            );
+        }
+        for p in NETWORK_PRESETS {
+            let sc = lacs_scenario::load_network(p.name, &[]).unwrap();
+            let e = network_run(&sc);
+            assert!(e.bytes() < DEFAULT_MAX_BYTES / 100.0, "{}", p.name);
+        }
+    }
+
+    #[test]
+    fn output_rows_follow_horizon_over_dt_out() {
+        let short = run(&preset("ch4-3d", &["simulation.horizon_s=1"])).unwrap();
+        let long = run(&preset("ch4-3d", &["simulation.horizon_s=1000"])).unwrap();
+        let rows = |e: &Estimate| item(e, "output rows").count;
+        assert_eq!(rows(&short), 1.0 / 0.005 + 1.0);
+        assert_eq!(rows(&long), 1000.0 / 0.005 + 1.0);
+        assert!(long.bytes() > 900.0 * short.bytes());
+        let refused = run(&preset("ch4-3d", &["simulation.horizon_s=1e6"]))
+            .unwrap()
+            .check(DEFAULT_MAX_BYTES)
+            .unwrap_err();
+        let msg = refused.to_string();
+        assert!(msg.contains("output rows (horizon / dt_out) 2.000e8"), "{msg}");
+        assert!(msg.contains("over the budget of 2.0 GB"), "{msg}");
+    }
+
+    #[test]
+    fn delay_history_and_noise_holds_are_counted() {
+        let e = run(&preset("ship-sine-delay-noise", &[])).unwrap();
+        assert_eq!(item(&e, "delay-history").count, (0.05f64 / 0.005).ceil() + 1.0);
+        assert_eq!(item(&e, "noise holds").count, (20.0f64 / 0.01).floor());
+        let tiny = run(&preset("ship-sine-delay-noise", &["noise.hold_s=5e-324"])).unwrap();
+        assert!(tiny.check(DEFAULT_MAX_BYTES).is_err());
+        let without = run(&preset("ship-sine", &[])).unwrap();
+        assert!(without.items.iter().all(|i| !i.what.starts_with("noise")));
+    }
+
+    #[test]
+    fn critical_delay_counts_its_scan_and_concurrent_runs() {
+        let sc = preset("ch4-3d", &[]);
+        let options = CriticalDelayOptions {
+            scan_intervals: 1_000_000_000_000,
+            ..Default::default()
+        };
+        let one = critical_delay(&sc, &options, 1).unwrap();
+        let four = critical_delay(&sc, &options, 4).unwrap();
+        assert_eq!(item(&one, "scan points").count, 1e12 + 1.0);
+        assert!(one.check(DEFAULT_MAX_BYTES).is_err());
+        let runs = |e: &Estimate| e.bytes() - item(e, "scan points").bytes;
+        assert!((runs(&four) - 4.0 * runs(&one)).abs() < 1e-6 * runs(&four));
+        let default = critical_delay(&sc, &CriticalDelayOptions::default(), 4).unwrap();
+        assert!(default.check(DEFAULT_MAX_BYTES).is_ok());
+    }
+
+    #[test]
+    fn graphs_and_sweep_grids_are_counted() {
+        assert!(graph(1_000_000).check(DEFAULT_MAX_BYTES).is_err());
+        assert!(graph(100).check(DEFAULT_MAX_BYTES).is_ok());
+        let point = run(&preset("ch4-3d", &[])).unwrap();
+        assert!(sweep(1e3, &point, 2).check(DEFAULT_MAX_BYTES).is_ok());
+        let big = sweep(1e14, &point, 2);
+        assert_eq!(item(&big, "sweep grid points").count, 1e14);
+        assert!(big.check(DEFAULT_MAX_BYTES).is_err());
+    }
+
+    #[test]
+    fn byte_counts_read_with_decimal_units() {
+        assert_eq!(human_bytes(999.0), "999 B");
+        assert_eq!(human_bytes(2.56e10), "25.6 GB");
+        assert_eq!(human_bytes(f64::INFINITY), "an uncountable amount");
+        let nan = Estimate {
+            items: vec![Item {
+                what: "x".into(),
+                count: f64::NAN,
+                bytes: f64::NAN,
+            }],
+        };
+        assert!(nan.check(f64::INFINITY).is_err(), "NaN is never under budget");
+    }
+}
