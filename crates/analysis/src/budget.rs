@@ -10,6 +10,7 @@
 //! hold), scan and grid points. `docs/bad-input.md` documents the default budget.
 
 use crate::critical_delay::{CriticalDelayOptions, DelayRun, OUTPUT_SAMPLES};
+use crate::sweep::MetricSpec;
 use lacs_scenario::{BuildError, Scenario};
 use lacs_dde::DdeProblem;
 
@@ -195,6 +196,30 @@ pub fn critical_delay(
     Ok(e)
 }
 
+/// The estimate of one sweep point of `sc` under `metric`. Its critical-delay search and its
+/// run (at the metric's horizon when one is given) happen one after the other, so the larger
+/// of the two counts.
+///
+/// # Errors
+/// As [`run`].
+pub fn sweep_point(sc: &Scenario, metric: &MetricSpec) -> Result<Estimate, BuildError> {
+    let mut worst = Estimate::default();
+    if let Some(cd) = &metric.critical_delay {
+        worst = critical_delay(sc, cd, 1)?;
+    }
+    if metric.metrics.iter().any(|m| m.is_run_metric()) {
+        let mut sc = sc.clone();
+        if let Some(h) = metric.run_horizon_s {
+            sc.simulation.t_end = h;
+        }
+        let e = run(&sc)?;
+        if e.bytes().is_nan() || e.bytes() > worst.bytes() {
+            worst = e;
+        }
+    }
+    Ok(worst)
+}
+
 /// The estimate of a sweep of `points` grid points, each as `per_point` estimates one, with
 /// `threads` points at once.
 pub fn sweep(points: f64, per_point: &Estimate, threads: usize) -> Estimate {
@@ -315,6 +340,27 @@ mod tests {
         let big = sweep(1e14, &point, 2);
         assert_eq!(item(&big, "sweep grid points").count, 1e14);
         assert!(big.check(DEFAULT_MAX_BYTES).is_err());
+    }
+
+    #[test]
+    fn a_sweep_point_counts_the_larger_of_its_search_and_its_run() {
+        use crate::sweep::Metric;
+        let sc = preset("ch4-3d", &[]);
+        let cd = CriticalDelayOptions::default();
+        let both = |h| MetricSpec::new(&[Metric::CriticalDelay, Metric::Rmsd], cd.clone(), h).unwrap();
+        let search = critical_delay(&sc, &cd, 1).unwrap().bytes();
+        let mut long = sc.clone();
+        long.simulation.t_end = 1e6;
+        let long_run = run(&long).unwrap().bytes();
+        assert!(long_run > search);
+        assert_eq!(sweep_point(&sc, &both(Some(1e6))).unwrap().bytes(), long_run);
+        let short = sweep_point(&sc, &both(Some(1e-3))).unwrap().bytes();
+        assert_eq!(short, search, "a short run: the search is the larger");
+        let only_run = MetricSpec::new(&[Metric::Rmsd], cd, None).unwrap();
+        assert_eq!(
+            sweep_point(&sc, &only_run).unwrap().bytes(),
+            run(&sc).unwrap().bytes()
+        );
     }
 
     #[test]

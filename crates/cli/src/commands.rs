@@ -256,9 +256,16 @@ pub fn inspect_model(model: &str, q: &[f64], qd: &[f64], as_json: bool) -> Resul
     };
     let spec = lacs_scenario::catalog::plant_of(model)?;
     let plant = spec.build()?;
-    let ins = plant
-        .inspect(q, &qd)
-        .with_context(|| format!("inspecting `{model}` ({})", spec.model()))?;
+    let ins = plant.inspect(q, &qd).map_err(|e| match e {
+        lacs_plants::error::PlantError::Dimension {
+            what,
+            expected,
+            got,
+        } => anyhow::anyhow!(
+            "--{what}: `{model}` has {expected} coordinates, so --{what} takes {expected} values, got {got}"
+        ),
+        e => anyhow::Error::new(e).context(format!("inspecting `{model}` ({})", spec.model())),
+    })?;
     if as_json {
         outln!(
             "{}",

@@ -257,10 +257,7 @@ fn check_budget(scenario: &str, sw: &Sweep) -> Result<()> {
     let mut worst: Option<budget::Estimate> = None;
     for index in corner_indices(&spec.params.iter().map(|p| p.values.len()).collect::<Vec<_>>()) {
         let sc = sw.point_scenario(index)?;
-        let e = match &spec.metric.critical_delay {
-            Some(cd) => budget::critical_delay(&sc, cd, 1)?,
-            None => budget::run(&sc)?,
-        };
+        let e = budget::sweep_point(&sc, &spec.metric)?;
         if worst.as_ref().is_none_or(|w| e.bytes() > w.bytes()) {
             worst = Some(e);
         }

@@ -296,7 +296,7 @@ fn memory_budget_flag_sets_and_lifts_the_limit() {
     let tight = run("1e-6");
     let stderr = String::from_utf8_lossy(&tight.stderr);
     assert_eq!(tight.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("over the budget of 1000 B"), "{stderr}");
+    assert!(stderr.contains("over the budget of 1.0 kB"), "{stderr}");
     assert!(!dir.path().join("o").exists(), "nothing is written");
     let lifted = run("inf");
     assert_eq!(
@@ -347,6 +347,11 @@ fn sweep_grid_over_budget() {
 #[test]
 fn sweep_point_over_budget() {
     check("sweep-point-over-budget");
+}
+
+#[test]
+fn sweep_run_horizon_over_budget() {
+    check("sweep-run-horizon-over-budget");
 }
 
 #[test]
@@ -441,7 +446,7 @@ fn not_utf8() {
 
 #[test]
 fn projection_bound_below_eps() {
-    check_without("projection-bound-below-eps", "controller.eps");
+    check_without("projection-bound-below-eps", "`controller.eps`:");
 }
 
 #[test]
