@@ -4,23 +4,27 @@
 //! 10¹²-point scan) is refused with the estimate instead of aborting the process.
 //!
 //! The estimates are upper-bound-style counts of the large buffers, each one named: output rows
-//! (the solution, the sampled trajectory and its CSV text: about 40 bytes per state component
-//! and row), the dense delay history (5 coefficients per component for every step inside the
+//! (the solver's solution, 8 bytes per state component and row, and the recorded trajectory, its
+//! copy and its CSV text, about 40 bytes per trajectory column and row), the dense delay history (5 coefficients per component for every step inside the
 //! longest delay, at the largest or fixed step), the noise hold boundaries (one breakpoint per
 //! hold), scan and grid points. `docs/bad-input.md` documents the default budget.
 
 use crate::critical_delay::{CriticalDelayOptions, DelayRun, OUTPUT_SAMPLES};
 use crate::sweep::MetricSpec;
 use lacs_scenario::{BuildError, Scenario};
-use lacs_dde::DdeProblem;
+use lacs_dde::DdeProblem as _;
+use lacs_sim::ClosedLoop;
 
 /// The default memory budget (bytes): 2 GB, a hundred times what the largest preset run
 /// needs.
 pub const DEFAULT_MAX_BYTES: f64 = 2e9;
 
-/// Bytes per state component and output row: the solution (8), the trajectory copy (8) and
-/// about 24 characters of CSV text.
+/// Bytes per column of the recorded trajectory and output row: the trajectory (8), the copy
+/// the CSV writer holds (8) and about 24 characters of CSV text.
 const BYTES_PER_ROW_VALUE: f64 = 40.0;
+/// Bytes per state component (and the time and output grid) of the solver's solution per output
+/// row.
+const BYTES_PER_SOLUTION_VALUE: f64 = 8.0;
 /// Bytes per state component and history step: five coefficients of the continuous extension.
 const BYTES_PER_HISTORY_VALUE: f64 = 40.0;
 /// Bytes per noise hold boundary (one breakpoint).
@@ -144,13 +148,15 @@ impl std::error::Error for OverBudget {}
 /// # Errors
 /// The [`BuildError`] when the scenario's loop cannot be built (its dimension is needed).
 pub fn run(sc: &Scenario) -> Result<Estimate, BuildError> {
-    let dim = sc.build_loop()?.dim() as f64;
+    let cl = sc.build_loop()?;
+    let dim = cl.dim() as f64;
     let s = &sc.simulation;
     let mut e = Estimate::default();
     e.add(
         "output rows (horizon / dt_out)",
         (s.t_end / s.dt_out).floor() + 1.0,
-        BYTES_PER_ROW_VALUE * (dim + 1.0),
+        BYTES_PER_SOLUTION_VALUE * (dim + 2.0)
+            + BYTES_PER_ROW_VALUE * trajectory_columns(&cl) as f64,
     );
     let delay = sc.input_delay_s.max(sc.predictor_delay_s);
     let step = s.fixed_step.unwrap_or(s.h_max);
@@ -169,6 +175,19 @@ pub fn run(sc: &Scenario) -> Result<Estimate, BuildError> {
         );
     }
     Ok(e)
+}
+
+/// The columns of the trajectory a run of `cl` records (and writes to `trajectory.csv`): the
+/// time, the plant state, r, y, y_d, u, the controller's signals and the running maximum of
+/// ‖r‖∞.
+pub fn trajectory_columns(cl: &ClosedLoop) -> usize {
+    let signals: usize = cl.controller().signals().iter().map(|s| s.len).sum();
+    1 + cl.plant_range().len()
+        + cl.r_dim()
+        + 2 * cl.output_dim()
+        + cl.input_dim()
+        + signals
+        + 1
 }
 
 /// The estimate of a critical-delay search of `sc`: its scan, and one run at the largest
@@ -229,21 +248,33 @@ pub fn sweep(points: f64, per_point: &Estimate, threads: usize) -> Estimate {
     e
 }
 
-/// State components per arm of a network run assumed by [`network_run`] (joint angles and
-/// rates, filters, estimates and the predictor of each arm, generously).
-const NETWORK_STATE_PER_ARM: f64 = 64.0;
-
-/// The estimate of one network run: its output rows and its graph.
-pub fn network_run(sc: &lacs_network::NetworkScenario) -> Estimate {
+/// The estimate of one network run: its graph and its output rows. Each row holds the
+/// solution (8 bytes per state component) and the recorded q, r and u of every arm with their
+/// copy and CSV text (40 bytes per column); those columns are fewer than the states, so 40
+/// bytes per state component bound them.
+///
+/// The graph is estimated first: when it alone exceeds `max_bytes` the loop (as large as the
+/// graph) is not built.
+///
+/// # Errors
+/// The [`NetworkError`](lacs_network::NetworkError) when the loop cannot be built (its
+/// dimension is needed).
+pub fn network_run(
+    sc: &lacs_network::NetworkScenario,
+    max_bytes: f64,
+) -> Result<Estimate, lacs_network::NetworkError> {
+    let mut e = graph(sc.graph.nodes());
+    if !(e.bytes() <= max_bytes) {
+        return Ok(e);
+    }
+    let dim = lacs_network::build_network_loop(sc)?.dim() as f64;
     let s = &sc.simulation;
-    let nodes = sc.graph.nodes();
-    let mut e = graph(nodes);
     e.add(
         "output rows (horizon / dt)",
         (s.horizon_s / s.dt_s).floor() + 1.0,
-        BYTES_PER_ROW_VALUE * (NETWORK_STATE_PER_ARM * nodes as f64 + 1.0),
+        (BYTES_PER_SOLUTION_VALUE + BYTES_PER_ROW_VALUE) * (dim + 1.0),
     );
-    e
+    Ok(e)
 }
 
 /// The estimate of a graph of `nodes` nodes (its dense matrices).
@@ -281,7 +312,7 @@ mod tests {
         }
         for p in NETWORK_PRESETS {
             let sc = lacs_scenario::load_network(p.name, &[]).unwrap();
-            let e = network_run(&sc);
+            let e = network_run(&sc, DEFAULT_MAX_BYTES).unwrap();
             assert!(e.bytes() < DEFAULT_MAX_BYTES / 100.0, "{}", p.name);
         }
     }
@@ -301,6 +332,42 @@ mod tests {
         let msg = refused.to_string();
         assert!(msg.contains("output rows (horizon / dt_out) 2.000e8"), "{msg}");
         assert!(msg.contains("over the budget of 2.0 GB"), "{msg}");
+    }
+
+    #[test]
+    fn trajectory_columns_are_those_a_run_records() {
+        for name in ["ch4-3d", "ship-sine", "ship-sine-delay-noise"] {
+            let sc = preset(name, &["simulation.horizon_s=0.01"]);
+            let tr = crate::run(&sc).unwrap().result.trajectory;
+            let recorded = 2
+                + [&tr.plant, &tr.r, &tr.y, &tr.y_d, &tr.u]
+                    .iter()
+                    .map(|c| c.len())
+                    .sum::<usize>()
+                + tr.controller.iter().map(|s| s.columns.len()).sum::<usize>();
+            let cl = sc.build_loop().unwrap();
+            assert_eq!(trajectory_columns(&cl), recorded, "{name}");
+        }
+    }
+
+    #[test]
+    fn network_rows_bound_the_recorded_columns() {
+        let mut sc = lacs_scenario::load_network("net-sync", &[]).unwrap();
+        sc.simulation.horizon_s = 0.01;
+        let dim = lacs_network::build_network_loop(&sc).unwrap().dim();
+        let run = lacs_network::run_network(&sc).unwrap().run;
+        let recorded = 1
+            + run.q_d.len()
+            + [&run.q, &run.r, &run.u]
+                .iter()
+                .map(|arms| arms.iter().map(|a| a.len()).sum::<usize>())
+                .sum::<usize>();
+        assert!(recorded <= dim + 1, "{recorded} columns, {dim} states");
+        let e = network_run(&sc, DEFAULT_MAX_BYTES).unwrap();
+        assert_eq!(item(&e, "output rows").count, (0.01f64 / sc.simulation.dt_s).floor() + 1.0);
+        let sc = lacs_scenario::load_network("net-sync", &[]).unwrap();
+        let only_graph = network_run(&sc, 1.0).unwrap();
+        assert_eq!(only_graph.items.len(), 1, "over budget on the graph alone: no loop built");
     }
 
     #[test]
@@ -324,7 +391,7 @@ mod tests {
         let one = critical_delay(&sc, &options, 1).unwrap();
         let four = critical_delay(&sc, &options, 4).unwrap();
         assert_eq!(item(&one, "scan points").count, 1e12 + 1.0);
-        assert!(one.check(DEFAULT_MAX_BYTES).is_err());
+        assert!(one.clone().check(DEFAULT_MAX_BYTES).is_err());
         let runs = |e: &Estimate| e.bytes() - item(e, "scan points").bytes;
         assert!((runs(&four) - 4.0 * runs(&one)).abs() < 1e-6 * runs(&four));
         let default = critical_delay(&sc, &CriticalDelayOptions::default(), 4).unwrap();

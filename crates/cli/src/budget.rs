@@ -17,10 +17,14 @@ pub fn set(gb: f64) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The budget in bytes.
+pub fn max_bytes() -> f64 {
+    *MAX_BYTES.get().unwrap_or(&DEFAULT_MAX_BYTES)
+}
+
 /// Refuses `estimate` when it exceeds the budget; `what` names the input (`lacs run ch4-3d`).
 pub fn check(what: &str, estimate: Estimate) -> anyhow::Result<()> {
-    let max = *MAX_BYTES.get().unwrap_or(&DEFAULT_MAX_BYTES);
     estimate
-        .check(max)
+        .check(max_bytes())
         .map_err(|e| anyhow::anyhow!("{what}: {e}"))
 }

@@ -215,7 +215,7 @@ fn opt_vec(v: &Option<Vec<f64>>) -> String {
 pub fn run(sc: &NetworkScenario, out: Option<PathBuf>, as_json: bool) -> Result<u8> {
     crate::budget::check(
         &format!("lacs run {}", sc.name),
-        lacs_analysis::budget::network_run(sc),
+        lacs_analysis::budget::network_run(sc, crate::budget::max_bytes())?,
     )?;
     let res = run_network(sc)?;
     let rep = serde_json::to_value(network_summary(&res, sc))?;
