@@ -294,6 +294,20 @@ impl Param {
     }
 }
 
+impl Param {
+    /// The number of values `spec` gives, read without building them: the `n` of a range, the
+    /// entries of a list. `None` when that part is malformed ([`Param::parse`] then says why).
+    /// Lets a caller check the size of a grid before its values are held.
+    pub fn count_values(spec: &str) -> Option<usize> {
+        let (_, rhs) = spec.split_once('=')?;
+        let rhs = rhs.trim();
+        match rhs.split_once("..") {
+            Some((_, rest)) => rest.rsplit(':').next()?.trim().parse().ok(),
+            None => Some(rhs.split(',').count()),
+        }
+    }
+}
+
 impl std::str::FromStr for Param {
     type Err = SweepError;
 
@@ -1387,6 +1401,23 @@ mod tests {
         assert_eq!(v, vec![1e3, 1e4, 1e5, 1e6]);
         let v = range_values(0.0, 1.0, Spacing::Lin, 5);
         assert_eq!(v, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
+    }
+
+    #[test]
+    fn value_counts_are_read_without_building_the_values() {
+        for spec in ["gamma=1..2:lin:7", "gamma=1e2..1e8:log:13", "gamma=1,2,3", "x.y=true"] {
+            assert_eq!(
+                Param::count_values(spec),
+                Some(Param::parse(spec).unwrap().values.len()),
+                "{spec}"
+            );
+        }
+        assert_eq!(
+            Param::count_values("gamma=1..2:lin:1000000000000"),
+            Some(1_000_000_000_000)
+        );
+        assert_eq!(Param::count_values("gamma"), None);
+        assert_eq!(Param::count_values("gamma=1..2:lin:x"), None);
     }
 
     #[test]

@@ -51,7 +51,7 @@ struct SweepRunArgs {
         required = true,
         allow_hyphen_values = true
     )]
-    params: Vec<Param>,
+    params: Vec<String>,
     /// What to compute at each point (repeatable): critical-delay, rmsd, max-overshoot,
     /// max-settling, final-error, max-u, diverged-at.
     #[arg(
@@ -143,7 +143,22 @@ fn run(a: SweepRunArgs) -> Result<u8> {
         max_steps: a.max_steps,
     };
     let metric = MetricSpec::new(&a.metrics, cd, a.horizon)?;
-    let sw = Sweep::new(&scenario, &base, a.params, metric)?;
+    // The grid's size is checked before its values are built and held.
+    let points: f64 = a
+        .params
+        .iter()
+        .map(|p| Param::count_values(p).unwrap_or(1) as f64)
+        .product();
+    crate::budget::check(
+        &format!("lacs sweep {scenario}"),
+        lacs_analysis::budget::sweep(points, &Default::default(), 1),
+    )?;
+    let params = a
+        .params
+        .iter()
+        .map(|p| Param::parse(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let sw = Sweep::new(&scenario, &base, params, metric)?;
     check_budget(&scenario, &sw)?;
     let shard = a.shard.unwrap_or_default();
     let dir = a.out.unwrap_or_else(|| {
@@ -252,8 +267,6 @@ fn check_budget(scenario: &str, sw: &Sweep) -> Result<()> {
     let spec = sw.spec();
     let points: f64 = spec.params.iter().map(|p| p.values.len() as f64).product();
     let what = format!("lacs sweep {scenario}");
-    let grid_only = budget::sweep(points, &budget::Estimate::default(), 1);
-    crate::budget::check(&what, grid_only)?;
     let mut worst: Option<budget::Estimate> = None;
     for index in corner_indices(&spec.params.iter().map(|p| p.values.len()).collect::<Vec<_>>()) {
         let sc = sw.point_scenario(index)?;

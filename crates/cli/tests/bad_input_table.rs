@@ -212,7 +212,21 @@ fn every_row_of_the_bad_input_table_holds() {
     let n = classes.len();
     classes.dedup();
     assert_eq!(classes.len(), n, "class names are unique");
-    let failures: Vec<String> = rows.iter().filter_map(|r| r.check().err()).collect();
+    let mut failures = Vec::new();
+    let mut slowest = (std::time::Duration::ZERO, "");
+    for r in &rows {
+        let start = std::time::Instant::now();
+        if let Err(e) = r.check() {
+            failures.push(e);
+        }
+        slowest = slowest.max((start.elapsed(), r.class.as_str()));
+    }
+    eprintln!(
+        "{} rows; the slowest, `{}`, took {:.2} s",
+        rows.len(),
+        slowest.1,
+        slowest.0.as_secs_f64()
+    );
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }
 
@@ -332,6 +346,11 @@ fn graph_over_budget() {
 #[test]
 fn graph_too_many_nodes() {
     check("graph-too-many-nodes");
+}
+
+#[test]
+fn sweep_range_over_budget() {
+    check("sweep-range-over-budget");
 }
 
 #[test]
