@@ -159,7 +159,11 @@ pub fn run(sc: &Scenario) -> Result<Estimate, BuildError> {
             + BYTES_PER_ROW_VALUE * trajectory_columns(&cl) as f64,
     );
     let delay = sc.input_delay_s.max(sc.predictor_delay_s);
-    let step = s.fixed_step.unwrap_or(s.h_max);
+    // Steps land on every noise hold boundary, so a hold shorter than the step is the step.
+    let step = s
+        .fixed_step
+        .unwrap_or(s.h_max)
+        .min(sc.noise.as_ref().map_or(f64::INFINITY, |n| n.hold_s));
     if delay > 0.0 {
         e.add(
             "delay-history steps (delay / step)",
@@ -375,6 +379,12 @@ mod tests {
         let e = run(&preset("ship-sine-delay-noise", &[])).unwrap();
         assert_eq!(item(&e, "delay-history").count, (0.05f64 / 0.005).ceil() + 1.0);
         assert_eq!(item(&e, "noise holds").count, (20.0f64 / 0.01).floor());
+        let short_hold = run(&preset("ship-sine-delay-noise", &["noise.hold_s=1e-4"])).unwrap();
+        assert_eq!(
+            item(&short_hold, "delay-history").count,
+            (0.05f64 / 1e-4).ceil() + 1.0,
+            "a hold shorter than h_max is the step"
+        );
         let tiny = run(&preset("ship-sine-delay-noise", &["noise.hold_s=5e-324"])).unwrap();
         assert!(tiny.check(DEFAULT_MAX_BYTES).is_err());
         let without = run(&preset("ship-sine", &[])).unwrap();
