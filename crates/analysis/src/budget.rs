@@ -11,8 +11,8 @@
 
 use crate::critical_delay::{CriticalDelayOptions, DelayRun, OUTPUT_SAMPLES};
 use crate::sweep::MetricSpec;
-use lacs_scenario::{BuildError, Scenario};
 use lacs_dde::DdeProblem as _;
+use lacs_scenario::{BuildError, Scenario};
 use lacs_sim::ClosedLoop;
 
 /// The default memory budget (bytes): 2 GB, a hundred times what the largest preset run
@@ -186,12 +186,7 @@ pub fn run(sc: &Scenario) -> Result<Estimate, BuildError> {
 /// ‖r‖∞.
 pub fn trajectory_columns(cl: &ClosedLoop) -> usize {
     let signals: usize = cl.controller().signals().iter().map(|s| s.len).sum();
-    1 + cl.plant_range().len()
-        + cl.r_dim()
-        + 2 * cl.output_dim()
-        + cl.input_dim()
-        + signals
-        + 1
+    1 + cl.plant_range().len() + cl.r_dim() + 2 * cl.output_dim() + cl.input_dim() + signals + 1
 }
 
 /// The estimate of a critical-delay search of `sc`: its scan, and one run at the largest
@@ -215,7 +210,11 @@ pub fn critical_delay(
         (std::mem::size_of::<DelayRun>() + 2 * std::mem::size_of::<f64>()) as f64,
     );
     let per_run = run(&one)?;
-    e.add_scaled(&per_run, threads as f64, &format!("{threads} concurrent runs: "));
+    e.add_scaled(
+        &per_run,
+        threads as f64,
+        &format!("{threads} concurrent runs: "),
+    );
     Ok(e)
 }
 
@@ -248,7 +247,11 @@ pub fn sweep_point(sc: &Scenario, metric: &MetricSpec) -> Result<Estimate, Build
 pub fn sweep(points: f64, per_point: &Estimate, threads: usize) -> Estimate {
     let mut e = Estimate::default();
     e.add("sweep grid points", points, BYTES_PER_SWEEP_POINT);
-    e.add_scaled(per_point, threads as f64, &format!("{threads} concurrent points: "));
+    e.add_scaled(
+        per_point,
+        threads as f64,
+        &format!("{threads} concurrent points: "),
+    );
     e
 }
 
@@ -268,7 +271,7 @@ pub fn network_run(
     max_bytes: f64,
 ) -> Result<Estimate, lacs_network::NetworkError> {
     let mut e = graph(sc.graph.nodes());
-    if !(e.bytes() <= max_bytes) {
+    if e.bytes().is_nan() || e.bytes() > max_bytes {
         return Ok(e);
     }
     let dim = lacs_network::build_network_loop(sc)?.dim() as f64;
@@ -285,7 +288,11 @@ pub fn network_run(
 pub fn graph(nodes: usize) -> Estimate {
     let mut e = Estimate::default();
     let n = nodes as f64;
-    e.add("graph matrix entries (nodes²)", n * n, BYTES_PER_GRAPH_ENTRY);
+    e.add(
+        "graph matrix entries (nodes²)",
+        n * n,
+        BYTES_PER_GRAPH_ENTRY,
+    );
     e
 }
 
@@ -334,7 +341,10 @@ mod tests {
             .check(DEFAULT_MAX_BYTES)
             .unwrap_err();
         let msg = refused.to_string();
-        assert!(msg.contains("output rows (horizon / dt_out) 2.000e8"), "{msg}");
+        assert!(
+            msg.contains("output rows (horizon / dt_out) 2.000e8"),
+            "{msg}"
+        );
         assert!(msg.contains("over the budget of 2.0 GB"), "{msg}");
     }
 
@@ -368,16 +378,26 @@ mod tests {
                 .sum::<usize>();
         assert!(recorded <= dim + 1, "{recorded} columns, {dim} states");
         let e = network_run(&sc, DEFAULT_MAX_BYTES).unwrap();
-        assert_eq!(item(&e, "output rows").count, (0.01f64 / sc.simulation.dt_s).floor() + 1.0);
+        assert_eq!(
+            item(&e, "output rows").count,
+            (0.01f64 / sc.simulation.dt_s).floor() + 1.0
+        );
         let sc = lacs_scenario::load_network("net-sync", &[]).unwrap();
         let only_graph = network_run(&sc, 1.0).unwrap();
-        assert_eq!(only_graph.items.len(), 1, "over budget on the graph alone: no loop built");
+        assert_eq!(
+            only_graph.items.len(),
+            1,
+            "over budget on the graph alone: no loop built"
+        );
     }
 
     #[test]
     fn delay_history_and_noise_holds_are_counted() {
         let e = run(&preset("ship-sine-delay-noise", &[])).unwrap();
-        assert_eq!(item(&e, "delay-history").count, (0.05f64 / 0.005).ceil() + 1.0);
+        assert_eq!(
+            item(&e, "delay-history").count,
+            (0.05f64 / 0.005).ceil() + 1.0
+        );
         assert_eq!(item(&e, "noise holds").count, (20.0f64 / 0.01).floor());
         let short_hold = run(&preset("ship-sine-delay-noise", &["noise.hold_s=1e-4"])).unwrap();
         assert_eq!(
@@ -424,13 +444,17 @@ mod tests {
         use crate::sweep::Metric;
         let sc = preset("ch4-3d", &[]);
         let cd = CriticalDelayOptions::default();
-        let both = |h| MetricSpec::new(&[Metric::CriticalDelay, Metric::Rmsd], cd.clone(), h).unwrap();
+        let both =
+            |h| MetricSpec::new(&[Metric::CriticalDelay, Metric::Rmsd], cd.clone(), h).unwrap();
         let search = critical_delay(&sc, &cd, 1).unwrap().bytes();
         let mut long = sc.clone();
         long.simulation.t_end = 1e6;
         let long_run = run(&long).unwrap().bytes();
         assert!(long_run > search);
-        assert_eq!(sweep_point(&sc, &both(Some(1e6))).unwrap().bytes(), long_run);
+        assert_eq!(
+            sweep_point(&sc, &both(Some(1e6))).unwrap().bytes(),
+            long_run
+        );
         let short = sweep_point(&sc, &both(Some(1e-3))).unwrap().bytes();
         assert_eq!(short, search, "a short run: the search is the larger");
         let only_run = MetricSpec::new(&[Metric::Rmsd], cd, None).unwrap();
@@ -452,6 +476,9 @@ mod tests {
                 bytes: f64::NAN,
             }],
         };
-        assert!(nan.check(f64::INFINITY).is_err(), "NaN is never under budget");
+        assert!(
+            nan.check(f64::INFINITY).is_err(),
+            "NaN is never under budget"
+        );
     }
 }

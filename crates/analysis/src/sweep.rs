@@ -1405,7 +1405,12 @@ mod tests {
 
     #[test]
     fn value_counts_are_read_without_building_the_values() {
-        for spec in ["gamma=1..2:lin:7", "gamma=1e2..1e8:log:13", "gamma=1,2,3", "x.y=true"] {
+        for spec in [
+            "gamma=1..2:lin:7",
+            "gamma=1e2..1e8:log:13",
+            "gamma=1,2,3",
+            "x.y=true",
+        ] {
             assert_eq!(
                 Param::count_values(spec),
                 Some(Param::parse(spec).unwrap().values.len()),

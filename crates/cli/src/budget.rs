@@ -10,8 +10,10 @@ static MAX_BYTES: OnceLock<f64> = OnceLock::new();
 
 /// Sets the budget from `--max-memory` (GB; `inf` lifts it).
 pub fn set(gb: f64) -> anyhow::Result<()> {
-    if !(gb > 0.0) {
-        anyhow::bail!("--max-memory must be a positive number of GB (inf lifts the limit), got {gb:?}");
+    if gb.is_nan() || gb <= 0.0 {
+        anyhow::bail!(
+            "--max-memory must be a positive number of GB (inf lifts the limit), got {gb:?}"
+        );
     }
     let _ = MAX_BYTES.set(gb * 1e9);
     Ok(())

@@ -268,7 +268,13 @@ fn check_budget(scenario: &str, sw: &Sweep) -> Result<()> {
     let points: f64 = spec.params.iter().map(|p| p.values.len() as f64).product();
     let what = format!("lacs sweep {scenario}");
     let mut worst: Option<budget::Estimate> = None;
-    for index in corner_indices(&spec.params.iter().map(|p| p.values.len()).collect::<Vec<_>>()) {
+    for index in corner_indices(
+        &spec
+            .params
+            .iter()
+            .map(|p| p.values.len())
+            .collect::<Vec<_>>(),
+    ) {
         let sc = sw.point_scenario(index)?;
         let e = budget::sweep_point(&sc, &spec.metric)?;
         if worst.as_ref().is_none_or(|w| e.bytes() > w.bytes()) {

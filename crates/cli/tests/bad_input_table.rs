@@ -179,7 +179,10 @@ impl Row {
             return fail("panicked".into());
         }
         if out.status.code() != Some(self.exit) {
-            return fail(format!("exit {:?}, the table says {}", out.status, self.exit));
+            return fail(format!(
+                "exit {:?}, the table says {}",
+                out.status, self.exit
+            ));
         }
         if !stderr.contains(&self.excerpt) && !stdout.contains(&self.excerpt) {
             return fail(format!("the message lacks `{}`", self.excerpt));
@@ -252,16 +255,27 @@ fn check_without(class: &str, stale: &str) {
         std::fs::write(dir.path().join(name), text).expect("write the input file");
     }
     let stderr = String::from_utf8_lossy(&lacs_in(dir.path(), &row.args).stderr).into_owned();
-    assert!(!stderr.contains(stale), "{class}: still says `{stale}`: {stderr}");
+    assert!(
+        !stderr.contains(stale),
+        "{class}: still says `{stale}`: {stderr}"
+    );
 }
 
 /// `lacs run ship-sine --horizon 0.5 --json --out DIR`, in a fresh directory.
 fn json_run(dir: &Path) -> Command {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_lacs"));
-    cmd.args(["run", "ship-sine", "--horizon", "0.5", "--json", "--out", "x"])
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .stderr(Stdio::piped());
+    cmd.args([
+        "run",
+        "ship-sine",
+        "--horizon",
+        "0.5",
+        "--json",
+        "--out",
+        "x",
+    ])
+    .current_dir(dir)
+    .stdin(Stdio::null())
+    .stderr(Stdio::piped());
     cmd
 }
 
@@ -277,7 +291,10 @@ fn stdout_closed_early_ends_quietly_with_the_run_exit_code() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
-    assert!(dir.path().join("x/metrics.json").is_file(), "the run still writes its files");
+    assert!(
+        dir.path().join("x/metrics.json").is_file(),
+        "the run still writes its files"
+    );
 }
 
 #[test]

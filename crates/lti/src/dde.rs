@@ -283,7 +283,7 @@ pub fn rightmost_roots(sys: &DdeLinear, count: usize, n_collocation: usize) -> R
         .chain(sys.delayed.iter().map(|(_, a)| a))
         .map(Matrix::norm_inf)
         .fold(0.0, f64::max);
-    if !(largest <= MAX_COEFFICIENT) {
+    if largest.is_nan() || largest > MAX_COEFFICIENT {
         return Err(LtiError::InvalidArgument(format!(
             "the system's coefficients reach {largest:.3e} in magnitude (row sum); the root finder takes at most {MAX_COEFFICIENT:e}, beyond which its matrices overflow: rescale time or the state"
         )));

@@ -125,7 +125,11 @@ pub(crate) fn limits(joint: &urdf_rs::Joint) -> Result<(), String> {
         joint.joint_type,
         urdf_rs::JointType::Revolute | urdf_rs::JointType::Prismatic
     );
-    if limited && !(l.lower <= l.upper) {
+    let ordered = matches!(
+        l.lower.partial_cmp(&l.upper),
+        Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+    );
+    if limited && !ordered {
         return Err(format!(
             "joint `{}`: limit lower = {:?} exceeds upper = {:?}",
             joint.name, l.lower, l.upper
