@@ -123,10 +123,15 @@ pub fn human_bytes(b: f64) -> String {
 
 impl std::fmt::Display for OverBudget {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let total = self.estimate.bytes();
+        if total.is_finite() {
+            write!(f, "needs about {} of memory", human_bytes(total))?;
+        } else {
+            write!(f, "needs more memory than can be counted")?;
+        }
         write!(
             f,
-            "needs about {} of memory, over the budget of {}, for",
-            human_bytes(self.estimate.bytes()),
+            ", over the budget of {}, for",
             human_bytes(self.max_bytes)
         )?;
         let mut items: Vec<&Item> = self.estimate.items.iter().collect();
@@ -406,7 +411,11 @@ mod tests {
             "a hold shorter than h_max is the step"
         );
         let tiny = run(&preset("ship-sine-delay-noise", &["noise.hold_s=5e-324"])).unwrap();
-        assert!(tiny.check(DEFAULT_MAX_BYTES).is_err());
+        let msg = tiny.check(DEFAULT_MAX_BYTES).unwrap_err().to_string();
+        assert!(
+            msg.starts_with("needs more memory than can be counted, over"),
+            "{msg}"
+        );
         let without = run(&preset("ship-sine", &[])).unwrap();
         assert!(without.items.iter().all(|i| !i.what.starts_with("noise")));
     }
