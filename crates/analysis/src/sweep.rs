@@ -193,6 +193,10 @@ pub fn resolve_key(name: &str) -> &str {
         .map_or(name, |(_, key)| key)
 }
 
+/// The most points one range `a..b:lin:n` may have: its values are held as text, and each
+/// point is one or more simulations, so a larger range cannot finish anyway.
+pub const MAX_RANGE_POINTS: usize = 10_000_000;
+
 /// One swept scenario key and its values, as the TOML value texts that are applied.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Param {
@@ -262,6 +266,14 @@ impl Param {
                     "a range needs at least 2 points (a single value is name=v)",
                 ));
             }
+            if n > MAX_RANGE_POINTS {
+                return Err(param_err(
+                    spec,
+                    format!(
+                        "{n} points: a range takes at most {MAX_RANGE_POINTS} (each point is at least one simulation)"
+                    ),
+                ));
+            }
             if a == b {
                 return Err(param_err(spec, "the range is empty (a = b)"));
             }
@@ -280,6 +292,20 @@ impl Param {
             values
         };
         Ok(Self { key, values })
+    }
+}
+
+impl Param {
+    /// The number of values `spec` gives, read without building them: the `n` of a range, the
+    /// entries of a list. `None` when that part is malformed ([`Param::parse`] then says why).
+    /// Lets a caller check the size of a grid before its values are held.
+    pub fn count_values(spec: &str) -> Option<usize> {
+        let (_, rhs) = spec.split_once('=')?;
+        let rhs = rhs.trim();
+        match rhs.split_once("..") {
+            Some((_, rest)) => rest.rsplit(':').next()?.trim().parse().ok(),
+            None => Some(rhs.split(',').count()),
+        }
     }
 }
 
@@ -459,20 +485,9 @@ impl MetricSpec {
         let wants_cd = metrics.contains(&Metric::CriticalDelay);
         let wants_run = metrics.iter().any(|m| m.is_run_metric());
         if wants_cd {
-            let o = &critical_delay;
-            if !(o.d_max > 0.0
-                && o.tol > 0.0
-                && o.scan_intervals > 0
-                && o.horizon > 0.0
-                && o.bound > 0.0
-                && o.max_steps > 0)
-                || !(o.d_max.is_finite() && o.horizon.is_finite() && o.bound.is_finite())
-            {
-                return Err(SweepError::Definition(
-                    "critical delay: max delay, tol, horizon, bound, scan and step budget must be positive and finite"
-                        .into(),
-                ));
-            }
+            critical_delay
+                .check()
+                .map_err(|e| SweepError::Definition(format!("critical delay: {e}")))?;
         }
         let run_horizon_s = if wants_run { run_horizon_s } else { None };
         if let Some(h) = run_horizon_s
@@ -507,8 +522,13 @@ pub struct SweepSpec {
 
 impl SweepSpec {
     /// Number of grid points (the product of the value counts).
+    ///
+    /// Saturates at `usize::MAX` instead of wrapping.
     pub fn point_count(&self) -> usize {
-        self.params.iter().map(|p| p.values.len()).product()
+        self.params
+            .iter()
+            .try_fold(1usize, |n, p| n.checked_mul(p.values.len()))
+            .unwrap_or(usize::MAX)
     }
 
     /// Value index of each parameter at grid point `index` (first parameter slowest).
@@ -1393,6 +1413,28 @@ mod tests {
         assert_eq!(v, vec![1e3, 1e4, 1e5, 1e6]);
         let v = range_values(0.0, 1.0, Spacing::Lin, 5);
         assert_eq!(v, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
+    }
+
+    #[test]
+    fn value_counts_are_read_without_building_the_values() {
+        for spec in [
+            "gamma=1..2:lin:7",
+            "gamma=1e2..1e8:log:13",
+            "gamma=1,2,3",
+            "x.y=true",
+        ] {
+            assert_eq!(
+                Param::count_values(spec),
+                Some(Param::parse(spec).unwrap().values.len()),
+                "{spec}"
+            );
+        }
+        assert_eq!(
+            Param::count_values("gamma=1..2:lin:1000000000000"),
+            Some(1_000_000_000_000)
+        );
+        assert_eq!(Param::count_values("gamma"), None);
+        assert_eq!(Param::count_values("gamma=1..2:lin:x"), None);
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! The commands: each parses its input, calls into the libraries, and prints or writes results.
 
+use crate::stdout::{out, outln};
 use crate::{EXIT_DIVERGED, Overrides, TableFormat};
 use anyhow::{Context, Result, bail};
 use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
@@ -25,8 +26,12 @@ pub fn run(
             let sc = lacs_scenario::load_network(scenario, &crate::network_cmd::overrides(ov)?)?;
             return crate::network_cmd::run(&sc, &out_dir, as_json, format);
         }
-        Kind::Robot => lacs_scenario::load(scenario, &ov.to_set_list())?,
+        Kind::Robot => lacs_scenario::load(scenario, &ov.to_set_list()?)?,
     };
+    crate::budget::check(
+        &format!("lacs run {scenario}"),
+        lacs_analysis::budget::run(&sc)?,
+    )?;
     let start = std::time::Instant::now();
     let record = lacs_analysis::run(&sc).context("building the closed loop")?;
     let wall = start.elapsed().as_secs_f64();
@@ -48,19 +53,19 @@ pub fn run(
     if as_json {
         let mut r = report;
         r["output_dir"] = json!(written.display().to_string());
-        println!("{}", serde_json::to_string(&r)?);
+        outln!("{}", serde_json::to_string(&r)?)?;
     } else {
-        println!("{}: {} ({})", sc.name, res.outcome.status(), res.outcome);
+        outln!("{}: {} ({})", sc.name, res.outcome.status(), res.outcome)?;
         let fmt = |v: &[Option<f64>]| {
             v.iter()
                 .map(|x| x.map_or("—".to_string(), |x| format!("{x:.3}")))
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        println!("  overshoot %      [{}]", fmt(&metrics.overshoot_pct));
-        println!("  settling time s  [{}]", fmt(&metrics.settling_time_s));
-        println!("  RMSD %           [{}]", fmt(&metrics.rmsd_pct));
-        println!(
+        outln!("  overshoot %      [{}]", fmt(&metrics.overshoot_pct))?;
+        outln!("  settling time s  [{}]", fmt(&metrics.settling_time_s))?;
+        outln!("  RMSD %           [{}]", fmt(&metrics.rmsd_pct))?;
+        outln!(
             "  final error      [{}]",
             metrics
                 .final_error
@@ -68,8 +73,8 @@ pub fn run(
                 .map(|e| format!("{e:.3e}"))
                 .collect::<Vec<_>>()
                 .join(", ")
-        );
-        println!(
+        )?;
+        outln!(
             "  max |u|          [{}]",
             metrics
                 .max_abs_u
@@ -77,13 +82,15 @@ pub fn run(
                 .map(|e| format!("{e:.3}"))
                 .collect::<Vec<_>>()
                 .join(", ")
-        );
-        println!("  max ‖r̃‖∞         {:.3e}", metrics.max_prediction_error);
-        println!(
+        )?;
+        outln!("  max ‖r̃‖∞         {:.3e}", metrics.max_prediction_error)?;
+        outln!(
             "  {} accepted / {} rejected steps, {} rhs evaluations, {wall:.2} s",
-            res.stats.accepted, res.stats.rejected, res.stats.rhs_evals
-        );
-        println!("  wrote {}", written.display());
+            res.stats.accepted,
+            res.stats.rejected,
+            res.stats.rhs_evals
+        )?;
+        outln!("  wrote {}", written.display())?;
     }
     Ok(if !res.outcome.is_completed() {
         EXIT_DIVERGED
@@ -110,24 +117,24 @@ fn default_out_dir(scenario: &str) -> PathBuf {
 pub fn list_scenarios() -> Result<u8> {
     for p in PRESETS {
         let sc = lacs_scenario::parse(&format!("preset:{}", p.name), p.toml)?;
-        println!("{:<22} {}", p.name, sc.description);
+        outln!("{:<22} {}", p.name, sc.description)?;
     }
     for p in NETWORK_PRESETS {
         let sc = lacs_scenario::parse_network(&format!("preset:{}", p.name), p.toml)?;
-        println!("{:<22} {}", p.name, sc.description);
+        outln!("{:<22} {}", p.name, sc.description)?;
     }
-    println!(
+    outln!(
         "\nplant models ([plant] model = …; `lacs scenario show <preset>` prints every parameter):"
-    );
+    )?;
     for e in lacs_scenario::catalog::CATALOG {
-        println!("  {:<20} {}", e.model, e.summary);
+        outln!("  {:<20} {}", e.model, e.summary)?;
     }
     Ok(0)
 }
 
 /// `lacs scenario show` (either kind).
 pub fn show_scenario(name: &str) -> Result<u8> {
-    print!("{}", lacs_scenario::show(name)?);
+    out!("{}", lacs_scenario::show(name)?)?;
     Ok(0)
 }
 
@@ -146,27 +153,33 @@ pub fn critical(
              the network at chosen delays with `lacs run {scenario} --set delay.communication_s=…`"
         );
     }
-    let sc = lacs_scenario::load(scenario, &ov.to_set_list())?;
+    let sc = lacs_scenario::load(scenario, &ov.to_set_list()?)?;
     let CriticalDelayOptions {
         d_max: max_delay,
         bound,
         horizon,
         ..
     } = opts;
+    opts.check().map_err(anyhow::Error::msg)?;
+    crate::budget::check(
+        &format!("lacs delay critical {scenario}"),
+        lacs_analysis::budget::critical_delay(&sc, &opts, lacs_analysis::budget::threads())?,
+    )?;
     let cd = critical_delay(&sc, &opts)?;
     if as_json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string(&lacs_analysis::critical_delay_report(&sc.name, &opts, &cd))?
-        );
+        )?;
     } else {
-        println!(
+        outln!(
             "{}: critical input delay {:.4} s",
-            sc.name, cd.critical_delay_s
-        );
+            sc.name,
+            cd.critical_delay_s
+        )?;
         match cd.first_unstable_s {
-            Some(d) => println!("  first unstable delay {d:.4} s (bound {bound} over {horizon} s)"),
-            None => println!("  stable over the whole scanned range [0, {max_delay}] s"),
+            Some(d) => outln!("  first unstable delay {d:.4} s (bound {bound} over {horizon} s)")?,
+            None => outln!("  stable over the whole scanned range [0, {max_delay}] s")?,
         }
         if cd.non_monotone {
             let pockets: Vec<String> = cd
@@ -174,32 +187,35 @@ pub fn critical(
                 .iter()
                 .map(|(a, b)| format!("[{a:.4}, {b:.4}]"))
                 .collect();
-            println!(
+            outln!(
                 "  non-monotone: bounded again on {} s (scan points); largest bounded delay {:.4} s",
                 pockets.join(", "),
                 cd.largest_bounded_delay_s
-            );
+            )?;
         }
-        println!(
+        outln!(
             "  {} simulations, {} right-hand-side evaluations",
             cd.simulations,
             cd.rhs_evaluations()
-        );
+        )?;
         let exhausted = cd.budget_exhausted();
         if exhausted > 0 {
-            println!(
+            outln!(
                 "  {exhausted} run(s) exhausted the step budget (--max-steps {}) inside the bound and count as unstable; a larger budget decides them",
                 opts.max_steps
-            );
+            )?;
         }
         if let Some(r) = cd.runs.iter().max_by_key(|r| r.rhs_evaluations) {
             let ringing = r.adaptation_loop_rad_s.map_or(String::new(), |w| {
                 format!(", adaptation loop at {w:.3e} rad/s")
             });
-            println!(
+            outln!(
                 "  costliest: delay {:.4} s, {} ({} evaluations, ‖r_t‖∞ = {:.3e}{ringing})",
-                r.delay_s, r.outcome, r.rhs_evaluations, r.peak_r
-            );
+                r.delay_s,
+                r.outcome,
+                r.rhs_evaluations,
+                r.peak_r
+            )?;
         }
     }
     Ok(0)
@@ -208,18 +224,23 @@ pub fn critical(
 /// `lacs model list`.
 pub fn list_models(markdown: bool) -> Result<u8> {
     if markdown {
-        print!("{}", lacs_scenario::catalog::markdown());
+        out!("{}", lacs_scenario::catalog::markdown())?;
         return Ok(0);
     }
     for e in lacs_scenario::catalog::CATALOG {
-        println!("{:<16} {}", e.model, e.summary);
-        println!("{:<16} keys: {}", "", e.keys.join(", "));
+        outln!("{:<16} {}", e.model, e.summary)?;
+        outln!("{:<16} keys: {}", "", e.keys.join(", "))?;
     }
     Ok(0)
 }
 
 /// `lacs model inspect`.
 pub fn inspect_model(model: &str, q: &[f64], qd: &[f64], as_json: bool) -> Result<u8> {
+    for (flag, v) in [("--q", q), ("--qd", qd)] {
+        if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            anyhow::bail!("{flag}: entry {} is {x:?}; the state must be finite", i + 1);
+        }
+    }
     let qd: Vec<f64> = if qd.is_empty() {
         vec![0.0; q.len()]
     } else {
@@ -227,11 +248,18 @@ pub fn inspect_model(model: &str, q: &[f64], qd: &[f64], as_json: bool) -> Resul
     };
     let spec = lacs_scenario::catalog::plant_of(model)?;
     let plant = spec.build()?;
-    let ins = plant
-        .inspect(q, &qd)
-        .with_context(|| format!("inspecting `{model}` ({})", spec.model()))?;
+    let ins = plant.inspect(q, &qd).map_err(|e| match e {
+        lacs_plants::error::PlantError::Dimension {
+            what,
+            expected,
+            got,
+        } => anyhow::anyhow!(
+            "--{what}: `{model}` has {expected} coordinates, so --{what} takes {expected} values, got {got}"
+        ),
+        e => anyhow::Error::new(e).context(format!("inspecting `{model}` ({})", spec.model())),
+    })?;
     if as_json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string(&json!({
                 "coordinates": ins.coordinates,
@@ -240,29 +268,29 @@ pub fn inspect_model(model: &str, q: &[f64], qd: &[f64], as_json: bool) -> Resul
                 "kinetic_energy": ins.kinetic_energy,
                 "potential_energy": ins.potential_energy,
             }))?
-        );
+        )?;
     } else {
-        println!("coordinates: {}", ins.coordinates.join(", "));
-        println!("M(q):");
+        outln!("coordinates: {}", ins.coordinates.join(", "))?;
+        outln!("M(q):")?;
         for row in &ins.m {
-            println!(
+            outln!(
                 "  {}",
                 row.iter()
                     .map(|v| format!("{v:12.5e}"))
                     .collect::<Vec<_>>()
                     .join(" ")
-            );
+            )?;
         }
-        println!(
+        outln!(
             "h(q, qd): {}",
             ins.h
                 .iter()
                 .map(|v| format!("{v:.5e}"))
                 .collect::<Vec<_>>()
                 .join(", ")
-        );
-        println!("kinetic energy   {:.6e} J", ins.kinetic_energy);
-        println!("potential energy {:.6e} J", ins.potential_energy);
+        )?;
+        outln!("kinetic energy   {:.6e} J", ins.kinetic_energy)?;
+        outln!("potential energy {:.6e} J", ins.potential_energy)?;
     }
     Ok(0)
 }

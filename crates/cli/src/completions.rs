@@ -1,6 +1,7 @@
 //! `lacs completions` and `lacs man`: a shell completion script and a roff man page, both
 //! derived from the one command definition, so they cannot fall behind the flags.
 
+use crate::stdout::outln;
 use anyhow::{Context, Result};
 use clap_complete::Shell;
 use std::io::Write;
@@ -29,7 +30,7 @@ pub fn man(command: clap::Command, out: Option<&Path>) -> Result<u8> {
     let mut written = Vec::new();
     write_pages(command, dir, &mut written)?;
     for path in written {
-        println!("{}", path.display());
+        outln!("{}", path.display())?;
     }
     Ok(0)
 }

@@ -2,7 +2,8 @@
 //! scenario — ω_gc, β_σ, φ_m (3.17), τ_m (3.18) — with the singular-value plots of Fig 3.5 and
 //! the exact delay margin of the same linear loop.
 
-use crate::EXIT_DIVERGED;
+use crate::stdout::outln;
+use crate::{EXIT_DIVERGED, Overrides};
 use anyhow::Result;
 use lacs_analysis::linearize::{InputForm, linearize_scenario};
 use lacs_analysis::lti_margin::{
@@ -74,21 +75,21 @@ pub struct LoopOverrides {
 }
 
 impl LoopOverrides {
-    /// The overrides as `key.path=value` strings, `--bandwidth` first.
-    fn to_set_list(&self) -> Vec<String> {
-        let bandwidth = self
-            .bandwidth
-            .map(|k| format!("controller.bandwidth_rad_s={k:?}"));
-        bandwidth
-            .into_iter()
-            .chain(self.set.iter().cloned())
-            .collect()
+    /// The overrides as `key.path=value` strings, `--bandwidth` first; a flag and a `--set` of
+    /// the same key conflict ([`Overrides::to_set_list`]).
+    fn to_set_list(&self) -> anyhow::Result<Vec<String>> {
+        Overrides {
+            bandwidth: self.bandwidth,
+            set: self.set.clone(),
+            ..Overrides::default()
+        }
+        .to_set_list()
     }
 }
 
 /// Runs `lacs analyze lti-margin`; exit code 1 when the linear loop is unstable without delay.
 pub fn run(args: LtiMarginArgs) -> Result<u8> {
-    let sc = lacs_scenario::load(&args.scenario, &args.overrides.to_set_list())?;
+    let sc = lacs_scenario::load(&args.scenario, &args.overrides.to_set_list()?)?;
     let form = match args.input_form {
         Some(InputFormArg::Torque) => InputForm::Torque,
         Some(InputFormArg::ComputedTorque) => InputForm::ComputedTorque,
@@ -154,27 +155,28 @@ pub fn run(args: LtiMarginArgs) -> Result<u8> {
         report["output_dir"] = json!(written.display().to_string());
     }
     if args.json {
-        println!("{}", serde_json::to_string(&report)?);
+        outln!("{}", serde_json::to_string(&report)?)?;
     } else {
         let opt = |x: Option<f64>, p: usize| x.map_or("—".to_string(), |v| format!("{v:.p$}"));
-        println!("{}: LTI time-delay margin (Sec 3.2)", sc.name);
-        println!("  ω_gc  {} rad/s", opt(m.omega_gc_rad_s, 3));
-        println!("  β_σ   {:.3} dB ({:.4})", m.beta_sigma_db, m.beta_sigma);
-        println!(
+        outln!("{}: LTI time-delay margin (Sec 3.2)", sc.name)?;
+        outln!("  ω_gc  {} rad/s", opt(m.omega_gc_rad_s, 3))?;
+        outln!("  β_σ   {:.3} dB ({:.4})", m.beta_sigma_db, m.beta_sigma)?;
+        outln!(
             "  φ_m   {:.4} rad ({:.2}°)",
             m.phi_m_rad,
             m.phi_m_rad.to_degrees()
-        );
-        println!("  τ_m   {} s", opt(m.tau_m_s, 4));
-        println!(
+        )?;
+        outln!("  τ_m   {} s", opt(m.tau_m_s, 4))?;
+        outln!(
             "  exact delay margin of the linear loop {} s",
             opt(exact, 4)
-        );
+        )?;
         if !m.nominally_stable {
-            println!(
+            outln!(
                 "  the linear loop is unstable without delay (pole {:.3} ± {:.3}i): τ_m is no margin",
-                m.nominal_spectral_abscissa, m.nominal_rightmost_im
-            );
+                m.nominal_spectral_abscissa,
+                m.nominal_rightmost_im
+            )?;
         }
     }
     Ok(if m.nominally_stable { 0 } else { EXIT_DIVERGED })

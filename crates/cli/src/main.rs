@@ -2,6 +2,7 @@
 //! analyse its delay robustness, and reproduce the dissertation's figures.
 
 mod analyze_cmd;
+mod budget;
 mod ch2_bounds_cmd;
 mod commands;
 mod completions;
@@ -10,6 +11,7 @@ mod network_cmd;
 mod pade_cmd;
 mod reproduce_cmd;
 mod signals;
+mod stdout;
 mod sweep_cmd;
 mod sweep_plot;
 
@@ -34,6 +36,10 @@ pub const EXIT_DIVERGED: u8 = 1;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Memory budget (GB): an input whose estimated memory exceeds it is refused before
+    /// anything runs, with the estimate (exit code 2); `inf` lifts the limit.
+    #[arg(long, global = true, value_name = "GB", default_value_t = 2.0)]
+    max_memory: f64,
 }
 
 /// Scenario overrides shared by the commands that run a scenario.
@@ -65,25 +71,54 @@ pub struct Overrides {
 
 impl Overrides {
     /// All overrides as `key.path=value` strings, first-class flags first.
-    pub fn to_set_list(&self) -> Vec<String> {
+    ///
+    /// # Errors
+    /// A flag and a `--set` of the same key (`--gamma 3 --set controller.gamma=4`): which one
+    /// is meant is not clear, so neither wins.
+    pub fn to_set_list(&self) -> anyhow::Result<Vec<String>> {
+        let flags = [
+            (
+                "--input-delay",
+                "delay.input_s",
+                self.input_delay.map(toml_float),
+            ),
+            ("--gamma", "controller.gamma", self.gamma.map(toml_float)),
+            (
+                "--bandwidth",
+                "controller.bandwidth_rad_s",
+                self.bandwidth.map(toml_float),
+            ),
+            (
+                "--horizon",
+                "simulation.horizon_s",
+                self.horizon.map(toml_float),
+            ),
+            ("--seed", "noise.seed", self.seed.map(|s| s.to_string())),
+        ];
         let mut v = Vec::new();
-        if let Some(x) = self.input_delay {
-            v.push(format!("delay.input_s={x:?}"));
-        }
-        if let Some(x) = self.gamma {
-            v.push(format!("controller.gamma={x:?}"));
-        }
-        if let Some(x) = self.bandwidth {
-            v.push(format!("controller.bandwidth_rad_s={x:?}"));
-        }
-        if let Some(x) = self.horizon {
-            v.push(format!("simulation.horizon_s={x:?}"));
-        }
-        if let Some(x) = self.seed {
-            v.push(format!("noise.seed={x}"));
+        for (flag, key, value) in flags {
+            let Some(value) = value else { continue };
+            if let Some(set) = self
+                .set
+                .iter()
+                .find(|s| s.split_once('=').is_some_and(|(k, _)| k.trim() == key))
+            {
+                anyhow::bail!("`{flag} {value}` and `--set {set}` both set `{key}`; give one");
+            }
+            v.push(format!("{key}={value}"));
         }
         v.extend(self.set.iter().cloned());
-        v
+        Ok(v)
+    }
+}
+
+/// A float as a TOML value (`nan`, `inf` and `-inf` spelled the TOML way).
+fn toml_float(x: f64) -> String {
+    match x {
+        x if x.is_nan() => "nan".to_string(),
+        f64::INFINITY => "inf".to_string(),
+        f64::NEG_INFINITY => "-inf".to_string(),
+        x => format!("{x:?}"),
     }
 }
 
@@ -267,6 +302,10 @@ enum DelayAction {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     signals::clean_up_on_termination();
+    if let Err(e) = budget::set(cli.max_memory) {
+        stdout::errln!("error: {e:#}");
+        return ExitCode::from(EXIT_BAD_INPUT);
+    }
     let result = match cli.command {
         Command::Run {
             scenario,
@@ -320,7 +359,7 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("error: {}", error_report(&e));
+            stdout::errln!("error: {}", error_report(&e));
             ExitCode::from(EXIT_BAD_INPUT)
         }
     }

@@ -1,6 +1,7 @@
 //! `lacs analyze pade-bound`: the Padé lower bound ε_l on the time-delay margin of the Chapter 4
 //! examples (Sec 4.5), beside its upper bound ε_us (4.59), and the critical bandwidth at ε = 0.
 
+use crate::stdout::outln;
 use anyhow::{Context, Result};
 use lacs_analysis::pade_report::{PadeBoundSettings, pade_bound_study};
 
@@ -43,12 +44,12 @@ pub fn run(args: PadeBoundArgs) -> Result<u8> {
     })
     .context("the Padé bound (Sec 4.5)")?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&study.report())?);
+        outln!("{}", serde_json::to_string_pretty(&study.report())?)?;
         return Ok(0);
     }
     let (ex, pb, ck, rows) = (&study.example, &study.bound, study.critical_k, &study.rows);
     let fmt = |x: Option<f64>| x.map_or("—".to_string(), |v| format!("{v:.6}"));
-    println!(
+    outln!(
         "{}: {} delay, ρ_ic ∈ [{:.6}, {:.6}], Z = {}, b_d = {}, b_ic = {}",
         ex.id,
         if args.exact {
@@ -61,18 +62,18 @@ pub fn run(args: PadeBoundArgs) -> Result<u8> {
         ex.spec.z,
         ex.spec.b_d,
         ex.spec.b_ic
-    );
-    println!(
+    )?;
+    outln!(
         "critical k at ε = 0 (condition (4.103) holds above): {} (estimate {})",
         fmt(ck[0]),
         fmt(ck[1])
-    );
-    println!(
+    )?;
+    outln!(
         "second reading: ρ_ic b_ic → peak of e^(A_m t) r0 = {:.6} (r0 = {:?}, as in (2.65))",
         study.peak.rho_ic().estimate * ex.spec.b_ic,
         ex.r0
-    );
-    println!(
+    )?;
+    outln!(
         "{:>8} {:>10} {:>12} {:>12} {:>10} {:>10} {:>12} {:>12} {:>12}",
         "k",
         "ρ_ref",
@@ -83,9 +84,9 @@ pub fn run(args: PadeBoundArgs) -> Result<u8> {
         "best ρ (L1)",
         "best ρ (peak)",
         "ε_l (peak)"
-    );
+    )?;
     for ((r, p), b) in rows.iter().zip(&study.peak_rows).zip(&study.best_rho) {
-        println!(
+        outln!(
             "{:>8.3} {:>10.3} {:>12} {:>12.6} {:>10} {:>10.5} {:>12.3} {:>12.3} {:>12}",
             r.k,
             r.rho,
@@ -98,7 +99,7 @@ pub fn run(args: PadeBoundArgs) -> Result<u8> {
             b.0,
             b.1,
             fmt(p.eps_l.safe)
-        );
+        )?;
     }
     Ok(0)
 }

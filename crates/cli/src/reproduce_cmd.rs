@@ -1,6 +1,7 @@
 //! `lacs reproduce`: the report of the dissertation's claims, built study by study with a
 //! progress bar, resumable, and `--list` of the studies with their expected cost.
 
+use crate::stdout::{errln, outln};
 use anyhow::Result;
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use lacs_reproduce::{Category, Event, Options, Study, expected_cost_s, plan, select};
@@ -48,17 +49,17 @@ pub fn run(args: &ReproduceArgs) -> Result<u8> {
     let progress = Progress::new();
     let (summary, path) = lacs_reproduce::reproduce(&args.out, &opts, &|e| progress.on(e))?;
     progress.finish();
-    println!(
+    outln!(
         "{} claims in {} studies ({} resolution) — {}",
         summary.claims.len(),
         summary.studies.len(),
         summary.resolution,
         path.join("index.html").display()
-    );
+    )?;
     for cat in Category::ALL {
         let n = summary.count_category(cat);
         if n > 0 {
-            println!("  {n:>3} {}", cat.label());
+            outln!("  {n:>3} {}", cat.label())?;
         }
     }
     for c in summary
@@ -66,10 +67,12 @@ pub fn run(args: &ReproduceArgs) -> Result<u8> {
         .iter()
         .filter(|c| c.category == Category::DiffersUnexplained)
     {
-        println!(
+        outln!(
             "  differs: {} — paper {}, ours {}",
-            c.id, c.paper, c.measured
-        );
+            c.id,
+            c.paper,
+            c.measured
+        )?;
     }
     Ok(0)
 }
@@ -79,29 +82,29 @@ fn list(out: &Path, only: Option<&str>) -> Result<u8> {
     let studies = select(only)?;
     let cost = |s: &dyn Study, quick| expected_cost_s(out, s, quick);
     let (mut reduced, mut full) = (0.0, 0.0);
-    println!("{:<18} {:>11} {:>11}  title", "study", "default", "--full");
+    outln!("{:<18} {:>11} {:>11}  title", "study", "default", "--full")?;
     for s in &studies {
         let (r, f) = (cost(s.as_ref(), true), cost(s.as_ref(), false));
         reduced += r;
         full += f;
-        println!(
+        outln!(
             "{:<18} {:>11} {:>11}  {}",
             s.id(),
             seconds(r),
             seconds(f),
             s.title()
-        );
+        )?;
         if let Some(p) = plan::plan_of(s.id()) {
-            println!("{:<18} default: {}", "", p.reduced);
-            println!("{:<18} --full:  {}", "", p.full);
+            outln!("{:<18} default: {}", "", p.reduced)?;
+            outln!("{:<18} --full:  {}", "", p.full)?;
         }
     }
-    println!(
+    outln!(
         "{:<18} {:>11} {:>11}  expected in all (measured on two loaded cores; a stored result costs nothing)",
         "total",
         seconds(reduced),
         seconds(full)
-    );
+    )?;
     Ok(0)
 }
 
@@ -181,7 +184,7 @@ impl Progress {
                 self.studies.set_message(study.title().to_string());
                 self.studies.set_position(st.0);
                 if !self.live {
-                    eprintln!(
+                    errln!(
                         "[{}/{}] {} (expected {})",
                         st.2,
                         st.3,
@@ -226,7 +229,7 @@ impl Progress {
         if self.live {
             let _ = self.multi.println(line);
         } else {
-            eprintln!("{line}");
+            errln!("{line}");
         }
     }
 

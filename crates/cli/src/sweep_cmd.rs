@@ -1,6 +1,7 @@
 //! `lacs sweep`: a parameter sweep of a scenario (critical delay and run metrics over a grid), with
 //! a progress bar, resume, shards, and `lacs sweep merge`.
 
+use crate::stdout::{errln, outln};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS};
@@ -50,7 +51,7 @@ struct SweepRunArgs {
         required = true,
         allow_hyphen_values = true
     )]
-    params: Vec<Param>,
+    params: Vec<String>,
     /// What to compute at each point (repeatable): critical-delay, rmsd, max-overshoot,
     /// max-settling, final-error, max-u, diverged-at.
     #[arg(
@@ -132,12 +133,12 @@ fn merge_dirs(out: &Path, dirs: &[PathBuf]) -> Result<u8> {
     remove_temporaries_on_termination(out);
     let rep = merge(out, dirs)?;
     crate::sweep_plot::write_sweep_plot(out)?;
-    println!(
+    outln!(
         "merged {} points from {} directories into {}",
         rep.points,
         dirs.len(),
         out.display()
-    );
+    )?;
     Ok(0)
 }
 
@@ -157,7 +158,23 @@ fn run(a: SweepRunArgs) -> Result<u8> {
         max_steps: a.max_steps,
     };
     let metric = MetricSpec::new(&a.metrics, cd, a.horizon)?;
-    let sw = Sweep::new(&scenario, &base, a.params, metric)?;
+    // The grid's size is checked before its values are built and held.
+    let points: f64 = a
+        .params
+        .iter()
+        .map(|p| Param::count_values(p).unwrap_or(1) as f64)
+        .product();
+    crate::budget::check(
+        &format!("lacs sweep {scenario}"),
+        lacs_analysis::budget::sweep(points, &Default::default(), 1),
+    )?;
+    let params = a
+        .params
+        .iter()
+        .map(|p| Param::parse(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let sw = Sweep::new(&scenario, &base, params, metric)?;
+    check_budget(&scenario, &sw)?;
     let shard = a.shard.unwrap_or_default();
     let dir = a.out.unwrap_or_else(|| {
         let name = &sw.spec().scenario_name;
@@ -213,7 +230,7 @@ fn run(a: SweepRunArgs) -> Result<u8> {
     let mut bytes = serde_json::to_vec_pretty(&timing)?;
     bytes.push(b'\n');
     write_atomic(&dir, "timing.json", &bytes)?;
-    eprintln!(
+    errln!(
         "{} points computed, {} reused, {} simulations in {wall:.2} s on {} thread(s){}",
         report.computed,
         report.reused,
@@ -225,14 +242,14 @@ fn run(a: SweepRunArgs) -> Result<u8> {
         )),
     );
     if report.dropped_torn_line {
-        eprintln!("  dropped a torn last line of points.jsonl (its point was recomputed)");
+        errln!("  dropped a torn last line of points.jsonl (its point was recomputed)");
     }
     if report.complete {
         let plot = match crate::sweep_plot::write_sweep_plot(&dir)? {
             Some(p) => format!(" and {}", p.display()),
             None => String::new(),
         };
-        println!(
+        outln!(
             "{}: {} of {} points{} — wrote {}, {}{plot}",
             sw.spec().scenario_name,
             report.shard_points,
@@ -244,17 +261,65 @@ fn run(a: SweepRunArgs) -> Result<u8> {
             },
             dir.join(RESULTS_CSV).display(),
             dir.join(RESULTS_JSON).display()
-        );
+        )?;
     } else {
-        println!(
+        outln!(
             "{}: {} of {} points of this shard finished — continue with --resume --out {}",
             sw.spec().scenario_name,
             report.reused + report.computed,
             report.shard_points,
             dir.display()
-        );
+        )?;
     }
     Ok(0)
+}
+
+/// Refuses a sweep whose grid and concurrent points exceed the memory budget. A point's
+/// memory depends on its values (a swept horizon or output step), so every corner of the grid
+/// (each parameter at its first or last value; of the first [`CORNER_PARAMS`] parameters) is
+/// estimated and the largest counts.
+fn check_budget(scenario: &str, sw: &Sweep) -> Result<()> {
+    use lacs_analysis::budget;
+    let spec = sw.spec();
+    let points: f64 = spec.params.iter().map(|p| p.values.len() as f64).product();
+    let what = format!("lacs sweep {scenario}");
+    let mut worst: Option<budget::Estimate> = None;
+    for index in corner_indices(
+        &spec
+            .params
+            .iter()
+            .map(|p| p.values.len())
+            .collect::<Vec<_>>(),
+    ) {
+        let sc = sw.point_scenario(index)?;
+        let e = budget::sweep_point(&sc, &spec.metric)?;
+        if worst.as_ref().is_none_or(|w| e.bytes() > w.bytes()) {
+            worst = Some(e);
+        }
+    }
+    crate::budget::check(
+        &what,
+        budget::sweep(points, &worst.unwrap_or_default(), budget::threads()),
+    )
+}
+
+/// Parameters whose first and last values [`check_budget`] combines (2⁶ = 64 corners); later
+/// parameters stay at their first value.
+const CORNER_PARAMS: usize = 6;
+
+/// Flat grid indices (first parameter slowest) of the corners of a grid with these value
+/// counts.
+fn corner_indices(lens: &[usize]) -> Vec<usize> {
+    let k = lens.len().min(CORNER_PARAMS);
+    (0..1usize << k)
+        .map(|mask| {
+            lens.iter().enumerate().fold(0usize, |flat, (i, &n)| {
+                let at_last = i < k && mask & (1 << i) != 0;
+                flat.saturating_mul(n)
+                    .saturating_add(if at_last { n.saturating_sub(1) } else { 0 })
+            })
+        })
+        .collect()
 }
 
 #[cfg(test)]
