@@ -406,11 +406,14 @@ mod tests {
 
     #[test]
     fn bad_specs_are_usage_errors() {
+        // a malformed --param is read as text and refused by its parser (the grid's size is
+        // checked before its values are built), still before any run
+        let e = Param::parse("gamma=1..2:cubic:3").unwrap_err();
+        assert!(
+            e.to_string().contains("spacing must be `lin` or `log`"),
+            "{e}"
+        );
         for (args, want) in [
-            (
-                vec!["sweep", "ch4-3d", "--param", "gamma=1..2:cubic:3"],
-                "spacing must be `lin` or `log`",
-            ),
             (
                 vec!["sweep", "ch4-3d", "--param", "gamma=1,2", "--metric", "rms"],
                 "unknown metric `rms`",

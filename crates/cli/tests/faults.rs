@@ -6,6 +6,10 @@
 //! A sweep directory is finished once its `results.csv` is in place (`results.json` is written
 //! before it); the figure `sweep.svg` is drawn from `results.json` afterwards, so a stop in
 //! between leaves a finished sweep without its figure, which `--resume` draws.
+//!
+//! A report (`reproduce`) is written study by study, each file whole: a stop leaves stored
+//! studies equal to an uninterrupted run's, a `summary.json` without pending studies only once
+//! the report is finished, and the next run completes it to the same files.
 #![cfg(unix)]
 
 use std::collections::BTreeMap;
@@ -58,12 +62,24 @@ struct Case {
     args: &'static [&'static str],
     /// Arguments added to continue after a stop (`--resume` for a sweep).
     resume: &'static [&'static str],
-    /// The output directory is written atomically as a whole (run, reproduce) rather than point
-    /// by point (sweep: then only the final results are compared).
-    atomic: bool,
+    /// How the output directory is written.
+    output: Output,
     /// Part of the name of the temporary that shows the command writing its result (the stops
     /// timed from writing count from its appearance).
     writing: &'static str,
+}
+
+/// How a command writes its output directory.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Output {
+    /// Atomically as a whole (run): a directory in place is complete.
+    Atomic,
+    /// Point by point (sweep): only the final results are compared.
+    Sweep,
+    /// Study by study, each file whole (reproduce): a report whose `summary.json` lists no
+    /// pending study is complete; the stored studies' `seconds` (the measured cost that the next
+    /// run's progress estimate reads) is a wall-clock time and is not compared.
+    Report,
 }
 
 /// Files of a sweep directory that an uninterrupted sweep and a resumed one write identically
@@ -81,7 +97,7 @@ const CASES: &[Case] = &[
         name: "run",
         args: &["run", "ship-sine", "--horizon", "1", "--out", "OUT"],
         resume: &[],
-        atomic: true,
+        output: Output::Atomic,
         writing: ".out.tmp",
     },
     Case {
@@ -100,14 +116,14 @@ const CASES: &[Case] = &[
             "OUT",
         ],
         resume: &["--resume"],
-        atomic: false,
+        output: Output::Sweep,
         writing: ".results.json.tmp",
     },
     Case {
         name: "reproduce",
-        args: &["reproduce", "--quick", "--only", "fig2.3", "--out", "OUT"],
+        args: &["reproduce", "--only", "fig2.3", "--out", "OUT"],
         resume: &[],
-        atomic: true,
+        output: Output::Report,
         writing: ".out.tmp",
     },
 ];
@@ -191,6 +207,34 @@ fn assert_same(
         missing.is_empty() && extra.is_empty() && different.is_empty(),
         "{context}: missing {missing:?}, extra {extra:?}, different {different:?}"
     );
+}
+
+/// The files of `dir` compared between runs of `case`.
+fn compared(case: &Case, dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    match case.output {
+        Output::Atomic => snapshot(dir),
+        Output::Sweep => sweep_results(dir),
+        Output::Report => report_files(dir),
+    }
+}
+
+/// The files of a report directory, with the `"seconds"` line of each stored study removed.
+fn report_files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    snapshot(dir)
+        .into_iter()
+        .map(|(p, bytes)| {
+            if p.starts_with("studies") {
+                let text = String::from_utf8(bytes).unwrap();
+                let kept: Vec<&str> = text
+                    .lines()
+                    .filter(|l| !l.trim_start().starts_with("\"seconds\":"))
+                    .collect();
+                (p, kept.join("\n").into_bytes())
+            } else {
+                (p, bytes)
+            }
+        })
+        .collect()
 }
 
 /// The sweep files compared between runs.
@@ -279,11 +323,7 @@ fn reference(case: &Case, root: &Path) -> (BTreeMap<PathBuf, Vec<u8>>, Duration)
             "{}: reference run failed: {status}",
             case.name
         );
-        let files = if case.atomic {
-            snapshot(&out)
-        } else {
-            sweep_results(&out)
-        };
+        let files = compared(case, &out);
         assert!(!files.is_empty());
         let first = expected.get_or_insert_with(|| files.clone());
         assert_eq!(first, &files, "{}: uninterrupted runs differ", case.name);
@@ -334,7 +374,27 @@ fn stop_repeatedly(case: &Case, signal: i32, rng: &mut Rng, root: &Path) -> Tall
         }
 
         // Nothing looks complete that is not.
-        if case.atomic {
+        if case.output == Output::Report {
+            let files = report_files(&out);
+            let summary = files.get(Path::new("summary.json"));
+            let pending =
+                summary.is_none_or(|b| String::from_utf8_lossy(b).contains("\"pending\""));
+            if pending {
+                // A partial report: whatever is there is whole and as an uninterrupted run's.
+                for (p, bytes) in &files {
+                    if p.starts_with("studies") {
+                        assert_eq!(
+                            Some(bytes),
+                            expected.get(p),
+                            "{context}: a partial study file {p:?}"
+                        );
+                    }
+                }
+            } else {
+                tally.complete_output += 1;
+                assert_same(&files, &expected, &format!("{context}: a finished report"));
+            }
+        } else if case.output == Output::Atomic {
             if out.exists() {
                 tally.complete_output += 1;
                 assert_same(
@@ -375,7 +435,11 @@ fn stop_repeatedly(case: &Case, signal: i32, rng: &mut Rng, root: &Path) -> Tall
 
         // SIGTERM cleans up at once; kill -9 leaves it to the next run.
         let mut left = temporaries(&parent);
-        left.extend(temporaries(&out).into_iter().filter(|_| !case.atomic));
+        left.extend(
+            temporaries(&out)
+                .into_iter()
+                .filter(|_| case.output != Output::Atomic),
+        );
         if signal == libc::SIGKILL {
             tally.temporaries_left += usize::from(!left.is_empty());
         } else {
@@ -384,11 +448,7 @@ fn stop_repeatedly(case: &Case, signal: i32, rng: &mut Rng, root: &Path) -> Tall
 
         let status = command(case, &out, case.resume).status().unwrap();
         assert!(status.success(), "{context}: the next run failed: {status}");
-        let again = if case.atomic {
-            snapshot(&out)
-        } else {
-            sweep_results(&out)
-        };
+        let again = compared(case, &out);
         assert_same(
             &again,
             &expected,
@@ -396,7 +456,7 @@ fn stop_repeatedly(case: &Case, signal: i32, rng: &mut Rng, root: &Path) -> Tall
         );
         let left = temporaries(&parent);
         assert!(left.is_empty(), "{context}: the next run left {left:?}");
-        if !case.atomic {
+        if case.output != Output::Atomic {
             let inside = temporaries(&out);
             assert!(inside.is_empty(), "{context}: {inside:?} in the sweep");
         }

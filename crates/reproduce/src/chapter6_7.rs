@@ -573,16 +573,51 @@ impl Study for Fig7_2 {
                 "α^k = lᵀq0^k / lᵀ1 with the Table 6.1 q0 (the paper prints joints 3, 1, 2: [0.3222, −0.4222, −0.1778])",
             ));
         }
+        // The invariant of (7.6) from a zero pre-history: lᵀq0 / lᵀ(I + TD)1.
+        let zero_history = sc
+            .graph
+            .left_null_vector()
+            .map(|l| {
+                let deg = sc.graph.in_degrees();
+                let total: f64 = l
+                    .iter()
+                    .zip(&deg)
+                    .map(|(li, &d)| li * (1.0 + d as f64))
+                    .sum();
+                (0..3)
+                    .map(|k| l.iter().zip(&sc.q0).map(|(li, q)| li * q[k]).sum::<f64>() / total)
+                    .collect::<Vec<f64>>()
+            })
+            .unwrap_or_default();
+        for (k, &paper) in PAPER_CONSENSUS.iter().enumerate() {
+            out.claims.push(
+                Claim::numeric(
+                    &format!("fig7.2-zero-history-prediction-joint{}", k + 1),
+                    study,
+                    "rad",
+                    Criterion::Within {
+                        paper,
+                        tol: CONSENSUS_TOL_RAD,
+                    },
+                    zero_history.get(k).copied().unwrap_or(f64::NAN),
+                    "closed form of the delayed protocol (7.6) started from a zero pre-history, lᵀq0^k / lᵀ(I + TD)1 = (9/21)·α^k, T = 1 s (from rest at q0 it is lᵀ(I + TD)q0^k / lᵀ(I + TD)1)",
+                )
+                .reading("the delayed signals start from zero: nothing is received before t = 0")
+                .same_at_every_resolution(),
+            );
+        }
         reference_claims(study, "net-consensus", &mut out);
         if ctx.quick {
-            for (k, &paper) in PAPER_CONSENSUS.iter().enumerate() {
-                out.claims.push(Claim::not_run(
-                    &format!("fig7.2-consensus-joint{}-k20", k + 1),
-                    study,
-                    serde_json::json!(paper),
-                    "rad",
-                    "paper's resolution only (--full): the ship-arm consensus runs take about 20 s",
-                ));
+            for tag in ["k20", "zero-history"] {
+                for (k, &paper) in PAPER_CONSENSUS.iter().enumerate() {
+                    out.claims.push(Claim::not_run(
+                        &format!("fig7.2-consensus-joint{}-{tag}", k + 1),
+                        study,
+                        serde_json::json!(paper),
+                        "rad",
+                        "paper's resolution only (--full): the ship-arm consensus runs take about 20 s",
+                    ));
+                }
             }
             out.text =
                 "Reduced resolution: graph facts, the unbiased prediction and the reference-loop condition only."
@@ -625,8 +660,35 @@ impl Study for Fig7_2 {
             }
             Err(e) => return StudyOutput::failed(study, "fig7.2-run-20hz", &e),
         }
+        let zero = load(
+            "net-consensus",
+            &[
+                format!("controller.bandwidth_rad_s={BANDWIDTH_20_HZ_RAD_S}"),
+                format!("simulation.max_steps={STIFF_MAX_STEPS}"),
+                "delay.pre_history=\"zero\"".to_string(),
+            ],
+        )
+        .and_then(|s| run(&s));
+        match zero {
+            Ok(res) => {
+                let before = out.claims.len();
+                consensus_claims(
+                    study,
+                    "zero-history",
+                    &res,
+                    "k = 2π·20 rad/s, delayed signals zero before t = 0 (delay.pre_history = \"zero\")",
+                    &mut out,
+                );
+                for c in &mut out.claims[before..] {
+                    *c = c.clone().reading(
+                        "the delayed signals start from zero: nothing is received before t = 0",
+                    );
+                }
+            }
+            Err(e) => return StudyOutput::failed(study, "fig7.2-run-zero-history", &e),
+        }
         out.text = format!(
-            "Unbiased prediction {:?} (joint order 1, 2, 3); the delayed protocol (7.6) from rest predicts {:?}. At k = 20 rad/s the arms do not settle: r grows to about 100 and the run stops with |q| > 10 rad at t = 12.1 s (Dormand–Prince, with its steps held by the projection bands, reaches its step cap at t = 10.5 s first). This is the continuous loop, not the integrator: Dormand–Prince at rtol 1e-6 and 1e-9 and fixed-step RK4 at h = 2e-6 s give the same joint angles to 1e-6 rad over the first 4 s, r growing from 7 to 18.6 within 1 s with no estimate near its projection bound, and the auto solver stays within 6e-4 rad of Dormand–Prince up to t = 10.5 s. The reference loop (7.3)–(7.5) frozen at the initial angles is unstable below k ≈ 34 rad/s (see the reference-loop claims), and the same controller on double integrators I q̈ = u reaches the predicted consensus for I = 6 and grows for I = 8.5, where kω crosses 20·3/23. The consensus bias at k = 2π·20 rad/s is gravity's: measured 20 s runs (mean over arms at t = 20 s) give [−0.96, −0.37, 0.28] with the ship and gravity, [−1.44, −0.43, 0.38] with the sea forcing off, and [−0.453, −0.227, 0.368] with gravity off (sea on or off), which is the delayed-protocol prediction; no switch gives the paper's [−0.21, −0.09, 0.15], which is close to half the unbiased prediction in every joint (ratios 0.51, 0.50, 0.47).",
+            "Unbiased prediction {:?} (joint order 1, 2, 3); the delayed protocol (7.6) from rest predicts {:?}. At k = 20 rad/s the arms do not settle: r grows to about 100 and the run stops with |q| > 10 rad at t = 12.1 s (Dormand–Prince, with its steps held by the projection bands, reaches its step cap at t = 10.5 s first). This is the continuous loop, not the integrator: Dormand–Prince at rtol 1e-6 and 1e-9 and fixed-step RK4 at h = 2e-6 s give the same joint angles to 1e-6 rad over the first 4 s, r growing from 7 to 18.6 within 1 s with no estimate near its projection bound, and the auto solver stays within 6e-4 rad of Dormand–Prince up to t = 10.5 s. The reference loop (7.3)–(7.5) frozen at the initial angles is unstable below k ≈ 34 rad/s (see the reference-loop claims), and the same controller on double integrators I q̈ = u reaches the predicted consensus for I = 6 and grows for I = 8.5, where kω crosses 20·3/23. The consensus bias at k = 2π·20 rad/s is gravity's: measured 20 s runs (mean over arms at t = 20 s) give [−0.96, −0.37, 0.28] with the ship and gravity, [−1.44, −0.43, 0.38] with the sea forcing off, and [−0.453, −0.227, 0.368] with gravity off (sea on or off), which is the delayed-protocol prediction; none of these switches gives the paper's [−0.21, −0.09, 0.15], which is close to half the unbiased prediction in every joint (ratios 0.51, 0.50, 0.47). Starting the delayed signals from zero instead of q0 does: the invariant of (7.6) then gives lᵀq0 / lᵀ(I + TD)1 = (9/21)·α = [−0.181, −0.076, 0.138], and the 20 s run with delay.pre_history = \"zero\" reaches [−0.225, −0.078, 0.110] (spread below 0.005 rad), within 0.011, 0.011 and 0.041 rad of the paper (the zero-history claims).",
             predicted,
             sc.graph
                 .delayed_consensus(&sc.q0, 1.0)
