@@ -749,6 +749,10 @@ impl Study for Fig2_7 {
                 "filtered d_crit well above zero and not decaying as Γ grows",
             ),
             ("fig2.7-larger-k-smaller-dcrit", "larger k → smaller d_crit"),
+            (
+                "fig2.7-model-reference-1e-3-largest-bounded",
+                "model-reference d_crit ≈ 1e-3 for all Γ",
+            ),
         ];
         let not_run = |out: &mut StudyOutput, note: &str| {
             for (id, statement) in claims {
@@ -803,11 +807,12 @@ impl Study for Fig2_7 {
         // runs that ran out of step budget inside the bound (they count as unstable), and
         // searches whose scan found the loop bounded again above its first loss
         let (mut exhausted, mut non_monotone) = (0, 0);
+        // both readings of Sec 2.5.5: (first loss of boundedness, largest bounded delay)
         let mut search = |sc: &lacs_scenario::Scenario, opts: &CriticalDelayOptions| {
-            critical_delay(sc, opts).map_or(f64::NAN, |c| {
+            critical_delay(sc, opts).map_or((f64::NAN, f64::NAN), |c| {
                 exhausted += c.budget_exhausted();
                 non_monotone += usize::from(c.non_monotone);
-                c.critical_delay_s
+                (c.critical_delay_s, c.largest_bounded_delay_s)
             })
         };
         let searches = ks.len() * gammas.len() + gammas.len();
@@ -819,7 +824,7 @@ impl Study for Fig2_7 {
                 sc.controller.gamma = g;
                 sc.controller.a_sp = None;
                 sc.controller.filter = FilterSpec::FirstOrder { bandwidth: k };
-                row.push(search(&sc, &opts));
+                row.push(search(&sc, &opts).0);
                 done += 1;
                 ctx.tick(done, searches);
             }
@@ -846,7 +851,7 @@ impl Study for Fig2_7 {
             Ok(s) => s,
             Err(e) => return StudyOutput::failed(study, "fig2.7-setup", &e.to_string()),
         };
-        let mr: Vec<f64> = gammas
+        let mr_both: Vec<(f64, f64)> = gammas
             .iter()
             .map(|&g| {
                 let mut sc = mr_base.clone();
@@ -858,24 +863,48 @@ impl Study for Fig2_7 {
                 d
             })
             .collect();
+        let mr: Vec<f64> = mr_both.iter().map(|d| d.0).collect();
         panel.series.push(Series::new(
             "model reference",
             gammas.to_vec(),
             mr.clone(),
             LineStyle::Markers,
         ));
-        let note = format!(
-            "Γ ∈ {gammas:?}, k ∈ {ks:?}; {exhausted} run(s) exhausted the step budget inside the bound and count as unstable; {non_monotone} search(es) non-monotone (bounded again above the first loss, which is what is reported)"
-        );
-        let mr_ok = mr.iter().all(|d| *d > 2e-4 && *d < 5e-3);
-        out.claims.push(Claim::qualitative(
-            claims[0].0,
-            study,
-            claims[0].1,
-            &delays_ms(&mr),
-            mr_ok,
-            note.clone(),
+        let mr_largest: Vec<f64> = mr_both.iter().map(|d| d.1).collect();
+        panel.series.push(Series::new(
+            "model reference, largest bounded delay",
+            gammas.to_vec(),
+            mr_largest.clone(),
+            LineStyle::Markers,
         ));
+        let note = format!(
+            "Γ ∈ {gammas:?}, k ∈ {ks:?}; {exhausted} run(s) exhausted the step budget inside the bound and count as unstable; {non_monotone} search(es) non-monotone (bounded again above the first loss)"
+        );
+        const FIRST_LOSS: &str = "d_crit is the first loss of boundedness: the largest delay below which every scanned delay keeps ‖q_a‖∞ < 10";
+        const LARGEST_BOUNDED: &str = "d_crit is the text's \"largest value of d for which ‖q_a‖∞ < 10 on [0, 20]\": the upper edge of the highest bounded pocket, above the first loss when the scan is non-monotone";
+        let near_1ms = |d: &[f64]| d.iter().all(|d| *d > 2e-4 && *d < 5e-3);
+        out.claims.push(
+            Claim::qualitative(
+                claims[0].0,
+                study,
+                claims[0].1,
+                &delays_ms(&mr),
+                near_1ms(&mr),
+                note.clone(),
+            )
+            .reading(FIRST_LOSS),
+        );
+        out.claims.push(
+            Claim::qualitative(
+                claims[3].0,
+                study,
+                claims[3].1,
+                &delays_ms(&mr_largest),
+                near_1ms(&mr_largest),
+                note.clone(),
+            )
+            .reading(LARGEST_BOUNDED),
+        );
         let filt_ok = table
             .iter()
             .all(|row| row.iter().all(|d| *d > 5e-3) && row[row.len() - 1] >= 0.5 * row[0]);
