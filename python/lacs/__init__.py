@@ -115,7 +115,8 @@ class Scenario:
 
         ``overrides`` maps dotted keys to values; keyword arguments spell the dots as ``__``
         (``controller__gamma=1e5``). Values are numbers, bools, strings (TOML value text or a
-        bare word such as ``"model-reference"``) or lists / NumPy arrays of numbers.
+        bare word such as ``"model-reference"``) or lists / NumPy arrays of numbers. A key
+        overridden before is replaced, so ``overrides`` holds each key once.
         """
         merged: Dict[str, Any] = dict(overrides or {})
         merged.update({_dotted(k): v for k, v in kw.items()})

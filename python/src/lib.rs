@@ -348,9 +348,12 @@ impl PyScenario {
     /// A copy with `key.path=value` overrides applied after this scenario's own; `overrides`
     /// maps dotted keys to Python values (numbers, bools, str, lists). Validated at once.
     fn with_overrides(&self, py: Python<'_>, overrides: &Bound<'_, PyDict>) -> PyResult<Self> {
+        // one entry per key: a later value replaces an earlier one (the reader refuses a key
+        // given twice)
         let mut all = self.overrides.clone();
         for (k, v) in overrides.iter() {
             let key: String = k.extract()?;
+            all.retain(|o| o.split_once('=').is_none_or(|(k, _)| k.trim() != key));
             all.push(format!("{key}={}", toml_text(&v)?));
         }
         let mut next = Self::build(py, self.source_name.clone(), self.text.clone(), all)?;

@@ -53,7 +53,7 @@ def test_hopf_equals_the_cli_and_its_branches_csv(run_cli, tmp_path):
     assert [iv["unstable_roots"] for iv in py["intervals"]] == py["spectrum_unstable_roots"]
     with open(out / "branches.csv", newline="") as f:
         rows = list(csv.reader(f))
-    assert rows[0] == ["branch", "gamma", "tau", "omega_hopf"]
+    assert rows[0] == ["branch", "gamma", "tau_s", "omega_hopf_rad_s"]
     np.testing.assert_array_equal(points, np.array([[float(x) for x in r] for r in rows[1:]]))
     with pytest.raises(lacs.AnalysisError, match="outside"):
         lacs.hopf("scalar-l1", **{**args, "at": 5000.0})

@@ -48,10 +48,11 @@ def test_with_both_spellings_agree_and_leave_the_original_alone():
     assert sc["controller.gamma"] == g0
     assert a.overrides == ["controller.gamma=100000.0"]
     assert "gamma = 100000.0" in a.to_toml()
-    # overrides accumulate, later ones win
+    # overrides accumulate, a later value of a key replaces the earlier one
     c = a.with_(controller__gamma=2e5, simulation__horizon_s=3)
     assert c["controller.gamma"] == 2e5 and c["simulation.horizon_s"] == 3
-    assert len(c.overrides) == 3
+    assert [o.split("=")[0] for o in c.overrides] == ["controller.gamma", "simulation.horizon_s"]
+    assert c.overrides[0] == "controller.gamma=200000.0"
 
 
 def test_plant_parameter_overrides_change_the_plant():

@@ -5,7 +5,7 @@
 //! the one response that the simulation starts from.
 //!
 //! Sampled on a uniform grid `t_n = n h` with the exact one-step map `e^{A_m h}`
-//! ([`lacs_lti::expm`]). Between samples `‖ẋ‖∞ ≤ ‖A_m‖∞ P`, with `P` the peak, so the sampled
+//! ([`lacs_lti::expm()`]). Between samples `‖ẋ‖∞ ≤ ‖A_m‖∞ P`, with `P` the peak, so the sampled
 //! maximum `m` brackets it: `m ≤ P ≤ m / (1 − h ‖A_m‖∞)`. Hand-written: a few lines on top of
 //! the matrix exponential.
 
