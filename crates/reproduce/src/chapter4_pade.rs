@@ -563,6 +563,35 @@ impl Study for Fig4_5 {
                 pb.rho_ic().estimate
             ),
         ));
+        // the other reading of ρ_ic b_ic: the peak of the free response from the simulations' r0
+        let peak_rho = example("ch4-finite")
+            .map_err(|e| e.to_string())
+            .and_then(|ex| {
+                pb.with_free_response_peak(&ex.r0)
+                    .map_err(|e| e.to_string())
+            })
+            .and_then(|peak| {
+                let rho = peak
+                    .rho_for(20.0, RhoChoice::MaximiseGap)
+                    .map_err(|e| e.to_string())?;
+                Ok((rho, peak.rho_ic().estimate * 2.0))
+            });
+        let (rho_peak, ic_peak) = peak_rho.unwrap_or((f64::NAN, f64::NAN));
+        out.claims.push(
+            Claim::numeric(
+                "fig4.5-peak-best-rho",
+                study,
+                "",
+                Criterion::Within { paper: 22.0, tol: 2.0 },
+                rho_peak,
+                format!(
+                    "the maximiser of h_l(ρ) − h(0, ρ) at k = 20 with ρ_ic b_ic = ‖e^(A_m t) r0‖_L∞ = {ic_peak:.4} for the simulations' r0 = (−2, 2) (the term (2.65) and (7.10) use) instead of the L1 bound (4.50) over every ‖r0‖∞ ≤ b_ic ({:.4}); every other term as in fig4.5-best-rho",
+                    pb.rho_ic().estimate * 2.0
+                ),
+            )
+            .reading("ρ_ic b_ic is the peak of the one free response the simulations start from, as in (2.65) and (7.10)")
+            .same_at_every_resolution(),
+        );
         // which ρ actually maximises ε_l (the quantity the heuristic stands in for), at k = 20
         if !ctx.quick {
             let grid = [12.0, 16.0, 22.0, 29.3, 40.0, 60.0, 100.0];

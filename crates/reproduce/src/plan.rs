@@ -164,8 +164,8 @@ pub const PLANS: &[Plan] = &[
         reduced_claims: &["fig4.5-eps-l", "fig4.5-tight"],
         filings: &[(
             "fig4.5-best-rho",
-            Filing::PaperError(
-                "the maximiser depends only on c = ρ_ic b_ic + ρ_d(0) b_d; the L1 norms (4.37) of (4.50) and (4.42) give c = 10.9 and ρ = 29.3, and ρ = 22 would need c ≈ 7.4 (see the note)",
+            Filing::Reading(
+                "ρ_ic b_ic is the L1 norm (4.50) as printed, a bound over every ‖r0‖∞ ≤ b_ic: c = ρ_ic b_ic + ρ_d(0) b_d = 10.9 and ρ = 29.3; the peak of the one free response from r0, as (2.65) uses it, gives the paper's ρ ≈ 22 (fig4.5-peak-best-rho)",
             ),
         )],
     },
