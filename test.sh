@@ -5,8 +5,9 @@
 # PYTHON picks the interpreter (3.9 or newer, default python3).
 set -euo pipefail
 cd "$(dirname "$0")"
+# (the tests build target/release/lacs, the binary the Python tests compare with, with the
+# workspace's features; `cargo build -p lacs-cli` alone would rebuild its dependencies)
 cargo test --workspace --release --locked
-cargo build --release --locked -p lacs-cli
 venv=target/python-test-venv
 rm -rf "$venv" target/wheels
 "${PYTHON:-python3}" -m venv "$venv"
