@@ -328,7 +328,7 @@ impl Digraph {
     /// # Errors
     /// [`NetworkError::Dimension`] when `q0` does not have one row per node of equal length.
     pub fn predicted_consensus(&self, q0: &[Vec<f64>]) -> Result<Option<Vec<f64>>, NetworkError> {
-        self.weighted_consensus(q0, 0.0)
+        self.weighted_consensus(q0, 0.0, false)
     }
 
     /// The consensus of the delayed first-order network q̇_i = Σ_{j∈S_i}(q_j(t − T) − q_i(t))
@@ -342,13 +342,28 @@ impl Digraph {
         q0: &[Vec<f64>],
         delay_s: f64,
     ) -> Result<Option<Vec<f64>>, NetworkError> {
-        self.weighted_consensus(q0, delay_s)
+        self.weighted_consensus(q0, delay_s, false)
     }
 
+    /// The consensus of (7.6) started from a zero pre-history (nothing received before t = 0):
+    /// the same invariant gives α^k = lᵀ q0^k / lᵀ (I + T D) 1.
+    ///
+    /// # Errors
+    /// [`NetworkError::Dimension`] when `q0` does not have one row per node of equal length.
+    pub fn zero_history_consensus(
+        &self,
+        q0: &[Vec<f64>],
+        delay_s: f64,
+    ) -> Result<Option<Vec<f64>>, NetworkError> {
+        self.weighted_consensus(q0, delay_s, true)
+    }
+
+    /// lᵀ(I + T D)q0 / lᵀ(I + T D)1, or lᵀq0 / lᵀ(I + T D)1 with `zero_history`.
     fn weighted_consensus(
         &self,
         q0: &[Vec<f64>],
         delay_s: f64,
+        zero_history: bool,
     ) -> Result<Option<Vec<f64>>, NetworkError> {
         if q0.len() != self.nodes {
             return Err(NetworkError::Dimension(format!(
@@ -373,6 +388,7 @@ impl Digraph {
             .map(|(li, &d)| li * (1.0 + delay_s * d as f64))
             .collect();
         let total: f64 = w.iter().sum();
+        let w = if zero_history { l } else { w };
         Ok(Some(
             (0..joints)
                 .map(|k| w.iter().zip(q0).map(|(wi, q)| wi * q[k]).sum::<f64>() / total)
@@ -523,6 +539,14 @@ mod tests {
         }
         // With T = 0 the delayed formula is the unbiased one.
         assert_eq!(g.delayed_consensus(&q0, 0.0).unwrap().unwrap(), a);
+        // From a zero pre-history at T = 1 s: lᵀ1 / lᵀ(I + TD)1 = 9/21 of the unbiased value
+        // (l ∝ [1, 2, 3, 3], in-degrees [2, 2, 1, 1]), within 0.033 rad of the paper's
+        // consensus [−0.2134, −0.0892, 0.1503].
+        let z = g.zero_history_consensus(&q0, 1.0).unwrap().unwrap();
+        for ((zi, ai), paper) in z.iter().zip(&a).zip([-0.2134, -0.0892, 0.1503]) {
+            assert!((zi - ai * 9.0 / 21.0).abs() < 1e-12, "{z:?}");
+            assert!((zi - paper).abs() < 0.033, "{z:?}");
+        }
     }
 
     /// Sec 6.1: L always has the eigenvalue 0 with right eigenvector 1; for a strongly

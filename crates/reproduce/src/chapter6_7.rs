@@ -573,21 +573,11 @@ impl Study for Fig7_2 {
                 "α^k = lᵀq0^k / lᵀ1 with the Table 6.1 q0 (the paper prints joints 3, 1, 2: [0.3222, −0.4222, −0.1778])",
             ));
         }
-        // The invariant of (7.6) from a zero pre-history: lᵀq0 / lᵀ(I + TD)1.
         let zero_history = sc
             .graph
-            .left_null_vector()
-            .map(|l| {
-                let deg = sc.graph.in_degrees();
-                let total: f64 = l
-                    .iter()
-                    .zip(&deg)
-                    .map(|(li, &d)| li * (1.0 + d as f64))
-                    .sum();
-                (0..3)
-                    .map(|k| l.iter().zip(&sc.q0).map(|(li, q)| li * q[k]).sum::<f64>() / total)
-                    .collect::<Vec<f64>>()
-            })
+            .zero_history_consensus(&sc.q0, 1.0)
+            .ok()
+            .flatten()
             .unwrap_or_default();
         for (k, &paper) in PAPER_CONSENSUS.iter().enumerate() {
             out.claims.push(
