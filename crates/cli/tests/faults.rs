@@ -35,6 +35,9 @@ const LATE: f64 = 1.1;
 /// rarely hit the short writing phase, where kill -9 leaves temporaries behind.
 const WRITE_WINDOW: Duration = Duration::from_millis(40);
 
+/// Runs per stop timed from the first temporary, at most, until the command is seen writing.
+const WRITE_ATTEMPTS: usize = 4;
+
 /// Uninterrupted runs per command: the reference files and the duration the moments scale with.
 const REFERENCE_RUNS: usize = 3;
 
@@ -345,12 +348,27 @@ fn stop_repeatedly(case: &Case, signal: i32, rng: &mut Rng, root: &Path) -> Tall
             duration.mul_f64(LATE * rng.unit())
         };
         let watched = [parent.as_path(), out.as_path()];
-        let (status, seen) = stop_after(
+        let (mut status, mut seen) = stop_after(
             command(case, &out, &[]),
             delay,
             signal,
             from_writing.then_some((&watched[..], case.writing)),
         );
+        // A stop meant to land while the command writes needs it seen writing: a short-lived
+        // temporary can come and go between two looks on a loaded machine, and the command then
+        // finishes first. Such a run is repeated from scratch, a few times at most.
+        for _ in 1..WRITE_ATTEMPTS {
+            if !(from_writing && !seen && status.success()) {
+                break;
+            }
+            fs::remove_dir_all(&parent).unwrap();
+            (status, seen) = stop_after(
+                command(case, &out, &[]),
+                delay,
+                signal,
+                Some((&watched[..], case.writing)),
+            );
+        }
         tally.while_writing += usize::from(seen);
         let context = format!(
             "{} stopped by signal {signal} {delay:?} after {}",

@@ -228,11 +228,15 @@ fn temporaries_of_killed_processes_are_removed_by_the_next_output() {
     for name in &stale {
         fake_temporary(&root.path().join(name));
     }
-    // Kept: a live process's temporary (pid 1 always runs), and a look-alike without the marker.
+    // Removed too: the empty temporary of a process killed before it wrote the marker.
+    fs::create_dir(root.path().join(format!(".early.tmp-{DEAD_PID}-0"))).unwrap();
+    // Kept: a live process's temporary (pid 1 always runs), and a look-alike without the marker
+    // that holds something.
     let alive = ".run.tmp-1-0";
     fake_temporary(&root.path().join(alive));
     let unmarked = format!(".notes.tmp-{DEAD_PID}-0");
     fs::create_dir(root.path().join(&unmarked)).unwrap();
+    fs::write(root.path().join(&unmarked).join("notes.txt"), b"mine").unwrap();
 
     let out = OutputDir::create(&root.path().join("run")).unwrap();
     out.write("a.csv", b"x").unwrap();

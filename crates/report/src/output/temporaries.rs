@@ -106,11 +106,14 @@ fn temp_pid(file_name: &OsStr) -> Option<u32> {
         .flatten()
 }
 
-/// Whether a temporary named like ours really is ours: a directory holding the marker, or a file
-/// inside a directory holding the marker.
+/// Whether a temporary named like ours really is ours: a directory holding the marker, an empty
+/// directory (a process killed between creating its temporary and writing the marker into it
+/// leaves one; removing it loses nothing), or a file inside a directory holding the marker.
 fn is_ours(path: &Path, dir: &Path) -> bool {
     match fs::symlink_metadata(path) {
-        Ok(m) if m.is_dir() => is_marked(path),
+        Ok(m) if m.is_dir() => {
+            is_marked(path) || fs::read_dir(path).is_ok_and(|mut e| e.next().is_none())
+        }
         Ok(m) if m.is_file() => is_marked(dir),
         _ => false,
     }
