@@ -200,26 +200,19 @@ impl Claim {
                 measured != 0.0,
             ),
         };
-        Self {
-            id: id.into(),
-            study: study.into(),
+        let status = if measured.is_finite() && ok {
+            Status::Reproduced
+        } else {
+            Status::Differs
+        };
+        Self::paper_claim(
+            [id, study, unit],
             paper,
-            measured: num(measured),
-            unit: unit.into(),
-            criterion: text,
-            status: if measured.is_finite() && ok {
-                Status::Reproduced
-            } else {
-                Status::Differs
-            },
-            note: note.into(),
-            origin: Origin::Paper,
-            basis: Basis::Unexplained,
-            same_at_every_resolution: false,
-            reduced_resolution: false,
-            category: Category::NotRun,
-        }
-        .categorised()
+            num(measured),
+            text,
+            status,
+            note.into(),
+        )
     }
 
     /// A qualitative claim: the paper's statement, what we saw, whether it matches.
@@ -231,26 +224,18 @@ impl Claim {
         holds: bool,
         note: impl Into<String>,
     ) -> Self {
-        Self {
-            id: id.into(),
-            study: study.into(),
-            paper: serde_json::Value::String(statement.into()),
-            measured: serde_json::Value::String(observed.into()),
-            unit: String::new(),
-            criterion: "holds".into(),
-            status: if holds {
+        Self::paper_claim(
+            [id, study, ""],
+            serde_json::Value::String(statement.into()),
+            serde_json::Value::String(observed.into()),
+            "holds".into(),
+            if holds {
                 Status::Reproduced
             } else {
                 Status::Differs
             },
-            note: note.into(),
-            origin: Origin::Paper,
-            basis: Basis::Unexplained,
-            same_at_every_resolution: false,
-            reduced_resolution: false,
-            category: Category::NotRun,
-        }
-        .categorised()
+            note.into(),
+        )
     }
 
     /// A claim registered but not measured in this run.
@@ -261,15 +246,34 @@ impl Claim {
         unit: &str,
         note: impl Into<String>,
     ) -> Self {
+        Self::paper_claim(
+            [id, study, unit],
+            paper,
+            serde_json::Value::Null,
+            String::new(),
+            Status::NotRun,
+            note.into(),
+        )
+    }
+
+    /// A claim of the paper with no reading, evidence or resolution recorded yet, filed.
+    fn paper_claim(
+        [id, study, unit]: [&str; 3],
+        paper: serde_json::Value,
+        measured: serde_json::Value,
+        criterion: String,
+        status: Status,
+        note: String,
+    ) -> Self {
         Self {
             id: id.into(),
             study: study.into(),
             paper,
-            measured: serde_json::Value::Null,
+            measured,
             unit: unit.into(),
-            criterion: String::new(),
-            status: Status::NotRun,
-            note: note.into(),
+            criterion,
+            status,
+            note,
             origin: Origin::Paper,
             basis: Basis::Unexplained,
             same_at_every_resolution: false,
