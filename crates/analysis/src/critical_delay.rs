@@ -4,6 +4,9 @@
 //! stabilise again — is seen and reported; bisection then refines the first loss of stability
 //! and, when bounded pockets lie above it, the upper edge of the top pocket: the text's reading
 //! ("the largest value of d for which ‖q_a‖∞ < 10") and the first loss are both reported.
+//!
+//! In a sweep, [`critical_delay_near`] continues a search from a neighbouring point's result
+//! instead: it brackets the boundedness edge nearest that guess and bisects it, without the scan.
 
 use crate::run::run;
 use lacs_scenario::Scenario;
@@ -102,6 +105,10 @@ pub struct CriticalDelay {
     pub simulations: usize,
     /// Every simulation in the order run: the scan (by delay), then the bisection.
     pub runs: Vec<DelayRun>,
+    /// The guess (s) a continued search ([`critical_delay_near`]) started from; `None` for a
+    /// search that scanned. A continued search has no scan: it finds the edge nearest the guess,
+    /// and neither the pockets above it nor whether every smaller delay is bounded is known.
+    pub continued_from_s: Option<f64>,
 }
 
 impl CriticalDelay {
@@ -244,6 +251,84 @@ pub fn critical_delay(
         scan,
         simulations: runs.len(),
         runs,
+        continued_from_s: None,
+    })
+}
+
+/// Continues a critical-delay search from `guess` (s), the critical delay of a neighbouring
+/// point of a sweep, instead of scanning [0, d_max]: the delay `guess` is simulated, then
+/// `guess ± 2ᵏ·2·tol` (k = 0, 1, …, upwards from a bounded guess, downwards from an unbounded
+/// one, clamped to [0, d_max]) until the verdict changes, and that bracket is bisected to `tol`.
+///
+/// When the neighbour's edge is within a few `tol` of this one, the search costs 3–4 simulations
+/// instead of the scan's `scan_intervals + 1` plus the bisection. It finds the boundedness edge
+/// nearest the guess: on a point whose scan would be non-monotone it may return a pocket's edge
+/// rather than the first loss, so [`CriticalDelay::largest_bounded_delay_s`] is set to the edge
+/// found, `bounded_pockets` and `scan` are empty, and `continued_from_s` records the guess.
+///
+/// # Errors
+/// As [`critical_delay`]; a non-finite guess is an option error.
+pub fn critical_delay_near(
+    base: &Scenario,
+    options: &CriticalDelayOptions,
+    guess: f64,
+) -> Result<CriticalDelay, CriticalDelayError> {
+    options.check().map_err(CriticalDelayError::Options)?;
+    if !guess.is_finite() {
+        return Err(CriticalDelayError::Options(format!(
+            "the guess of a continued search must be finite, got {guess:?}"
+        )));
+    }
+    let g = guess.clamp(0.0, options.d_max);
+    let mut runs = vec![delay_run(base, g, options)?];
+    let bounded_at_guess = runs[0].stable;
+    let mut step = 2.0 * options.tol;
+    // the last delay with the guess's verdict, and the first past it with the other one
+    let (mut same, mut other) = (g, None);
+    loop {
+        let next = if bounded_at_guess {
+            (g + step).min(options.d_max)
+        } else {
+            (g - step).max(0.0)
+        };
+        if next == same {
+            break;
+        }
+        let run = delay_run(base, next, options)?;
+        let stable = run.stable;
+        runs.push(run);
+        if stable == bounded_at_guess {
+            same = next;
+            step *= 2.0;
+        } else {
+            other = Some(next);
+            break;
+        }
+    }
+    let (critical_delay_s, first_unstable_s) = match (bounded_at_guess, other) {
+        // bounded up to d_max
+        (true, None) => (options.d_max, None),
+        // unbounded down to zero
+        (false, None) => (0.0, Some(0.0)),
+        (true, Some(hi)) => {
+            let (lo, hi) = bisect(base, options, same, hi, &mut runs)?;
+            (lo, Some(hi))
+        }
+        (false, Some(lo)) => {
+            let (lo, hi) = bisect(base, options, lo, same, &mut runs)?;
+            (lo, Some(hi))
+        }
+    };
+    Ok(CriticalDelay {
+        critical_delay_s,
+        first_unstable_s,
+        largest_bounded_delay_s: critical_delay_s,
+        non_monotone: false,
+        bounded_pockets: Vec::new(),
+        scan: Vec::new(),
+        simulations: runs.len(),
+        runs,
+        continued_from_s: Some(guess),
     })
 }
 

@@ -12,6 +12,14 @@
 //! the point's `key=value` overrides applied, re-parsed and re-validated, so any key can be swept
 //! and a bad value is reported with its key.
 //!
+//! # Continuation
+//! With [`MetricSpec::with_continuation`] a critical-delay sweep runs along **chains**: the points
+//! that differ only in the last (fastest-varying) parameter, in its order. The first point of a
+//! chain scans as [`critical_delay`] does; each later point continues from the previous point's
+//! critical delay ([`critical_delay_near`]), which costs a few simulations instead of a scan. A
+//! chain is computed by one thread, chains in parallel, and a shard holds whole chains
+//! ([`SweepSpec::in_shard`]), so results stay independent of threads, shards and interruptions.
+//!
 //! # Sweep directory
 //! - `sweep.json`: the header — format version, the [`SweepSpec`] (hash of the scenario text, base
 //!   overrides, parameters, metric options), its hash, and the [`Shard`].
@@ -29,7 +37,9 @@
 //! check against accidental mismatch, not a security property — and the full spec is compared as
 //! well), and CSV output is a few cells per row with one quoting rule.
 
-use crate::critical_delay::{CriticalDelayError, CriticalDelayOptions, critical_delay};
+use crate::critical_delay::{
+    CriticalDelayError, CriticalDelayOptions, critical_delay, critical_delay_near,
+};
 use crate::run::run;
 use lacs_scenario::{Scenario, ScenarioError};
 use rayon::prelude::*;
@@ -466,6 +476,10 @@ pub struct MetricSpec {
     /// Horizon (s) of the run behind the run metrics; `None` keeps the scenario's. Present only
     /// when a run metric is asked for.
     pub run_horizon_s: Option<f64>,
+    /// Continue each critical-delay search from the previous point of its chain (see the module
+    /// documentation); absent from the stored spec when off, so older sweep directories resume.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub continuation: bool,
 }
 
 impl MetricSpec {
@@ -501,7 +515,22 @@ impl MetricSpec {
             metrics,
             critical_delay: wants_cd.then_some(critical_delay),
             run_horizon_s,
+            continuation: false,
         })
+    }
+
+    /// The spec with continuation along the last parameter switched on or off.
+    ///
+    /// # Errors
+    /// Continuation asked for without the critical-delay metric.
+    pub fn with_continuation(mut self, on: bool) -> Result<Self, SweepError> {
+        if on && self.critical_delay.is_none() {
+            return Err(SweepError::Definition(
+                "continuation applies to the critical-delay metric, which is not asked for".into(),
+            ));
+        }
+        self.continuation = on;
+        Ok(self)
     }
 }
 
@@ -541,6 +570,21 @@ impl SweepSpec {
             rest /= n;
         }
         ks
+    }
+
+    /// The chain of grid point `index`: with continuation, the points that differ only in the
+    /// last parameter share one (`index / n_last`); without it every point is its own.
+    pub fn chain_of(&self, index: usize) -> usize {
+        match self.params.last() {
+            Some(p) if self.metric.continuation => index / p.values.len().max(1),
+            _ => index,
+        }
+    }
+
+    /// Whether grid point `index` belongs to `shard`: its chain's index modulo the shard count
+    /// ([`SweepSpec::chain_of`]; the point's own index without continuation).
+    pub fn in_shard(&self, shard: Shard, index: usize) -> bool {
+        shard.contains(self.chain_of(index))
     }
 
     /// The `key=value` overrides of grid point `index` (without the base overrides).
@@ -910,8 +954,20 @@ impl Sweep {
     }
 
     /// The metric cells of one point (in [`SweepSpec::columns`] order, after the parameters) and
-    /// the number of simulations run.
+    /// the number of simulations run; the critical delay scans ([`critical_delay`]).
     pub fn evaluate(&self, index: usize, sc: &Scenario) -> Result<(Vec<Cell>, usize), SweepError> {
+        self.evaluate_from(index, sc, None)
+    }
+
+    /// As [`Sweep::evaluate`], the critical-delay search continuing from `guess` (s) when given
+    /// ([`critical_delay_near`]): its `largest_bounded_delay_s` and `non_monotone` cells are then
+    /// empty, since a continued search does not scan.
+    pub fn evaluate_from(
+        &self,
+        index: usize,
+        sc: &Scenario,
+        guess: Option<f64>,
+    ) -> Result<(Vec<Cell>, usize), SweepError> {
         let fail = |message: String| SweepError::Evaluation {
             index,
             overrides: self.spec.point_overrides(index).join(" "),
@@ -921,14 +977,22 @@ impl Sweep {
         let mut cells = Vec::new();
         let mut sims = 0;
         if let Some(opts) = &ms.critical_delay {
-            let cd = critical_delay(sc, opts).map_err(|e| match e {
+            let cd = match guess {
+                Some(g) => critical_delay_near(sc, opts, g),
+                None => critical_delay(sc, opts),
+            }
+            .map_err(|e| match e {
                 CriticalDelayError::Build(m) | CriticalDelayError::Options(m) => fail(m),
             })?;
             sims += cd.simulations;
             cells.push(Cell::num(cd.critical_delay_s));
             cells.push(Cell::opt(cd.first_unstable_s));
-            cells.push(Cell::num(cd.largest_bounded_delay_s));
-            cells.push(Cell::Bool(cd.non_monotone));
+            if cd.continued_from_s.is_some() {
+                cells.extend([Cell::Null, Cell::Null]);
+            } else {
+                cells.push(Cell::num(cd.largest_bounded_delay_s));
+                cells.push(Cell::Bool(cd.non_monotone));
+            }
             cells.push(Cell::Int(cd.simulations as u64));
             cells.push(Cell::Int(cd.rhs_evaluations() as u64));
             cells.push(Cell::Int(cd.budget_exhausted() as u64));
@@ -1027,14 +1091,25 @@ impl Sweep {
             done = log.points;
         }
         let total = self.spec.point_count();
-        let shard_indices: Vec<usize> = (0..total).filter(|&i| shard.contains(i)).collect();
+        let shard_indices: Vec<usize> = (0..total)
+            .filter(|&i| self.spec.in_shard(shard, i))
+            .collect();
         let reused = done.len();
         // validate every missing point before computing any
-        let todo: Vec<(usize, Scenario)> = shard_indices
+        let todo: BTreeMap<usize, Scenario> = shard_indices
             .iter()
             .filter(|i| !done.contains_key(i))
             .map(|&i| self.point_scenario(i).map(|sc| (i, sc)))
             .collect::<Result<_, _>>()?;
+        // units of sequential work: whole chains with continuation, single points without
+        let mut chains: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+        for &i in &shard_indices {
+            chains.entry(self.spec.chain_of(i)).or_default().push(i);
+        }
+        let chains: Vec<Vec<usize>> = chains
+            .into_values()
+            .filter(|chain| chain.iter().any(|i| todo.contains_key(i)))
+            .collect();
         if fresh {
             std::fs::create_dir_all(dir).map_err(io_err(dir))?;
             write_atomic(dir, HEADER_FILE, &to_pretty_json(&header)?)?;
@@ -1052,23 +1127,21 @@ impl Sweep {
         let started = AtomicUsize::new(0);
         let simulations = AtomicUsize::new(0);
         let finished: Mutex<Vec<(usize, Vec<Cell>)>> = Mutex::new(Vec::with_capacity(todo.len()));
-        todo.par_iter().try_for_each(|(index, sc)| {
+        let compute = |index: usize, guess: Option<f64>| -> Result<Option<Vec<Cell>>, SweepError> {
             if options.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-                return Ok(());
+                return Ok(None);
             }
             if let Some(max) = options.max_points
                 && started.fetch_add(1, Ordering::SeqCst) >= max
             {
-                return Ok(());
+                return Ok(None);
             }
-            let (cells, sims) = self.evaluate(*index, sc)?;
-            let mut line = serde_json::to_string(&PointLine {
-                index: *index,
-                cells,
-            })
-            .map_err(|e| SweepError::Corrupt {
-                path: points_path.clone(),
-                message: e.to_string(),
+            let (cells, sims) = self.evaluate_from(index, &todo[&index], guess)?;
+            let mut line = serde_json::to_string(&PointLine { index, cells }).map_err(|e| {
+                SweepError::Corrupt {
+                    path: points_path.clone(),
+                    message: e.to_string(),
+                }
             })?;
             line.push('\n');
             {
@@ -1087,9 +1160,28 @@ impl Sweep {
             finished
                 .lock()
                 .unwrap_or_else(|e| e.into_inner())
-                .push((index, cells));
+                .push((index, cells.clone()));
             progress(Progress::Point { index });
-            Ok(())
+            Ok(Some(cells))
+        };
+        let continuation = self.spec.metric.continuation;
+        chains.par_iter().try_for_each(|chain| {
+            // the critical delay of the chain's previous point: the next search's guess
+            let mut guess: Option<f64> = None;
+            for &index in chain {
+                let cells = match done.get(&index) {
+                    Some(cells) => cells.clone(),
+                    None => match compute(index, guess)? {
+                        Some(cells) => cells,
+                        None => return Ok(()),
+                    },
+                };
+                guess = match cells.first() {
+                    Some(Cell::Num(d)) if continuation => Some(*d),
+                    _ => None,
+                };
+            }
+            Ok::<(), SweepError>(())
         })?;
         log.into_inner()
             .unwrap_or_else(|e| e.into_inner())
@@ -1207,7 +1299,7 @@ fn read_points(
             }
             return Err(corrupt(k + 1, "not a point record".into()));
         };
-        if p.index >= total || !shard.contains(p.index) {
+        if p.index >= total || !spec.in_shard(shard, p.index) {
             return Err(corrupt(
                 k + 1,
                 format!(

@@ -90,13 +90,19 @@ struct SweepRunArgs {
     /// exhausts it counts as unstable and is counted in `budget_exhausted`.
     #[arg(long, default_value_t = SEARCH_MAX_STEPS)]
     max_steps: usize,
+    /// Critical delay: continue each search from the previous point along the last `--param`
+    /// (a few simulations per point instead of a scan; only a chain's first point scans, so
+    /// `largest_bounded_delay_s` and `non_monotone` stay empty on the others).
+    #[arg(long)]
+    continuation: bool,
     /// Sweep directory (default: out/sweep/SCENARIO_NAME, with a shard suffix).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Continue the sweep in the directory: finished points are not recomputed.
     #[arg(long)]
     resume: bool,
-    /// Compute only the points with index % n == i.
+    /// Compute only the points with index % n == i (with --continuation, whole chains: the
+    /// points with (index / number of values of the last parameter) % n == i).
     #[arg(long, value_name = "I/N")]
     shard: Option<Shard>,
     /// Stop after computing this many points (continue later with --resume).
@@ -157,7 +163,7 @@ fn run(a: SweepRunArgs) -> Result<u8> {
         horizon: a.horizon.unwrap_or(CriticalDelayOptions::default().horizon),
         max_steps: a.max_steps,
     };
-    let metric = MetricSpec::new(&a.metrics, cd, a.horizon)?;
+    let metric = MetricSpec::new(&a.metrics, cd, a.horizon)?.with_continuation(a.continuation)?;
     // The grid's size is checked before its values are built and held.
     let points: f64 = a
         .params

@@ -432,10 +432,8 @@ impl Run<'_> {
                 |slot, x, w| dp5_dense(slot, x, w, hh),
                 |run, w| run.dp5_stages(problem, t_new, w),
             );
-            let err = self.dp5_error(w, hh);
-            if !err.is_finite() || !all_finite(&w.ynew) {
-                return Leg::Done(non_finite(t));
-            }
+            // an unsettled iteration is a rejected step even when its passes blew up: the
+            // accepted state is finite, and a shorter step iterates less far ahead
             if !settled {
                 last_rejected = true;
                 match self.reject(t, 0.5 * hh) {
@@ -443,6 +441,10 @@ impl Run<'_> {
                     Err(outcome) => return Leg::Done(outcome),
                 }
                 continue;
+            }
+            let err = self.dp5_error(w, hh);
+            if !err.is_finite() || !all_finite(&w.ynew) {
+                return Leg::Done(non_finite(t));
             }
             let fac11 = err.powf(EXPO1);
             if err <= 1.0 {

@@ -236,11 +236,16 @@ impl Run<'_> {
             |slot, x, w| S::dense(slot, x, &w.ynew, &w.k),
             |run, w| run.rosenbrock_stages(problem, t_new, scheme, w),
         );
+        // an unsettled iteration is a rejected step even when its passes blew up: the accepted
+        // state is finite, and a shorter step iterates less far ahead
+        if !settled {
+            return Ok(None);
+        }
         let err = self.rosenbrock_error::<S>(w);
         if !err.is_finite() || !all_finite(&w.ynew) {
             return Err(non_finite(self.t));
         }
-        Ok(settled.then_some(err))
+        Ok(Some(err))
     }
 
     /// Records the accepted step to `t_new` (its continuous extension, then the new state) and
