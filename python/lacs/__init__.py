@@ -600,6 +600,7 @@ def sweep(
     scan: int = 50,
     max_steps: int = SEARCH_MAX_STEPS,
     chunk_size: int = 1,
+    continuation: bool = False,
 ) -> SweepResult:
     """A parameter sweep over the cartesian product of ``params`` (first parameter slowest).
 
@@ -618,6 +619,9 @@ def sweep(
         bound, horizon, tol, max_delay, scan, max_steps: as ``lacs sweep``'s options (horizon:
             of every simulation; the critical delay uses 20 s without it, run metrics the
             scenario's horizon).
+        continuation: as ``lacs sweep --continuation``: each critical-delay search continues
+            from the previous point along the last parameter, only each chain's first point
+            scans. Work is then shipped in whole chains, ``chunk_size`` chains per task.
 
     Returns the table; ``result.csv`` and ``result.json`` are byte-identical to the
     ``results.csv`` / ``results.json`` of ``lacs sweep`` on the same grid, whatever the executor.
@@ -625,18 +629,26 @@ def sweep(
     sc = _as_scenario(scenario)
     metrics = [metric] if isinstance(metric, str) else list(metric)
     definition = _lacs.sweep_define(
-        sc._native, _param_list(params), metrics, bound, horizon, tol, max_delay, scan, max_steps
+        sc._native, _param_list(params), metrics, bound, horizon, tol, max_delay, scan, max_steps,
+        continuation,
     )
     n, _columns = _lacs.sweep_shape(definition)
     if executor is None:
         evaluated = _lacs.sweep_evaluate(definition, list(range(n)))
+        cells = [c for c, _ in evaluated]
     else:
         if chunk_size < 1:
             raise ValueError("chunk_size must be at least 1")
-        chunks = [list(range(i, min(i + chunk_size, n))) for i in range(0, n, chunk_size)]
+        # whole chains per task, so that a continued search always follows its predecessor
+        chains = _lacs.sweep_chains(definition)
+        chunks = [
+            [i for chain in chains[k : k + chunk_size] for i in chain]
+            for k in range(0, len(chains), chunk_size)
+        ]
         futures = [executor.submit(_evaluate_points, definition, c) for c in chunks]
-        evaluated = [cell for f in futures for cell in f.result()]
-    cells = [c for c, _ in evaluated]
+        by_index = {i: cell for c, f in zip(chunks, futures) for i, cell in zip(c, f.result())}
+        evaluated = [by_index[i] for i in range(n)]
+        cells = [c for c, _ in evaluated]
     simulations = sum(s for _, s in evaluated)
     csv, json_text = _lacs.sweep_assemble(definition, cells)
     return SweepResult(csv, json_text, simulations)

@@ -746,7 +746,7 @@ fn param_of(item: &Bound<'_, PyAny>) -> PyResult<Param> {
 /// Defines a sweep of `scenario` (its overrides become the base overrides, as `--set` would) and
 /// returns its definition JSON.
 #[pyfunction]
-#[pyo3(signature = (scenario, params, metrics, bound = 10.0, horizon = None, tol = 5e-4, max_delay = 0.5, scan = 50, max_steps = SEARCH_MAX_STEPS))]
+#[pyo3(signature = (scenario, params, metrics, bound = 10.0, horizon = None, tol = 5e-4, max_delay = 0.5, scan = 50, max_steps = SEARCH_MAX_STEPS, continuation = false))]
 #[allow(clippy::too_many_arguments)]
 fn sweep_define(
     scenario: &PyScenario,
@@ -758,6 +758,7 @@ fn sweep_define(
     max_delay: f64,
     scan: usize,
     max_steps: usize,
+    continuation: bool,
 ) -> PyResult<String> {
     if scenario.python_plant.is_some() {
         return Err(AnalysisError::new_err(
@@ -782,7 +783,9 @@ fn sweep_define(
         horizon: horizon.unwrap_or(CriticalDelayOptions::default().horizon),
         max_steps,
     };
-    let metric = MetricSpec::new(&metrics, cd, horizon).map_err(analysis_err)?;
+    let metric = MetricSpec::new(&metrics, cd, horizon)
+        .and_then(|m| m.with_continuation(continuation))
+        .map_err(analysis_err)?;
     let sw = Sweep::from_text(
         &scenario.source_name,
         &scenario.text,
@@ -805,9 +808,24 @@ fn sweep_shape(definition: &str) -> PyResult<(usize, Vec<String>)> {
     Ok((sw.spec().point_count(), sw.spec().columns()))
 }
 
+/// The chains of a sweep definition: the grid's point indices grouped by
+/// [`SweepSpec::chain_of`] in order (one point per chain without continuation).
+#[pyfunction]
+fn sweep_chains(definition: &str) -> PyResult<Vec<Vec<usize>>> {
+    let sw = definition_sweep(definition)?;
+    let spec = sw.spec();
+    let mut chains: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    for i in 0..spec.point_count() {
+        chains.entry(spec.chain_of(i)).or_default().push(i);
+    }
+    Ok(chains.into_values().collect())
+}
+
 /// Evaluates the points `indices` of a sweep definition (in parallel on the Rust thread pool
 /// when there are several, GIL released) and returns, per point, its metric cells as JSON text
-/// and the number of simulations run.
+/// and the number of simulations run. With continuation, the indices of one chain are evaluated
+/// in the order given, each continuing from the one before (give whole chains, first point
+/// first, to match `lacs sweep --continuation`).
 #[pyfunction]
 fn sweep_evaluate(
     py: Python<'_>,
@@ -821,19 +839,44 @@ fn sweep_evaluate(
             "point {i} is outside the grid of {n} points"
         )));
     }
-    py.detach(|| {
-        on_pool(|| {
-            indices
-                .par_iter()
-                .map(|&i| {
-                    let sc = sw.point_scenario(i)?;
-                    let (cells, sims) = sw.evaluate(i, &sc)?;
-                    Ok((serde_json::to_string(&cells).unwrap_or_default(), sims))
-                })
-                .collect::<Result<Vec<_>, lacs_analysis::sweep::SweepError>>()
+    let spec = sw.spec();
+    let continuation = spec.metric.continuation;
+    // positions in `indices` grouped by chain, in order of appearance
+    let mut chains: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    for (pos, &i) in indices.iter().enumerate() {
+        chains.entry(spec.chain_of(i)).or_default().push(pos);
+    }
+    let chains: Vec<Vec<usize>> = chains.into_values().collect();
+    let evaluated = py
+        .detach(|| {
+            on_pool(|| {
+                chains
+                    .par_iter()
+                    .map(|chain| {
+                        let mut guess = None;
+                        chain
+                            .iter()
+                            .map(|&pos| {
+                                let i = indices[pos];
+                                let sc = sw.point_scenario(i)?;
+                                let (cells, sims) = sw.evaluate_from(i, &sc, guess)?;
+                                guess = match cells.first() {
+                                    Some(Cell::Num(d)) if continuation => Some(*d),
+                                    _ => None,
+                                };
+                                Ok((pos, serde_json::to_string(&cells).unwrap_or_default(), sims))
+                            })
+                            .collect::<Result<Vec<_>, lacs_analysis::sweep::SweepError>>()
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+            })
         })
-    })
-    .map_err(analysis_err)
+        .map_err(analysis_err)?;
+    let mut out = vec![(String::new(), 0); indices.len()];
+    for (pos, cells, sims) in evaluated.into_iter().flatten() {
+        out[pos] = (cells, sims);
+    }
+    Ok(out)
 }
 
 /// The `results.csv` text and `results.json` text of a sweep from the cells of every point
@@ -879,6 +922,7 @@ fn _lacs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(critical_delay, m)?)?;
     m.add_function(wrap_pyfunction!(lti_margin, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_define, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_chains, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_shape, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_assemble, m)?)?;

@@ -69,3 +69,21 @@ def test_bad_sweeps_raise():
         lacs.sweep(sc.with_(controller__gamma=1e4), GRID, "rmsd")
     with pytest.raises(lacs.AnalysisError):
         lacs.sweep(sc, ["controller.gamma=-5,1"], "rmsd")
+
+
+def test_continuation_sweep_equals_the_cli_on_any_executor(run_cli, tmp_path):
+    grid = ["bandwidth=10,20", "gamma=1e3..1e5:log:4"]
+    opts = dict(max_delay=0.2, scan=10, tol=1e-3, horizon=5.0)
+    sc = lacs.Scenario.preset("ch4-3d")
+    pooled = lacs.sweep(sc, grid, "critical-delay", continuation=True, **opts)
+    with cf.ThreadPoolExecutor(2) as ex:
+        shipped = lacs.sweep(sc, grid, "critical-delay", executor=ex, continuation=True, **opts)
+    csv, js = cli_sweep(run_cli, tmp_path, "cli", "ch4-3d", "--param", grid[0], "--param", grid[1],
+                        "--max-delay", "0.2", "--scan", "10", "--tol", "1e-3", "--horizon", "5",
+                        "--continuation")
+    assert pooled.csv == csv and pooled.json == js
+    assert shipped.csv == csv and shipped.json == js
+    # only each chain's first point scanned
+    assert [row["non_monotone"] is None for row in pooled.rows] == [False, True, True, True] * 2
+    scanned = lacs.sweep(sc, grid, "critical-delay", **opts)
+    assert pooled.simulations < scanned.simulations

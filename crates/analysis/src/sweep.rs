@@ -808,7 +808,7 @@ pub enum Progress {
 }
 
 /// What a [`Sweep::run`] call did.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SweepReport {
     /// Grid points in the whole sweep.
     pub total_points: usize,
@@ -826,6 +826,23 @@ pub struct SweepReport {
     pub complete: bool,
     /// Worker threads of the pool the call ran in.
     pub threads: usize,
+    /// When and where each point computed by this call ran, in start order: the sweep's
+    /// schedule (wall-clock values, so they stay out of the results files). A critical-delay
+    /// point's scan is itself parallel, so its simulations may run on other workers too.
+    pub timeline: Vec<PointTiming>,
+}
+
+/// One computed point in a [`SweepReport::timeline`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PointTiming {
+    /// The grid point.
+    pub index: usize,
+    /// The rayon worker that computed it (0-based; 0 outside a pool).
+    pub thread: usize,
+    /// Start and end, seconds since the computing started.
+    pub start_s: f64,
+    /// See `start_s`.
+    pub end_s: f64,
 }
 
 /// A sweep ready to run: the spec plus the scenario text it applies to.
@@ -1127,6 +1144,8 @@ impl Sweep {
         let started = AtomicUsize::new(0);
         let simulations = AtomicUsize::new(0);
         let finished: Mutex<Vec<(usize, Vec<Cell>)>> = Mutex::new(Vec::with_capacity(todo.len()));
+        let clock = std::time::Instant::now();
+        let timeline: Mutex<Vec<PointTiming>> = Mutex::new(Vec::new());
         let compute = |index: usize, guess: Option<f64>| -> Result<Option<Vec<Cell>>, SweepError> {
             if options.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
                 return Ok(None);
@@ -1136,7 +1155,14 @@ impl Sweep {
             {
                 return Ok(None);
             }
+            let start_s = clock.elapsed().as_secs_f64();
             let (cells, sims) = self.evaluate_from(index, &todo[&index], guess)?;
+            let timing = PointTiming {
+                index,
+                thread: rayon::current_thread_index().unwrap_or(0),
+                start_s,
+                end_s: clock.elapsed().as_secs_f64(),
+            };
             let mut line = serde_json::to_string(&PointLine { index, cells }).map_err(|e| {
                 SweepError::Corrupt {
                     path: points_path.clone(),
@@ -1161,6 +1187,10 @@ impl Sweep {
                 .lock()
                 .unwrap_or_else(|e| e.into_inner())
                 .push((index, cells.clone()));
+            timeline
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .push(timing);
             progress(Progress::Point { index });
             Ok(Some(cells))
         };
@@ -1203,6 +1233,11 @@ impl Sweep {
             dropped_torn_line,
             complete,
             threads: rayon::current_num_threads(),
+            timeline: {
+                let mut t = timeline.into_inner().unwrap_or_else(|e| e.into_inner());
+                t.sort_by(|a, b| a.start_s.total_cmp(&b.start_s));
+                t
+            },
         })
     }
 }

@@ -232,6 +232,7 @@ fn run(a: SweepRunArgs) -> Result<u8> {
         "wall_s_per_point": (report.computed > 0).then(|| wall / report.computed as f64),
         "wall_s_per_simulation": per_sim,
         "thread_s_per_simulation": per_sim.map(|s| s * report.threads as f64),
+        "timeline": report.timeline,
     });
     let mut bytes = serde_json::to_vec_pretty(&timing)?;
     bytes.push(b'\n');

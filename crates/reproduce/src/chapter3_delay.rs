@@ -19,7 +19,10 @@ use crate::artifacts::{
 use crate::claim::{Claim, Criterion};
 use crate::study::{Study, StudyContext, StudyFigure, StudyOutput};
 use lacs_analysis::columns::SignalUnits;
-use lacs_analysis::critical_delay::{CriticalDelayOptions, SEARCH_MAX_STEPS, critical_delay};
+use lacs_analysis::critical_delay::{
+    CriticalDelay, CriticalDelayError, CriticalDelayOptions, SEARCH_MAX_STEPS, critical_delay,
+    critical_delay_near,
+};
 use lacs_analysis::linearize::InputForm;
 use lacs_analysis::lti_margin::{
     DelayMarginOptions, LtiLoop, LtiMargin, MarginOptions, SigmaCurves, lti_delay_margin,
@@ -808,8 +811,8 @@ impl Study for Fig2_7 {
         // searches whose scan found the loop bounded again above its first loss
         let (mut exhausted, mut non_monotone) = (0, 0);
         // both readings of Sec 2.5.5: (first loss of boundedness, largest bounded delay)
-        let mut search = |sc: &lacs_scenario::Scenario, opts: &CriticalDelayOptions| {
-            critical_delay(sc, opts).map_or((f64::NAN, f64::NAN), |c| {
+        let mut tally = |found: Result<CriticalDelay, CriticalDelayError>| {
+            found.map_or((f64::NAN, f64::NAN), |c| {
                 exhausted += c.budget_exhausted();
                 non_monotone += usize::from(c.non_monotone);
                 (c.critical_delay_s, c.largest_bounded_delay_s)
@@ -817,14 +820,22 @@ impl Study for Fig2_7 {
         };
         let searches = ks.len() * gammas.len() + gammas.len();
         let mut done = 0;
+        // each bandwidth's row is continued along Γ from its scanned first point, as
+        // `lacs sweep --continuation` does: the first loss of boundedness is what the row reports
         for k in ks {
-            let mut row = Vec::new();
+            let mut row: Vec<f64> = Vec::new();
             for g in gammas {
                 let mut sc = base.clone();
                 sc.controller.gamma = g;
                 sc.controller.a_sp = None;
                 sc.controller.filter = FilterSpec::FirstOrder { bandwidth: k };
-                row.push(search(&sc, &opts).0);
+                let found = match row.last() {
+                    Some(&previous) if previous.is_finite() => {
+                        critical_delay_near(&sc, &opts, previous)
+                    }
+                    _ => critical_delay(&sc, &opts),
+                };
+                row.push(tally(found).0);
                 done += 1;
                 ctx.tick(done, searches);
             }
@@ -857,7 +868,7 @@ impl Study for Fig2_7 {
                 let mut sc = mr_base.clone();
                 sc.controller.gamma = g;
                 sc.controller.a_sp = None;
-                let d = search(&sc, &mr_opts);
+                let d = tally(critical_delay(&sc, &mr_opts));
                 done += 1;
                 ctx.tick(done, searches);
                 d
@@ -878,7 +889,8 @@ impl Study for Fig2_7 {
             LineStyle::Markers,
         ));
         let note = format!(
-            "Γ ∈ {gammas:?}, k ∈ {ks:?}; {exhausted} run(s) exhausted the step budget inside the bound and count as unstable; {non_monotone} search(es) non-monotone (bounded again above the first loss)"
+            "Γ ∈ {gammas:?}, k ∈ {ks:?}; the filtered rows continued along Γ from a scan at Γ = {:e}; {exhausted} run(s) exhausted the step budget inside the bound and count as unstable; {non_monotone} search(es) non-monotone (bounded again above the first loss)",
+            gammas[0]
         );
         const FIRST_LOSS: &str = "d_crit is the first loss of boundedness: the largest delay below which every scanned delay keeps ‖q_a‖∞ < 10";
         const LARGEST_BOUNDED: &str = "d_crit is the text's \"largest value of d for which ‖q_a‖∞ < 10 on [0, 20]\": the upper edge of the highest bounded pocket, above the first loss when the scan is non-monotone";
