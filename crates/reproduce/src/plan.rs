@@ -193,7 +193,7 @@ pub const PLANS: &[Plan] = &[
     Plan {
         id: "fig2.7",
         reduced: "not run (the 20-search ship-arm sweep)",
-        full: "critical delay at Γ = 1e2 … 1e8 for k = 10 … 40 rad/s and the model-reference loop (20 searches)",
+        full: "critical delay at Γ = 1e2 … 1e8 for k = 10 … 40 rad/s (each row continued along Γ from its first point) and the model-reference loop (20 searches)",
         cost_reduced_s: 0.05,
         cost_full_s: 960.0,
         reduced_claims: &[],
