@@ -23,6 +23,7 @@ pub mod chapter4;
 pub mod equations;
 pub mod error;
 pub mod fixed_arm;
+mod generated;
 pub mod inspect;
 mod mount;
 pub mod rover;

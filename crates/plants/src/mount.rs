@@ -49,6 +49,12 @@ struct Scratch {
     muu: Vec<f64>,
     /// Computed torque: right-hand side, then the unactuated accelerations.
     bu: Vec<f64>,
+    /// Generated dynamics: M packed (lower triangle row by row), plant order.
+    packed: Vec<f64>,
+    /// Generated dynamics: M row-major (lower triangle), then its Cholesky factor.
+    mass: Vec<f64>,
+    /// Generated dynamics: h, then τ + Q − h, then q̈ (plant order).
+    force: Vec<f64>,
 }
 
 impl Scratch {
@@ -62,8 +68,22 @@ impl Scratch {
             acc: vec![0.0; n],
             muu: vec![0.0; n * n],
             bu: vec![0.0; n],
+            packed: vec![0.0; n * (n + 1) / 2],
+            mass: vec![0.0; n * n],
+            force: vec![0.0; n],
         }
     }
+}
+
+/// Straight-line M(q) and h(q, q̇) of a plant of fixed structure (code generated from its
+/// energies, see `crate::generated`), in plant coordinate order.
+#[derive(Clone, Debug)]
+pub(crate) struct GeneratedDynamics {
+    /// The values of the generated `hoisted(p)` for the plant's parameters.
+    pub hoisted: Vec<f64>,
+    /// The generated `mass_bias(c, t, q, q̇, m, h)` on slices: M's lower triangle row by row
+    /// into `m`, h into `h`.
+    pub mass_bias: fn(&[f64], f64, &[f64], &[f64], &mut [f64], &mut [f64]),
 }
 
 /// "rad" for revolute coordinates, "m" for prismatic ones.
@@ -155,6 +175,8 @@ pub(crate) struct TreeCore {
     names: Vec<String>,
     units: Vec<&'static str>,
     n_act: usize,
+    /// M and h from generated code instead of the multibody algorithms, if set.
+    generated: Option<GeneratedDynamics>,
     scratch: Mutex<Scratch>,
 }
 
@@ -168,6 +190,7 @@ impl Clone for TreeCore {
             names: self.names.clone(),
             units: self.units.clone(),
             n_act: self.n_act,
+            generated: self.generated.clone(),
             scratch: Mutex::new(Scratch::new(&self.model)),
         }
     }
@@ -195,7 +218,14 @@ impl TreeCore {
             names: order,
             units,
             n_act,
+            generated: None,
         })
+    }
+
+    /// Evaluates M and h by `generated` from now on in [`TreeCore::rhs`] (the multibody model
+    /// stays in use for everything else, and in [`TreeCore::rhs_multibody`]).
+    pub(crate) fn set_generated(&mut self, generated: GeneratedDynamics) {
+        self.generated = Some(generated);
     }
 
     pub(crate) fn name(&self) -> &str {
@@ -246,7 +276,65 @@ impl TreeCore {
     }
 
     /// ẋ = [q̇ | M⁻¹(τ + Q_platform(t, q, q̇) − h)]; NaN on wrong lengths or a singular M.
+    /// M and h come from the generated code if the plant has it, else from the multibody
+    /// algorithms ([`TreeCore::rhs_multibody`]).
     pub(crate) fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        match &self.generated {
+            Some(g) => self.rhs_generated(g, t, x, u, dx),
+            None => self.rhs_multibody(t, x, u, dx),
+        }
+    }
+
+    /// [`TreeCore::rhs`] with M and h from generated code: the platform forces Q from the
+    /// force model (multibody order, permuted), then an n×n Cholesky solve.
+    fn rhs_generated(&self, g: &GeneratedDynamics, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        let n = self.nq();
+        if x.len() != 2 * n || u.len() != self.n_act || dx.len() != 2 * n {
+            dx.fill(f64::NAN);
+            return;
+        }
+        let mut guard = lock(&self.scratch);
+        let Scratch {
+            q,
+            qd,
+            tau,
+            packed,
+            mass,
+            force,
+            ..
+        } = &mut *guard;
+        for (i, &m) in self.to_model.iter().enumerate() {
+            q[m] = x[i];
+            qd[m] = x[n + i];
+            tau[m] = 0.0;
+        }
+        for (k, &uk) in u.iter().enumerate() {
+            tau[self.to_model[k]] = uk;
+        }
+        if self.forces.add_to(t, q, qd, tau).is_err() {
+            dx.fill(f64::NAN);
+            return;
+        }
+        (g.mass_bias)(&g.hoisted, t, &x[..n], &x[n..], packed, force);
+        for (i, &m) in self.to_model.iter().enumerate() {
+            force[i] = tau[m] - force[i];
+        }
+        for i in 0..n {
+            let row = i * (i + 1) / 2;
+            mass[i * n..i * n + i + 1].copy_from_slice(&packed[row..row + i + 1]);
+        }
+        if !cholesky(mass, n) {
+            dx.fill(f64::NAN);
+            return;
+        }
+        cholesky_solve(mass, n, force);
+        dx[..n].copy_from_slice(&x[n..]);
+        dx[n..].copy_from_slice(force);
+    }
+
+    /// [`TreeCore::rhs`] by the multibody algorithms (CRBA, RNEA and a sparse Lᵀ L solve),
+    /// whatever the plant's generated code.
+    pub(crate) fn rhs_multibody(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
         let n = self.nq();
         if x.len() != 2 * n || u.len() != self.n_act || dx.len() != 2 * n {
             dx.fill(f64::NAN);
@@ -298,6 +386,7 @@ impl TreeCore {
             acc,
             muu,
             bu,
+            ..
         } = &mut *guard;
         for (i, &m) in self.to_model.iter().enumerate() {
             q[m] = x[i];

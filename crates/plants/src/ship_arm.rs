@@ -51,7 +51,8 @@ use lacs_multibody::Model;
 
 use crate::error::{PlantError, non_negative};
 use crate::inspect::{Energy, Inspection};
-use crate::mount::{ArmMount, TreeCore, ship_base};
+use crate::generated::ship_arm as generated;
+use crate::mount::{ArmMount, GeneratedDynamics, TreeCore, ship_base};
 pub use crate::ship_arms::{ArmParams, ShipParams};
 use crate::ship_arms::{arm_model, arm_order};
 
@@ -110,8 +111,28 @@ impl ShipArm {
             prefix: String::new(),
             d_a: params.arm.d_a,
         };
-        let core = ship_base("ship-arm".to_owned(), &[mount], &params.ship, params.g)?;
+        let mut core = ship_base("ship-arm".to_owned(), &[mount], &params.ship, params.g)?;
+        core.set_generated(GeneratedDynamics {
+            hoisted: generated::hoisted(&generated_parameters(&params)).to_vec(),
+            mass_bias: |c, t, q, qd, m, h| {
+                generated::mass_bias(
+                    c.try_into().expect("the hoisted values of the generated code"),
+                    t,
+                    q.try_into().expect("six coordinates"),
+                    qd.try_into().expect("six rates"),
+                    m.try_into().expect("the packed lower triangle of M"),
+                    h.try_into().expect("six entries of h"),
+                );
+            },
+        });
         Ok(Self { core, params })
+    }
+
+    /// The right-hand side by the multibody algorithms (CRBA, RNEA and a sparse Lᵀ L solve)
+    /// instead of the generated M(q), h(q, q̇) that [`Plant::rhs`](crate::Plant::rhs) uses: the
+    /// reference the generated code is tested and benchmarked against.
+    pub fn rhs_multibody(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        self.core.rhs_multibody(t, x, u, dx);
     }
 
     /// The parameters the plant was built with.
@@ -147,6 +168,25 @@ impl ShipArm {
     pub fn energy(&self, x: &[f64]) -> Result<Energy, PlantError> {
         self.core.energy(x)
     }
+}
+
+/// The generated code's parameters `p` (in the order of its `PARAMETERS`) from the plant's.
+fn generated_parameters(params: &ShipArmParams) -> [f64; generated::PARAMETERS.len()] {
+    let (a, s) = (&params.arm, &params.ship);
+    generated::PARAMETERS.map(|name| match name {
+        "l1" => a.l1,
+        "l2" => a.l2,
+        "r1" => a.r1,
+        "r2" => a.r2,
+        "m1" => a.m1,
+        "m2" => a.m2,
+        "m_e" => a.m_e,
+        "d_a" => a.d_a,
+        "m_ship" => s.mass,
+        "j_ship" => s.roll_inertia,
+        "g" => params.g,
+        other => unreachable!("the generated ship arm has no parameter `{other}`"),
+    })
 }
 
 crate::mount::plant_via_core!(ShipArm);

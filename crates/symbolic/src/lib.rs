@@ -46,6 +46,7 @@
 //! in 1.3–1.8 ms to an 1181-instruction tape evaluated in 1.3–1.8 µs per right-hand side, 1.5–1.7×
 //! the hand-written multibody plant (see `lacs_plants::equations`).
 
+pub mod codegen;
 pub mod diff;
 pub mod error;
 pub mod graph;

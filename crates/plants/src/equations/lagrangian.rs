@@ -72,137 +72,193 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
+/// How [`derive`] treats the spec's parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Parameters {
+    /// Folded in as constants (a plant for these values).
+    Constants,
+    /// Input variables 1 + 2n + k, in the spec's order (code for any values).
+    Variables,
+}
+
+/// The Euler–Lagrange equations of a spec as nodes of one expression DAG (see the module docs).
+pub(crate) struct Derived {
+    /// The DAG; variable 0 is t, 1..=n the coordinates, n+1..=2n their rates, then (with
+    /// [`Parameters::Variables`]) the parameters.
+    pub graph: lacs_symbolic::Graph,
+    /// M, lower triangle row by row (entry (i, j), j ≤ i, at i(i+1)/2 + j).
+    pub mass: Vec<Id>,
+    /// h(q, q̇), per coordinate.
+    pub bias: Vec<Id>,
+    /// Q(t, q, q̇), per coordinate (the constant 0 where the spec gives none).
+    pub forces: Vec<Id>,
+    /// T.
+    pub kinetic: Id,
+    /// U.
+    pub potential: Id,
+    /// State indices of the actuated coordinates, in control-input order.
+    pub actuated: Vec<usize>,
+    /// The other coordinates, ascending.
+    pub unactuated: Vec<usize>,
+}
+
+/// Parses and checks the spec and derives M, h and Q symbolically.
+pub(crate) fn derive(spec: &LagrangianSpec, params: Parameters) -> Result<Derived, EquationError> {
+    let n = spec.coordinates.len();
+    if n == 0 {
+        return Err(EquationError::invalid(
+            "coordinates",
+            0,
+            "at least one coordinate is needed",
+        ));
+    }
+    let var = |k: usize| u32::try_from(k).expect("fewer than 2^32 variables");
+    let mut b = Builder::new();
+    b.variable("t", "t", 0)?;
+    let mut seeds = vec![(0, b.graph.constant(1.0))];
+    let mut rates = Vec::with_capacity(n);
+    for (k, q) in spec.coordinates.iter().enumerate() {
+        let field = format!("coordinates[{k}]");
+        b.variable(&field, q, var(1 + k))?;
+        let rate = format!("{q}_dot");
+        let qd = b.variable(&field, &rate, var(1 + n + k))?;
+        seeds.push((var(1 + k), qd));
+        rates.push((var(1 + n + k), rate));
+    }
+    let index_of = |name: &str| spec.coordinates.iter().position(|c| c == name);
+    let mut actuated = Vec::with_capacity(spec.actuated.len());
+    for (k, a) in spec.actuated.iter().enumerate() {
+        let field = format!("actuated[{k}]");
+        let Some(i) = index_of(a) else {
+            return Err(EquationError::invalid(
+                field,
+                a.len(),
+                format!(
+                    "`{a}` is not a coordinate ({})",
+                    spec.coordinates.join(", ")
+                ),
+            ));
+        };
+        if actuated.contains(&i) {
+            return Err(EquationError::invalid(
+                field,
+                a.len(),
+                format!("`{a}` is listed twice"),
+            ));
+        }
+        actuated.push(i);
+    }
+    let unactuated: Vec<usize> = (0..n).filter(|i| !actuated.contains(i)).collect();
+    match params {
+        Parameters::Constants => b.parameters(&spec.parameters)?,
+        Parameters::Variables => {
+            for (k, (name, _)) in spec.parameters.iter().enumerate() {
+                b.variable(&format!("parameters.{name}"), name, var(1 + 2 * n + k))?;
+            }
+        }
+    }
+    b.time_derivative(TimeDerivative { seeds, rates });
+    b.definitions(&spec.definitions)?;
+    let t_kin = b.expr("kinetic", &spec.kinetic)?;
+    let u_pot = b.expr("potential", &spec.potential)?;
+    let velocity = |v: u32| {
+        (v as usize > n && v as usize <= 2 * n).then(|| format!("{}_dot", spec.coordinates[v as usize - n - 1]))
+    };
+    if let Some(v) = b.graph.variables(&[u_pot]).into_iter().find_map(velocity) {
+        return Err(EquationError::invalid(
+            "potential",
+            spec.potential.len(),
+            format!("the potential energy depends on the velocity `{v}`"),
+        ));
+    }
+    let zero = b.graph.constant(0.0);
+    let mut q_force = vec![zero; n];
+    for (name, src) in &spec.forces {
+        let field = format!("forces.{name}");
+        let Some(i) = index_of(name) else {
+            return Err(EquationError::invalid(
+                field,
+                src.len(),
+                format!(
+                    "`{name}` is not a coordinate ({})",
+                    spec.coordinates.join(", ")
+                ),
+            ));
+        };
+        if q_force[i] != zero {
+            return Err(EquationError::invalid(
+                field,
+                src.len(),
+                format!("a second force on `{name}`"),
+            ));
+        }
+        q_force[i] = b.expr(&field, src)?;
+    }
+    let time_derivative = {
+        let one = b.graph.constant(1.0);
+        let mut s = vec![(0, one)];
+        s.extend((0..n).map(|k| (var(1 + k), b.graph.var(var(1 + n + k)))));
+        s
+    };
+    let g = &mut b.graph;
+    let p: Vec<Id> = (0..n)
+        .map(|j| g.derivative(t_kin, var(1 + n + j)))
+        .collect();
+    let mut mass = Vec::with_capacity(n * (n + 1) / 2);
+    for i in 0..n {
+        for (j, &pj) in p.iter().enumerate().take(i + 1) {
+            let mij = g.derivative(pj, var(1 + n + i));
+            if let Some(v) = g.variables(&[mij]).into_iter().find_map(velocity) {
+                let (qi, qj) = (&spec.coordinates[i], &spec.coordinates[j]);
+                return Err(EquationError::NotQuadratic {
+                    field: "kinetic".into(),
+                    offset: 0,
+                    len: spec.kinetic.len(),
+                    message: format!(
+                        "M[{i}][{j}] = ∂²T/∂{qi}_dot∂{qj}_dot depends on `{v}`: the kinetic \
+                         energy must be quadratic in the velocities"
+                    ),
+                });
+            }
+            mass.push(mij);
+        }
+    }
+    let mut bias = Vec::with_capacity(n);
+    for (j, &pj) in p.iter().enumerate() {
+        // h_j = d/dt(∂T/∂q̇_j) without the q̈ terms, − ∂T/∂q_j + ∂U/∂q_j
+        let dp = g.directional(pj, &time_derivative);
+        let dt_q = g.derivative(t_kin, var(1 + j));
+        let du_q = g.derivative(u_pot, var(1 + j));
+        let a = g.sub(dp, dt_q);
+        bias.push(g.add(a, du_q));
+    }
+    Ok(Derived {
+        graph: b.graph,
+        mass,
+        bias,
+        forces: q_force,
+        kinetic: t_kin,
+        potential: u_pot,
+        actuated,
+        unactuated,
+    })
+}
+
 impl LagrangianPlant {
     /// Parses, checks and differentiates the spec, and compiles the plant.
     pub fn new(spec: &LagrangianSpec) -> Result<Self, EquationError> {
+        let d = derive(spec, Parameters::Constants)?;
         let n = spec.coordinates.len();
-        if n == 0 {
-            return Err(EquationError::invalid(
-                "coordinates",
-                0,
-                "at least one coordinate is needed",
-            ));
-        }
-        let var = |k: usize| u32::try_from(k).expect("fewer than 2^32 variables");
-        let mut b = Builder::new();
-        b.variable("t", "t", 0)?;
-        let mut seeds = vec![(0, b.graph.constant(1.0))];
-        let mut rates = Vec::with_capacity(n);
-        for (k, q) in spec.coordinates.iter().enumerate() {
-            let field = format!("coordinates[{k}]");
-            b.variable(&field, q, var(1 + k))?;
-            let rate = format!("{q}_dot");
-            let qd = b.variable(&field, &rate, var(1 + n + k))?;
-            seeds.push((var(1 + k), qd));
-            rates.push((var(1 + n + k), rate));
-        }
-        let index_of = |name: &str| spec.coordinates.iter().position(|c| c == name);
-        let mut actuated = Vec::with_capacity(spec.actuated.len());
-        for (k, a) in spec.actuated.iter().enumerate() {
-            let field = format!("actuated[{k}]");
-            let Some(i) = index_of(a) else {
-                return Err(EquationError::invalid(
-                    field,
-                    a.len(),
-                    format!(
-                        "`{a}` is not a coordinate ({})",
-                        spec.coordinates.join(", ")
-                    ),
-                ));
-            };
-            if actuated.contains(&i) {
-                return Err(EquationError::invalid(
-                    field,
-                    a.len(),
-                    format!("`{a}` is listed twice"),
-                ));
-            }
-            actuated.push(i);
-        }
-        let unactuated: Vec<usize> = (0..n).filter(|i| !actuated.contains(i)).collect();
-        b.parameters(&spec.parameters)?;
-        b.time_derivative(TimeDerivative { seeds, rates });
-        b.definitions(&spec.definitions)?;
-        let t_kin = b.expr("kinetic", &spec.kinetic)?;
-        let u_pot = b.expr("potential", &spec.potential)?;
-        let velocity = |v: u32| {
-            (v as usize > n).then(|| format!("{}_dot", spec.coordinates[v as usize - n - 1]))
-        };
-        if let Some(v) = b.graph.variables(&[u_pot]).into_iter().find_map(velocity) {
-            return Err(EquationError::invalid(
-                "potential",
-                spec.potential.len(),
-                format!("the potential energy depends on the velocity `{v}`"),
-            ));
-        }
-        let zero = b.graph.constant(0.0);
-        let mut q_force = vec![zero; n];
-        for (name, src) in &spec.forces {
-            let field = format!("forces.{name}");
-            let Some(i) = index_of(name) else {
-                return Err(EquationError::invalid(
-                    field,
-                    src.len(),
-                    format!(
-                        "`{name}` is not a coordinate ({})",
-                        spec.coordinates.join(", ")
-                    ),
-                ));
-            };
-            if q_force[i] != zero {
-                return Err(EquationError::invalid(
-                    field,
-                    src.len(),
-                    format!("a second force on `{name}`"),
-                ));
-            }
-            q_force[i] = b.expr(&field, src)?;
-        }
-        let time_derivative = {
-            let one = b.graph.constant(1.0);
-            let mut s = vec![(0, one)];
-            s.extend((0..n).map(|k| (var(1 + k), b.graph.var(var(1 + n + k)))));
-            s
-        };
-        let g = &mut b.graph;
-        let p: Vec<Id> = (0..n)
-            .map(|j| g.derivative(t_kin, var(1 + n + j)))
-            .collect();
-        let mut outputs = Vec::with_capacity(n * (n + 1) / 2 + 2 * n);
-        for i in 0..n {
-            for (j, &pj) in p.iter().enumerate().take(i + 1) {
-                let mij = g.derivative(pj, var(1 + n + i));
-                if let Some(v) = g.variables(&[mij]).into_iter().find_map(velocity) {
-                    let (qi, qj) = (&spec.coordinates[i], &spec.coordinates[j]);
-                    return Err(EquationError::NotQuadratic {
-                        field: "kinetic".into(),
-                        offset: 0,
-                        len: spec.kinetic.len(),
-                        message: format!(
-                            "M[{i}][{j}] = ∂²T/∂{qi}_dot∂{qj}_dot depends on `{v}`: the kinetic \
-                             energy must be quadratic in the velocities"
-                        ),
-                    });
-                }
-                outputs.push(mij);
-            }
-        }
-        for (j, &pj) in p.iter().enumerate() {
-            // h_j = d/dt(∂T/∂q̇_j) without the q̈ terms, − ∂T/∂q_j + ∂U/∂q_j
-            let dp = g.directional(pj, &time_derivative);
-            let dt_q = g.derivative(t_kin, var(1 + j));
-            let du_q = g.derivative(u_pot, var(1 + j));
-            let a = g.sub(dp, dt_q);
-            outputs.push(g.add(a, du_q));
-        }
-        outputs.extend_from_slice(&q_force);
-        let dynamics = Tape::compile(g, &outputs, 1 + 2 * n);
-        let energies = Tape::compile(g, &[t_kin, u_pot], 1 + 2 * n);
+        let mut outputs = d.mass.clone();
+        outputs.extend_from_slice(&d.bias);
+        outputs.extend_from_slice(&d.forces);
+        let dynamics = Tape::compile(&d.graph, &outputs, 1 + 2 * n);
+        let energies = Tape::compile(&d.graph, &[d.kinetic, d.potential], 1 + 2 * n);
         Ok(Self {
             name: spec.name.clone(),
             coordinates: spec.coordinates.clone(),
-            actuated,
-            unactuated,
+            actuated: d.actuated,
+            unactuated: d.unactuated,
             scratch: Mutex::new(Self::new_scratch(&dynamics, n)),
             dynamics,
             energies,

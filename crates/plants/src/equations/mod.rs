@@ -22,6 +22,7 @@
 //! 1.3–1.8 ms, once per run. The target was 3× the hand-written right-hand side.
 
 mod build;
+pub mod codegen;
 pub mod error;
 pub mod lagrangian;
 pub mod spec;
