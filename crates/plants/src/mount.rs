@@ -49,11 +49,7 @@ struct Scratch {
     muu: Vec<f64>,
     /// Computed torque: right-hand side, then the unactuated accelerations.
     bu: Vec<f64>,
-    /// Generated dynamics: M packed (lower triangle row by row), plant order.
-    packed: Vec<f64>,
-    /// Generated dynamics: M row-major (lower triangle), then its Cholesky factor.
-    mass: Vec<f64>,
-    /// Generated dynamics: h, then τ + Q − h, then q̈ (plant order).
+    /// Generated dynamics: τ + Q, then q̈ (plant order).
     force: Vec<f64>,
 }
 
@@ -68,22 +64,20 @@ impl Scratch {
             acc: vec![0.0; n],
             muu: vec![0.0; n * n],
             bu: vec![0.0; n],
-            packed: vec![0.0; n * (n + 1) / 2],
-            mass: vec![0.0; n * n],
             force: vec![0.0; n],
         }
     }
 }
 
-/// Straight-line M(q) and h(q, q̇) of a plant of fixed structure (code generated from its
-/// energies, see `crate::generated`), in plant coordinate order.
+/// Forward dynamics of a plant of fixed structure from generated straight-line M(q) and
+/// h(q, q̇) (see `crate::generated`), in plant coordinate order.
 #[derive(Clone, Debug)]
 pub(crate) struct GeneratedDynamics {
     /// The values of the generated `hoisted(p)` for the plant's parameters.
     pub hoisted: Vec<f64>,
-    /// The generated `mass_bias(c, t, q, q̇, m, h)` on slices: M's lower triangle row by row
-    /// into `m`, h into `h`.
-    pub mass_bias: fn(&[f64], f64, &[f64], &[f64], &mut [f64], &mut [f64]),
+    /// `accelerations(c, t, q, q̇, f)`: on entry f = τ + Q, on return q̈ = M⁻¹(f − h); false
+    /// if M is not positive definite.
+    pub accelerations: fn(&[f64], f64, &[f64], &[f64], &mut [f64]) -> bool,
 }
 
 /// "rad" for revolute coordinates, "m" for prismatic ones.
@@ -286,7 +280,7 @@ impl TreeCore {
     }
 
     /// [`TreeCore::rhs`] with M and h from generated code: the platform forces Q from the
-    /// force model (multibody order, permuted), then an n×n Cholesky solve.
+    /// force model (multibody order, permuted), then the generated accelerations.
     fn rhs_generated(&self, g: &GeneratedDynamics, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
         let n = self.nq();
         if x.len() != 2 * n || u.len() != self.n_act || dx.len() != 2 * n {
@@ -295,13 +289,7 @@ impl TreeCore {
         }
         let mut guard = lock(&self.scratch);
         let Scratch {
-            q,
-            qd,
-            tau,
-            packed,
-            mass,
-            force,
-            ..
+            q, qd, tau, force, ..
         } = &mut *guard;
         for (i, &m) in self.to_model.iter().enumerate() {
             q[m] = x[i];
@@ -315,19 +303,13 @@ impl TreeCore {
             dx.fill(f64::NAN);
             return;
         }
-        (g.mass_bias)(&g.hoisted, t, &x[..n], &x[n..], packed, force);
-        for (i, &m) in self.to_model.iter().enumerate() {
-            force[i] = tau[m] - force[i];
+        for (f, &m) in force.iter_mut().zip(&self.to_model) {
+            *f = tau[m];
         }
-        for i in 0..n {
-            let row = i * (i + 1) / 2;
-            mass[i * n..i * n + i + 1].copy_from_slice(&packed[row..row + i + 1]);
-        }
-        if !cholesky(mass, n) {
+        if !(g.accelerations)(&g.hoisted, t, &x[..n], &x[n..], force) {
             dx.fill(f64::NAN);
             return;
         }
-        cholesky_solve(mass, n, force);
         dx[..n].copy_from_slice(&x[n..]);
         dx[n..].copy_from_slice(force);
     }

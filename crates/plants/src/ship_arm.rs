@@ -114,15 +114,21 @@ impl ShipArm {
         let mut core = ship_base("ship-arm".to_owned(), &[mount], &params.ship, params.g)?;
         core.set_generated(GeneratedDynamics {
             hoisted: generated::hoisted(&generated_parameters(&params)).to_vec(),
-            mass_bias: |c, t, q, qd, m, h| {
+            accelerations: |c, t, q, qd, f| {
+                let (mut m, mut h) = ([0.0; 21], [0.0; generated::N]);
                 generated::mass_bias(
                     c.try_into().expect("the hoisted values of the generated code"),
                     t,
                     q.try_into().expect("six coordinates"),
                     qd.try_into().expect("six rates"),
-                    m.try_into().expect("the packed lower triangle of M"),
-                    h.try_into().expect("six entries of h"),
+                    &mut m,
+                    &mut h,
                 );
+                let f: &mut [f64; generated::N] = f.try_into().expect("six forces");
+                for (fi, hi) in f.iter_mut().zip(h) {
+                    *fi -= hi;
+                }
+                generated::solve(&m, f)
             },
         });
         Ok(Self { core, params })

@@ -285,9 +285,9 @@ impl ClosedLoop {
         yd: &mut [f64],
         yd_dot: &mut [f64],
     ) {
-        config.reference.value(t, yd);
         match measurement {
             Measurement::Direct { dim } => {
+                config.reference.value(t, yd);
                 r.copy_from_slice(&x[..*dim]);
                 if let Some(n) = &config.noise {
                     for (i, ri) in r.iter_mut().enumerate() {
@@ -296,7 +296,7 @@ impl ClosedLoop {
                 }
             }
             Measurement::Lagrangian { channels } => {
-                config.reference.derivative(t, yd_dot);
+                config.reference.value_and_derivative(t, yd, yd_dot);
                 for (i, ch) in channels.iter().enumerate() {
                     let noise = config.noise.as_ref().map_or(0.0, |n| n.sample(t, i));
                     r[i] = match *ch {

@@ -112,6 +112,23 @@ impl Signal {
         }
     }
 
+    /// (y_d(t), dy_d/dt (t)) at once, equal to ([`Signal::value`], [`Signal::derivative`]) bit
+    /// for bit: a sine's sin and cos of one argument come from one `sincos` call.
+    pub fn value_and_derivative(&self, t: f64) -> (f64, f64) {
+        match *self {
+            Signal::Sine {
+                amplitude,
+                freq,
+                phase,
+                offset,
+            } => {
+                let (sn, cs) = (freq * t + phase).sin_cos();
+                (offset + amplitude * sn, amplitude * freq * cs)
+            }
+            _ => (self.value(t), self.derivative(t)),
+        }
+    }
+
     /// d²y_d/dt² (t), the feedforward acceleration of computed torque.
     pub fn second_derivative(&self, t: f64) -> f64 {
         match *self {
@@ -179,6 +196,14 @@ impl Reference {
         }
     }
 
+    /// y_d(t) into `value` and ẏ_d(t) into `derivative`, as [`Reference::value`] and
+    /// [`Reference::derivative`] give them, in one pass ([`Signal::value_and_derivative`]).
+    pub fn value_and_derivative(&self, t: f64, value: &mut [f64], derivative: &mut [f64]) {
+        for ((v, d), s) in value.iter_mut().zip(derivative.iter_mut()).zip(&self.channels) {
+            (*v, *d) = s.value_and_derivative(t);
+        }
+    }
+
     /// ÿ_d(t) into `out`.
     pub fn second_derivative(&self, t: f64, out: &mut [f64]) {
         for (o, s) in out.iter_mut().zip(&self.channels) {
@@ -190,6 +215,35 @@ impl Reference {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn value_and_derivative_equal_the_separate_calls_bit_for_bit() {
+        let sigs = [
+            Signal::Sine {
+                amplitude: 1.5,
+                freq: 0.4,
+                phase: 0.3,
+                offset: 0.2,
+            },
+            Signal::GrowingSine {
+                amplitude: 5.0,
+                rate: 0.2,
+                freq: 2.0,
+            },
+            Signal::Ramp {
+                slope: 0.5,
+                offset: 1.0,
+            },
+        ];
+        for s in &sigs {
+            for k in 0..20_000 {
+                let t = 0.001_234_5 * f64::from(k);
+                let (v, d) = s.value_and_derivative(t);
+                assert_eq!(v.to_bits(), s.value(t).to_bits(), "{s:?} at {t}");
+                assert_eq!(d.to_bits(), s.derivative(t).to_bits(), "{s:?} at {t}");
+            }
+        }
+    }
 
     #[test]
     fn derivatives_match_central_differences() {

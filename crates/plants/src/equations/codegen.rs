@@ -18,8 +18,9 @@ use super::spec::LagrangianSpec;
 ///
 /// `header` is written first, as `//!` lines (the module's documentation). The module defines
 /// `N` (coordinates), `PARAMETERS` (their names, the order of `p`), `N_HOISTED`,
-/// `hoisted(p) -> [f64; N_HOISTED]` and `mass_bias(c, t, q, qd, m, h)`, which writes M's lower
-/// triangle row by row into `m` (entry (i, j), j ≤ i, at i(i+1)/2 + j) and h into `h`.
+/// `hoisted(p) -> [f64; N_HOISTED]`, `mass_bias(c, t, q, qd, m, h)`, which writes M's lower
+/// triangle row by row into `m` (entry (i, j), j ≤ i, at i(i+1)/2 + j) and h into `h`, and
+/// `solve(m, b) -> bool`, a Cholesky solve M x = b (b ← x) unrolled for M's zero pattern.
 ///
 /// # Errors
 /// The spec's own errors ([`EquationError`], as for [`super::LagrangianPlant::new`]).
@@ -110,5 +111,73 @@ pub fn rust_source(spec: &LagrangianSpec, header: &str) -> Result<String, Equati
         }
     }
     line("}");
+    let zero: Vec<bool> = code.outputs[..nm]
+        .iter()
+        .map(|o| o == "0.0_f64")
+        .collect();
+    for l in cholesky_solve(n, &zero) {
+        line(&l);
+    }
     Ok(s)
+}
+
+/// Straight-line `solve(m, b) -> bool`: the Cholesky factorisation M = L Lᵀ of the packed lower
+/// triangle `m` and the solve L Lᵀ x = b in place, skipping the entries of L that are zero
+/// whatever q (`zero[k]`: packed entry k of M is the constant 0, and no fill-in reaches it).
+/// The operations are those of a textbook column Cholesky in the order of its loops.
+fn cholesky_solve(n: usize, zero: &[bool]) -> Vec<String> {
+    let at = |i: usize, j: usize| i * (i + 1) / 2 + j;
+    // Structural non-zeros of L.
+    let mut nz = vec![vec![false; n]; n];
+    for j in 0..n {
+        for i in j..n {
+            nz[i][j] = !zero[at(i, j)] || (0..j).any(|p| nz[i][p] && nz[j][p]);
+        }
+    }
+    let mut out = vec![
+        String::new(),
+        "/// Factorises M = L Lᵀ (the packed lower triangle `m` from [`mass_bias`]) and solves".into(),
+        "/// L Lᵀ x = b in place (b ← x), skipping the entries of L that are always zero; false if M"
+            .into(),
+        "/// is not positive definite.".into(),
+        format!("pub fn solve(m: &[f64; {}], b: &mut [f64; N]) -> bool {{", n * (n + 1) / 2),
+    ];
+    for j in 0..n {
+        let mut d = format!("m[{}]", at(j, j));
+        for p in (0..j).filter(|&p| nz[j][p]) {
+            d = format!("{d} - l{j}_{p} * l{j}_{p}");
+        }
+        out.push(format!("    let d{j} = {d};"));
+        out.push(format!("    if !(d{j} > 0.0 && d{j}.is_finite()) {{"));
+        out.push("        return false;".into());
+        out.push("    }".into());
+        out.push(format!("    let l{j}_{j} = d{j}.sqrt();"));
+        for i in j + 1..n {
+            if !nz[i][j] {
+                continue;
+            }
+            let mut v = format!("m[{}]", at(i, j));
+            for p in (0..j).filter(|&p| nz[i][p] && nz[j][p]) {
+                v = format!("{v} - l{i}_{p} * l{j}_{p}");
+            }
+            out.push(format!("    let l{i}_{j} = ({v}) / l{j}_{j};"));
+        }
+    }
+    for i in 0..n {
+        let mut v = format!("b[{i}]");
+        for p in (0..i).filter(|&p| nz[i][p]) {
+            v = format!("{v} - l{i}_{p} * b[{p}]");
+        }
+        out.push(format!("    b[{i}] = ({v}) / l{i}_{i};"));
+    }
+    for i in (0..n).rev() {
+        let mut v = format!("b[{i}]");
+        for p in (i + 1..n).filter(|&p| nz[p][i]) {
+            v = format!("{v} - l{p}_{i} * b[{p}]");
+        }
+        out.push(format!("    b[{i}] = ({v}) / l{i}_{i};"));
+    }
+    out.push("    true".into());
+    out.push("}".into());
+    out
 }

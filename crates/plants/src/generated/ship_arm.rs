@@ -1323,3 +1323,67 @@ pub fn mass_bias(
     h[4] = v1584;
     h[5] = v1591;
 }
+
+/// Factorises M = L Lᵀ (the packed lower triangle `m` from [`mass_bias`]) and solves
+/// L Lᵀ x = b in place (b ← x), skipping the entries of L that are always zero; false if M
+/// is not positive definite.
+pub fn solve(m: &[f64; 21], b: &mut [f64; N]) -> bool {
+    let d0 = m[0];
+    if !(d0 > 0.0 && d0.is_finite()) {
+        return false;
+    }
+    let l0_0 = d0.sqrt();
+    let l1_0 = (m[1]) / l0_0;
+    let l2_0 = (m[3]) / l0_0;
+    let l3_0 = (m[6]) / l0_0;
+    let l4_0 = (m[10]) / l0_0;
+    let l5_0 = (m[15]) / l0_0;
+    let d1 = m[2] - l1_0 * l1_0;
+    if !(d1 > 0.0 && d1.is_finite()) {
+        return false;
+    }
+    let l1_1 = d1.sqrt();
+    let l2_1 = (m[4] - l2_0 * l1_0) / l1_1;
+    let l3_1 = (m[7] - l3_0 * l1_0) / l1_1;
+    let l4_1 = (m[11] - l4_0 * l1_0) / l1_1;
+    let l5_1 = (m[16] - l5_0 * l1_0) / l1_1;
+    let d2 = m[5] - l2_0 * l2_0 - l2_1 * l2_1;
+    if !(d2 > 0.0 && d2.is_finite()) {
+        return false;
+    }
+    let l2_2 = d2.sqrt();
+    let l3_2 = (m[8] - l3_0 * l2_0 - l3_1 * l2_1) / l2_2;
+    let l4_2 = (m[12] - l4_0 * l2_0 - l4_1 * l2_1) / l2_2;
+    let l5_2 = (m[17] - l5_0 * l2_0 - l5_1 * l2_1) / l2_2;
+    let d3 = m[9] - l3_0 * l3_0 - l3_1 * l3_1 - l3_2 * l3_2;
+    if !(d3 > 0.0 && d3.is_finite()) {
+        return false;
+    }
+    let l3_3 = d3.sqrt();
+    let l4_3 = (m[13] - l4_0 * l3_0 - l4_1 * l3_1 - l4_2 * l3_2) / l3_3;
+    let l5_3 = (m[18] - l5_0 * l3_0 - l5_1 * l3_1 - l5_2 * l3_2) / l3_3;
+    let d4 = m[14] - l4_0 * l4_0 - l4_1 * l4_1 - l4_2 * l4_2 - l4_3 * l4_3;
+    if !(d4 > 0.0 && d4.is_finite()) {
+        return false;
+    }
+    let l4_4 = d4.sqrt();
+    let l5_4 = (m[19] - l5_0 * l4_0 - l5_1 * l4_1 - l5_2 * l4_2 - l5_3 * l4_3) / l4_4;
+    let d5 = m[20] - l5_0 * l5_0 - l5_1 * l5_1 - l5_2 * l5_2 - l5_3 * l5_3 - l5_4 * l5_4;
+    if !(d5 > 0.0 && d5.is_finite()) {
+        return false;
+    }
+    let l5_5 = d5.sqrt();
+    b[0] = (b[0]) / l0_0;
+    b[1] = (b[1] - l1_0 * b[0]) / l1_1;
+    b[2] = (b[2] - l2_0 * b[0] - l2_1 * b[1]) / l2_2;
+    b[3] = (b[3] - l3_0 * b[0] - l3_1 * b[1] - l3_2 * b[2]) / l3_3;
+    b[4] = (b[4] - l4_0 * b[0] - l4_1 * b[1] - l4_2 * b[2] - l4_3 * b[3]) / l4_4;
+    b[5] = (b[5] - l5_0 * b[0] - l5_1 * b[1] - l5_2 * b[2] - l5_3 * b[3] - l5_4 * b[4]) / l5_5;
+    b[5] = (b[5]) / l5_5;
+    b[4] = (b[4] - l5_4 * b[5]) / l4_4;
+    b[3] = (b[3] - l4_3 * b[4] - l5_3 * b[5]) / l3_3;
+    b[2] = (b[2] - l3_2 * b[3] - l4_2 * b[4] - l5_2 * b[5]) / l2_2;
+    b[1] = (b[1] - l2_1 * b[2] - l3_1 * b[3] - l4_1 * b[4] - l5_1 * b[5]) / l1_1;
+    b[0] = (b[0] - l1_0 * b[1] - l2_0 * b[2] - l3_0 * b[3] - l4_0 * b[4] - l5_0 * b[5]) / l0_0;
+    true
+}
