@@ -1,19 +1,25 @@
 //! Every preset keeps its behaviour: `lacs run <preset>` writes the same trajectory.csv (byte for
-//! byte, by FNV-1a hash and length) and the same metrics and integrator step counts as recorded
-//! in `data/preset_golden.json`. The single-robot presets run over their own horizons; the
-//! network presets over their first 2 s (their full runs take minutes).
+//! byte, by FNV-1a hash and length) and the same metrics and integrator step counts as recorded in
+//! `data/preset_golden.json`. The single-robot presets run over their own horizons; the network
+//! presets over their first 2 s (their full runs take minutes).
 //!
-//! The golden file was written from the outputs of the scenario reader and run path that
-//! preceded the plant catalog; a change that moves a number here changes what a preset does.
-//! When network runs took the single-robot metrics shape, their entries' `max_abs_u` (a list,
-//! one per control input, `arm1_u1` … `arm4_u3`) and `final_time_s` were derived from the
-//! recorded trajectory.csv (whose bytes the fingerprint pins): the largest |u| of each `arm_u`
-//! column, whose maximum is the scalar recorded before, and the last sample time. When the
-//! column names took their units (`y1` → `y1_rad`), every entry's fingerprint and length were
-//! rewritten with the data rows checked byte-identical to the runs before; when the consensus
-//! and leader presets moved to k = 2π·20 rad/s (the reading under which they reach their
-//! horizon), their entries were recorded anew. When the zero-pre-history consensus prediction
-//! joined the network metrics, its key was added to their entries, every other value unchanged.
+//! The golden file was written from the outputs of the scenario reader and run path that preceded
+//! the plant catalog; a change that moves a number here changes what a preset does. When network
+//! runs took the single-robot metrics shape, their entries' `max_abs_u` (a list, one per control
+//! input, `arm1_u1` … `arm4_u3`) and `final_time_s` were derived from the recorded trajectory.csv
+//! (whose bytes the fingerprint pins): the largest |u| of each `arm_u` column, whose maximum is the
+//! scalar recorded before, and the last sample time. When the column names took their units (`y1` →
+//! `y1_rad`), every entry's fingerprint and length were rewritten with the data rows checked
+//! byte-identical to the runs before; when the consensus and leader presets moved to k = 2π·20
+//! rad/s (the reading under which they reach their horizon), their entries were recorded anew. When
+//! the zero-pre-history consensus prediction joined the network metrics, its key was added to their
+//! entries, every other value unchanged. When the ship arm's M(q) and h(q, q̇) moved to generated
+//! straight-line code (same equations, other rounding), the three ship-arm entries were recorded
+//! anew: ship-step's metrics moved by ≤ 4e-5 relative and ship-sine-delay-noise's by ≤ 3e-7 (its
+//! divergence time by 6e-8 s); ship-sine's moved by up to 1.3e-3 (its tail error peak-to-peak by 1
+//! %), less than a 1e-6 relative change of rtol moves them on the previous build (4 %: its Γ = 10⁶
+//! adaptation amplifies rounding; `lacs-sim`'s `tests/generated_dynamics.rs` compares the two
+//! dynamics on a loop that does not).
 
 mod common;
 

@@ -1,9 +1,9 @@
-//! Right-hand-side cost of the plants: the 6-DOF ship arm (target ≤ 1 µs), the raw multibody
-//! forward dynamics it wraps (to show the cost of the coordinate permutation, the sea forces
-//! and the scratch lock), an uncontended `Mutex` lock alone, the rover with its constraint
-//! reduction, the 15-DOF ship with four arms, and the plants from equations against their
-//! hand-written counterparts (the ship arm from T, U and sea forces; the Chapter 4 3-D example
-//! from f(t, x, u)).
+//! Right-hand-side cost of the plants: the 6-DOF ship arm (target ≤ 1 µs) on its generated M(q),
+//! h(q, q̇) and on the multibody algorithms, the raw multibody forward dynamics (to show the cost
+//! of the coordinate permutation, the sea forces and the scratch lock), an uncontended `Mutex` lock
+//! alone, the rover with its constraint reduction, the 15-DOF ship with four arms, and the plants
+//! from equations against their hand-written counterparts (the ship arm from T, U and sea forces;
+//! the Chapter 4 3-D example from f(t, x, u)).
 
 use std::hint::black_box;
 use std::sync::Mutex;
@@ -30,6 +30,13 @@ fn bench(c: &mut Criterion) {
     c.bench_function("ship_arm_rhs_6dof", |b| {
         b.iter(|| {
             ship.rhs(black_box(1.3), black_box(&x), black_box(&u), &mut dx);
+            black_box(dx[11]);
+        })
+    });
+
+    c.bench_function("ship_arm_rhs_6dof_multibody", |b| {
+        b.iter(|| {
+            ship.rhs_multibody(black_box(1.3), black_box(&x), black_box(&u), &mut dx);
             black_box(dx[11]);
         })
     });
