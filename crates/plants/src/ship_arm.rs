@@ -50,8 +50,8 @@
 use lacs_multibody::Model;
 
 use crate::error::{PlantError, non_negative};
-use crate::inspect::{Energy, Inspection};
 use crate::generated::ship_arm as generated;
+use crate::inspect::{Energy, Inspection};
 use crate::mount::{ArmMount, GeneratedDynamics, TreeCore, ship_base};
 pub use crate::ship_arms::{ArmParams, ShipParams};
 use crate::ship_arms::{arm_model, arm_order};
@@ -117,7 +117,8 @@ impl ShipArm {
             accelerations: |c, t, q, qd, f| {
                 let (mut m, mut h) = ([0.0; 21], [0.0; generated::N]);
                 generated::mass_bias(
-                    c.try_into().expect("the hoisted values of the generated code"),
+                    c.try_into()
+                        .expect("the hoisted values of the generated code"),
                     t,
                     q.try_into().expect("six coordinates"),
                     qd.try_into().expect("six rates"),

@@ -4,27 +4,28 @@
 
 use lacs_sim::simulate;
 
-fn run(solver: &str) -> lacs_sim::SimResult {
-    let scenario = lacs_scenario::load(
-        "ship-sine",
-        &[
-            format!("simulation.solver={solver}"),
-            "simulation.horizon_s=2.0".into(),
-        ],
-    )
-    .unwrap();
+fn run(solver: &str, tolerances: &[&str]) -> lacs_sim::SimResult {
+    let mut set = vec![
+        format!("simulation.solver={solver}"),
+        "simulation.horizon_s=2.0".into(),
+    ];
+    set.extend(tolerances.iter().map(|s| (*s).to_owned()));
+    let scenario = lacs_scenario::load("ship-sine", &set).unwrap();
     let mut cl = scenario.build_loop().unwrap();
     simulate(&mut cl, &scenario.simulation)
 }
 
 /// Over the first 2 s (θ̂ inside its band for most of them) `auto` switches at least once each
-/// way, needs under a third of DOPRI5's right-hand-side evaluations, and the joint angles agree
-/// with DOPRI5's to 1e-4 rad on the whole output grid (the tolerance is rtol 1e-6 on states of
-/// size ~100, the estimates).
+/// way and needs under a third of DOPRI5's right-hand-side evaluations at the preset's
+/// tolerances (rtol 1e-6, atol 1e-8). The joint angles agree with DOPRI5's to 1e-4 rad on the
+/// whole output grid, compared at rtol 1e-8 / atol 1e-10: at the preset's rtol the Γ = 10⁶ band
+/// amplifies rounding to about that size by itself (changing rtol by 1e-7 or 1e-6 of itself moves
+/// DOPRI5's joint angles by 2.9e-5 to 2.5e-4 rad over these 2 s), while at rtol 1e-8 the two
+/// methods agree to about 5e-6 rad.
 #[test]
 fn auto_matches_dormand_prince_on_the_projection_band_with_less_work() {
-    let auto = run("auto");
-    let dp5 = run("dormand-prince");
+    let auto = run("auto", &[]);
+    let dp5 = run("dormand-prince", &[]);
     assert!(auto.outcome.is_completed(), "{:?}", auto.outcome);
     assert!(dp5.outcome.is_completed(), "{:?}", dp5.outcome);
     assert!(auto.stats.switches >= 2, "{:?}", auto.stats);
@@ -34,6 +35,10 @@ fn auto_matches_dormand_prince_on_the_projection_band_with_less_work() {
         auto.stats,
         dp5.stats
     );
+    let tight = ["simulation.rtol=1e-8", "simulation.atol=1e-10"];
+    let auto = run("auto", &tight);
+    let dp5 = run("dormand-prince", &tight);
+    assert!(auto.stats.switches >= 2, "{:?}", auto.stats);
     assert_eq!(auto.trajectory.t, dp5.trajectory.t);
     let mut worst: f64 = 0.0;
     for (a, b) in auto.trajectory.y.iter().zip(&dp5.trajectory.y) {

@@ -199,7 +199,11 @@ impl Reference {
     /// y_d(t) into `value` and ẏ_d(t) into `derivative`, as [`Reference::value`] and
     /// [`Reference::derivative`] give them, in one pass ([`Signal::value_and_derivative`]).
     pub fn value_and_derivative(&self, t: f64, value: &mut [f64], derivative: &mut [f64]) {
-        for ((v, d), s) in value.iter_mut().zip(derivative.iter_mut()).zip(&self.channels) {
+        for ((v, d), s) in value
+            .iter_mut()
+            .zip(derivative.iter_mut())
+            .zip(&self.channels)
+        {
             (*v, *d) = s.value_and_derivative(t);
         }
     }

@@ -8,7 +8,7 @@
 use lacs_plants::ship_arm::ShipArm;
 use lacs_plants::{Measurement, Plant};
 use lacs_sim::{
-    Baseline, BaselineKind, ClosedLoop, InputForm, LoopConfig, Reference, SimOptions, Signal,
+    Baseline, BaselineKind, ClosedLoop, InputForm, LoopConfig, Reference, Signal, SimOptions,
     Stats, simulate,
 };
 

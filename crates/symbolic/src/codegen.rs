@@ -36,7 +36,12 @@ pub fn literal(v: f64) -> String {
     if v.is_nan() {
         "f64::NAN".into()
     } else if v.is_infinite() {
-        if v > 0.0 { "f64::INFINITY" } else { "f64::NEG_INFINITY" }.into()
+        if v > 0.0 {
+            "f64::INFINITY"
+        } else {
+            "f64::NEG_INFINITY"
+        }
+        .into()
     } else if v < 0.0 {
         format!("({v:?}_f64)")
     } else {
@@ -182,7 +187,10 @@ mod tests {
         assert_eq!(out.n_hoisted, 1);
         assert_eq!(
             out.hoisted,
-            vec![format!("let w{} = p * 2.0_f64;", pp.index()), format!("c[0] = w{};", pp.index())]
+            vec![
+                format!("let w{} = 2.0_f64 * p;", pp.index()),
+                format!("c[0] = w{};", pp.index())
+            ]
         );
         assert_eq!(out.body.len(), 3);
         assert_eq!(out.outputs[1], "c[0]");

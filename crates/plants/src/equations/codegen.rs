@@ -79,8 +79,12 @@ pub fn rust_source(spec: &LagrangianSpec, header: &str) -> Result<String, Equati
     line("/// Number of values that depend on the parameters alone.");
     line(&format!("pub const N_HOISTED: usize = {k};"));
     line("");
-    line("/// The values that depend on the parameters `p` alone (in the order of [`PARAMETERS`]).");
-    line(&format!("pub fn hoisted(p: &[f64; {np}]) -> [f64; N_HOISTED] {{"));
+    line(
+        "/// The values that depend on the parameters `p` alone (in the order of [`PARAMETERS`]).",
+    );
+    line(&format!(
+        "pub fn hoisted(p: &[f64; {np}]) -> [f64; N_HOISTED] {{"
+    ));
     line("    let mut c = [0.0; N_HOISTED];");
     for st in &code.hoisted {
         line(&format!("    {st}"));
@@ -111,10 +115,7 @@ pub fn rust_source(spec: &LagrangianSpec, header: &str) -> Result<String, Equati
         }
     }
     line("}");
-    let zero: Vec<bool> = code.outputs[..nm]
-        .iter()
-        .map(|o| o == "0.0_f64")
-        .collect();
+    let zero: Vec<bool> = code.outputs[..nm].iter().map(|o| o == "0.0_f64").collect();
     for l in cholesky_solve(n, &zero) {
         line(&l);
     }

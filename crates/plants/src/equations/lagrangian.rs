@@ -162,7 +162,8 @@ pub(crate) fn derive(spec: &LagrangianSpec, params: Parameters) -> Result<Derive
     let t_kin = b.expr("kinetic", &spec.kinetic)?;
     let u_pot = b.expr("potential", &spec.potential)?;
     let velocity = |v: u32| {
-        (v as usize > n && v as usize <= 2 * n).then(|| format!("{}_dot", spec.coordinates[v as usize - n - 1]))
+        (v as usize > n && v as usize <= 2 * n)
+            .then(|| format!("{}_dot", spec.coordinates[v as usize - n - 1]))
     };
     if let Some(v) = b.graph.variables(&[u_pot]).into_iter().find_map(velocity) {
         return Err(EquationError::invalid(
