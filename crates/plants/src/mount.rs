@@ -69,6 +69,9 @@ impl Scratch {
     }
 }
 
+/// `accelerations(c, t, q, q̇, f)` of [`GeneratedDynamics`].
+pub(crate) type Accelerations = fn(&[f64], f64, &[f64], &[f64], &mut [f64]) -> bool;
+
 /// Forward dynamics of a plant of fixed structure from generated straight-line M(q) and
 /// h(q, q̇) (see `crate::generated`), in plant coordinate order.
 #[derive(Clone, Debug)]
@@ -77,7 +80,7 @@ pub(crate) struct GeneratedDynamics {
     pub hoisted: Vec<f64>,
     /// `accelerations(c, t, q, q̇, f)`: on entry f = τ + Q, on return q̈ = M⁻¹(f − h); false
     /// if M is not positive definite.
-    pub accelerations: fn(&[f64], f64, &[f64], &[f64], &mut [f64]) -> bool,
+    pub accelerations: Accelerations,
 }
 
 /// "rad" for revolute coordinates, "m" for prismatic ones.

@@ -164,9 +164,9 @@ fn cholesky_solve(n: usize, zero: &[bool]) -> Vec<String> {
             out.push(format!("    let l{i}_{j} = ({v}) / l{j}_{j};"));
         }
     }
-    for i in 0..n {
+    for (i, row) in nz.iter().enumerate() {
         let mut v = format!("b[{i}]");
-        for p in (0..i).filter(|&p| nz[i][p]) {
+        for p in (0..i).filter(|&p| row[p]) {
             v = format!("{v} - l{i}_{p} * b[{p}]");
         }
         out.push(format!("    b[{i}] = ({v}) / l{i}_{i};"));
