@@ -20,6 +20,10 @@
 //!
 //! Building the ship-arm plant (parsing, 21 + 6 symbolic derivatives of T, compilation) takes
 //! 1.3–1.8 ms, once per run. The target was 3× the hand-written right-hand side.
+//!
+//! The built-in ship arm itself now takes M and h from straight-line Rust generated from its
+//! energies ([`codegen`]); the hand-written figures above are of its multibody path
+//! (`ShipArm::rhs_multibody`), and docs/performance-closed-loop.md has the generated one's cost.
 
 mod build;
 pub mod codegen;
