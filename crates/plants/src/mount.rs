@@ -49,6 +49,8 @@ struct Scratch {
     muu: Vec<f64>,
     /// Computed torque: right-hand side, then the unactuated accelerations.
     bu: Vec<f64>,
+    /// Generated dynamics: τ + Q, then q̈ (plant order).
+    force: Vec<f64>,
 }
 
 impl Scratch {
@@ -62,8 +64,23 @@ impl Scratch {
             acc: vec![0.0; n],
             muu: vec![0.0; n * n],
             bu: vec![0.0; n],
+            force: vec![0.0; n],
         }
     }
+}
+
+/// `accelerations(c, t, q, q̇, f)` of [`GeneratedDynamics`].
+pub(crate) type Accelerations = fn(&[f64], f64, &[f64], &[f64], &mut [f64]) -> bool;
+
+/// Forward dynamics of a plant of fixed structure from generated straight-line M(q) and
+/// h(q, q̇) (see `crate::generated`), in plant coordinate order.
+#[derive(Clone, Debug)]
+pub(crate) struct GeneratedDynamics {
+    /// The values of the generated `hoisted(p)` for the plant's parameters.
+    pub hoisted: Vec<f64>,
+    /// `accelerations(c, t, q, q̇, f)`: on entry f = τ + Q, on return q̈ = M⁻¹(f − h); false
+    /// if M is not positive definite.
+    pub accelerations: Accelerations,
 }
 
 /// "rad" for revolute coordinates, "m" for prismatic ones.
@@ -155,6 +172,8 @@ pub(crate) struct TreeCore {
     names: Vec<String>,
     units: Vec<&'static str>,
     n_act: usize,
+    /// M and h from generated code instead of the multibody algorithms, if set.
+    generated: Option<GeneratedDynamics>,
     scratch: Mutex<Scratch>,
 }
 
@@ -168,6 +187,7 @@ impl Clone for TreeCore {
             names: self.names.clone(),
             units: self.units.clone(),
             n_act: self.n_act,
+            generated: self.generated.clone(),
             scratch: Mutex::new(Scratch::new(&self.model)),
         }
     }
@@ -195,7 +215,14 @@ impl TreeCore {
             names: order,
             units,
             n_act,
+            generated: None,
         })
+    }
+
+    /// Evaluates M and h by `generated` from now on in [`TreeCore::rhs`] (the multibody model
+    /// stays in use for everything else, and in [`TreeCore::rhs_multibody`]).
+    pub(crate) fn set_generated(&mut self, generated: GeneratedDynamics) {
+        self.generated = Some(generated);
     }
 
     pub(crate) fn name(&self) -> &str {
@@ -246,7 +273,53 @@ impl TreeCore {
     }
 
     /// ẋ = [q̇ | M⁻¹(τ + Q_platform(t, q, q̇) − h)]; NaN on wrong lengths or a singular M.
+    /// M and h come from the generated code if the plant has it, else from the multibody
+    /// algorithms ([`TreeCore::rhs_multibody`]).
     pub(crate) fn rhs(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        match &self.generated {
+            Some(g) => self.rhs_generated(g, t, x, u, dx),
+            None => self.rhs_multibody(t, x, u, dx),
+        }
+    }
+
+    /// [`TreeCore::rhs`] with M and h from generated code: the platform forces Q from the
+    /// force model (multibody order, permuted), then the generated accelerations.
+    fn rhs_generated(&self, g: &GeneratedDynamics, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        let n = self.nq();
+        if x.len() != 2 * n || u.len() != self.n_act || dx.len() != 2 * n {
+            dx.fill(f64::NAN);
+            return;
+        }
+        let mut guard = lock(&self.scratch);
+        let Scratch {
+            q, qd, tau, force, ..
+        } = &mut *guard;
+        for (i, &m) in self.to_model.iter().enumerate() {
+            q[m] = x[i];
+            qd[m] = x[n + i];
+            tau[m] = 0.0;
+        }
+        for (k, &uk) in u.iter().enumerate() {
+            tau[self.to_model[k]] = uk;
+        }
+        if self.forces.add_to(t, q, qd, tau).is_err() {
+            dx.fill(f64::NAN);
+            return;
+        }
+        for (f, &m) in force.iter_mut().zip(&self.to_model) {
+            *f = tau[m];
+        }
+        if !(g.accelerations)(&g.hoisted, t, &x[..n], &x[n..], force) {
+            dx.fill(f64::NAN);
+            return;
+        }
+        dx[..n].copy_from_slice(&x[n..]);
+        dx[n..].copy_from_slice(force);
+    }
+
+    /// [`TreeCore::rhs`] by the multibody algorithms (CRBA, RNEA and a sparse Lᵀ L solve),
+    /// whatever the plant's generated code.
+    pub(crate) fn rhs_multibody(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
         let n = self.nq();
         if x.len() != 2 * n || u.len() != self.n_act || dx.len() != 2 * n {
             dx.fill(f64::NAN);
@@ -298,6 +371,7 @@ impl TreeCore {
             acc,
             muu,
             bu,
+            ..
         } = &mut *guard;
         for (i, &m) in self.to_model.iter().enumerate() {
             q[m] = x[i];
