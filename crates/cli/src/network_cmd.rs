@@ -49,8 +49,10 @@ pub enum GraphAction {
 /// `lacs network …`.
 #[derive(Subcommand)]
 pub enum NetworkAction {
-    /// Razumikhin threshold (6.18)/(6.55) and Lyapunov–Krasovskii LMI (6.67)–(6.70) for a
-    /// network scenario's graph, A_m, k and T: holds or fails, and by how much.
+    /// Razumikhin threshold (6.18)/(6.55), Lyapunov–Krasovskii LMI (6.67)–(6.70) and the
+    /// condition on k (6.80) (synchronisation) or (7.11) (consensus) for a network scenario's
+    /// graph, A_m, k, T and `[conditions]` bounds: holds or fails, by how much, and whether
+    /// (6.80) conflicts with the LMI over a k scan (Remark 6.3).
     Conditions {
         /// Network preset (`net-sync`, …) or network scenario file.
         scenario: String,
@@ -189,6 +191,61 @@ fn conditions(scenario: &str, as_json: bool, set: &[String]) -> Result<u8> {
         k.cond_6_69_max_eigenvalue,
         k.cond_6_70_max_eigenvalue
     )?;
+    let kc = &report.k_condition;
+    let num = |x: f64| {
+        if x.is_finite() {
+            format!("{x:.4e}")
+        } else {
+            "∞".to_string()
+        }
+    };
+    outln!(
+        "  condition on k {}: {} — b_1 = {} vs bound {} at ρ_ref = {} (margin {}); ρ_ic = {:.4}, L = {}, d from A_m = {}, Z = {}{}",
+        kc.equation,
+        verdict(kc.holds),
+        num(kc.b1),
+        num(kc.bound),
+        num(kc.rho_ref),
+        num(kc.margin),
+        kc.rho_ic,
+        num(kc.l),
+        kc.d_from_a_m,
+        kc.eta.z,
+        kc.rho_ref_min
+            .map_or(String::new(), |r| format!("; ‖r_ref‖∞ < {r:.4}"))
+    )?;
+    if let Some(conf) = &report.remark_6_3 {
+        let (lo, hi, n) = lacs_network::CONFLICT_K_RANGE;
+        let lmi_k: Vec<String> = conf
+            .k_grid
+            .iter()
+            .zip(&conf.lmi_holds)
+            .filter(|(_, h)| **h)
+            .map(|(k, _)| format!("{k:.3}"))
+            .collect();
+        outln!(
+            "  Remark 6.3 over {n} values of k in [{lo}, {hi}] rad/s: (6.80) holds from k = {}; the LMI holds at {}; {}",
+            conf.k_min
+                .map_or("no k in the range".to_string(), |k| format!("{k:.4} rad/s")),
+            if lmi_k.is_empty() {
+                "no k".to_string()
+            } else {
+                format!("k = {}", lmi_k.join(", "))
+            },
+            if conf.conflict {
+                "they conflict"
+            } else {
+                "some k satisfies both"
+            }
+        )?;
+    }
+    if report.verdict.is_empty() {
+        outln!("  every condition holds")?;
+    } else {
+        for v in &report.verdict {
+            outln!("  ! {v}")?;
+        }
+    }
     Ok(0)
 }
 

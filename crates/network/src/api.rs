@@ -10,6 +10,9 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 
 use crate::conditions::{ConditionInputs, Conditions, conditions};
+use crate::k_conditions::{KCondition, KConflict, KEquation, KInputs, k_condition, k_conflict};
+use crate::links::PreHistory;
+use crate::network_loop::Mode;
 use crate::error::NetworkError;
 use crate::links::Links;
 use crate::metrics::{NetworkMetrics, network_metrics};
@@ -25,26 +28,129 @@ use crate::testbed::ArmsOnPlatform;
 /// # Errors
 /// [`NetworkError::Numerics`] when A_m is not Hurwitz or an eigenvalue iteration fails.
 pub fn network_conditions(scenario: &NetworkScenario) -> Result<Conditions, NetworkError> {
-    let n = scenario.tuning.a_m.len();
-    let a_m = DMatrix::from_fn(n, n, |i, j| scenario.tuning.a_m[i][j]);
-    let delay_s = scenario
+    conditions(&scenario.graph, &condition_inputs(scenario))
+}
+
+/// The largest delay of a scenario: a time-varying delay at its upper bound, per-edge delays
+/// at the largest one.
+fn largest_delay(scenario: &NetworkScenario) -> f64 {
+    scenario
         .graph
         .max_edge_delay()
         .map_or(scenario.delay.upper_bound(), |d| {
             d.max(scenario.delay.upper_bound())
-        });
-    conditions(
-        &scenario.graph,
-        &ConditionInputs {
-            a_m,
-            k: scenario.tuning.bandwidth_rad_s,
-            delay_s,
-            omega_l: scenario.omega_l,
-            omega_h: scenario.omega_h,
-            p: scenario.p,
-            design: scenario.design(),
+        })
+}
+
+fn a_m_of(scenario: &NetworkScenario) -> DMatrix<f64> {
+    let n = scenario.tuning.a_m.len();
+    DMatrix::from_fn(n, n, |i, j| scenario.tuning.a_m[i][j])
+}
+
+/// The inputs of the Razumikhin and Lyapunov–Krasovskii conditions for a scenario.
+pub fn condition_inputs(scenario: &NetworkScenario) -> ConditionInputs {
+    ConditionInputs {
+        a_m: a_m_of(scenario),
+        k: scenario.tuning.bandwidth_rad_s,
+        delay_s: largest_delay(scenario),
+        omega_l: scenario.omega_l,
+        omega_h: scenario.omega_h,
+        p: scenario.p,
+        design: scenario.design(),
+    }
+}
+
+/// r(0) of every robot, stacked, with the arms at rest at q0: (6.2) for synchronisation,
+/// (7.1) (and (7.35) for the leader) for consensus, the links delivering the scenario's
+/// pre-history before t = 0.
+pub fn initial_r(scenario: &NetworkScenario) -> Vec<f64> {
+    let n = scenario.tuning.a_m.len();
+    let lambda = scenario.tuning.lambda;
+    let mut r0 = Vec::with_capacity(scenario.q0.len() * n);
+    for (i, q) in scenario.q0.iter().enumerate() {
+        for k in 0..n {
+            let qd = scenario.reference.joint_value(0.0, k);
+            let qd_dot = scenario.reference.joint_derivative(0.0, k);
+            let r = match scenario.mode {
+                Mode::Sync | Mode::SyncAlternate => -qd_dot + lambda * (q[k] - qd),
+                Mode::Consensus | Mode::Leader { .. } => {
+                    let mut r: f64 = scenario
+                        .graph
+                        .in_neighbours(i)
+                        .iter()
+                        .map(|&j| {
+                            let sent = match scenario.pre_history {
+                                PreHistory::Initial => scenario.q0[j][k],
+                                PreHistory::Zero => 0.0,
+                            };
+                            q[k] - sent
+                        })
+                        .sum();
+                    if let Mode::Leader { leader, gain } = scenario.mode
+                        && leader == i
+                    {
+                        r -= gain * (qd - q[k]);
+                    }
+                    r
+                }
+            };
+            r0.push(r);
+        }
+    }
+    r0
+}
+
+/// The inputs of (6.80) (synchronisation modes) or (7.11) (consensus and leader) for a
+/// scenario.
+pub fn k_inputs(scenario: &NetworkScenario) -> KInputs {
+    KInputs {
+        equation: if scenario.mode.is_sync() {
+            KEquation::Sync680
+        } else {
+            KEquation::Consensus711
         },
+        a_m: a_m_of(scenario),
+        k: scenario.tuning.bandwidth_rad_s,
+        delay_s: largest_delay(scenario),
+        omega_l: scenario.omega_l,
+        omega_h: scenario.omega_h,
+        design: scenario.design(),
+        r0: initial_r(scenario),
+        eta: scenario.eta,
+    }
+}
+
+/// The condition on k of a scenario: (6.80) or (7.11) ([`crate::k_conditions`]).
+///
+/// # Errors
+/// As [`k_condition`].
+pub fn network_k_condition(scenario: &NetworkScenario) -> Result<KCondition, NetworkError> {
+    k_condition(&scenario.graph, &k_inputs(scenario))
+}
+
+/// The k range of the Remark 6.3 scan (rad/s) and its number of points.
+pub const CONFLICT_K_RANGE: (f64, f64, usize) = (0.1, 1e4, 21);
+
+/// Remark 6.3 for a synchronisation scenario: (6.80) and the LMI (6.67) over
+/// [`CONFLICT_K_RANGE`]; `None` for consensus and leader scenarios, whose (7.11) does not
+/// meet the LMI.
+///
+/// # Errors
+/// As [`k_conflict`].
+pub fn network_k_conflict(scenario: &NetworkScenario) -> Result<Option<KConflict>, NetworkError> {
+    if !scenario.mode.is_sync() {
+        return Ok(None);
+    }
+    let (lo, hi, points) = CONFLICT_K_RANGE;
+    k_conflict(
+        &scenario.graph,
+        &k_inputs(scenario),
+        &condition_inputs(scenario),
+        lo,
+        hi,
+        points,
     )
+    .map(Some)
 }
 
 /// The document of `lacs network conditions --json`: the scenario's name and its
@@ -55,6 +161,13 @@ pub struct ConditionsReport {
     pub scenario: String,
     /// The Razumikhin and Lyapunov–Krasovskii conditions.
     pub conditions: Conditions,
+    /// The condition on k: (6.80) or (7.11).
+    pub k_condition: KCondition,
+    /// Remark 6.3 (synchronisation only): where (6.80) and the LMI hold over a k scan.
+    pub remark_6_3: Option<KConflict>,
+    /// Which conditions fail or conflict, in words (empty when every one holds and none
+    /// conflicts).
+    pub verdict: Vec<String>,
 }
 
 /// [`network_conditions`] of a scenario with its name: one document for every front end.
@@ -62,9 +175,53 @@ pub struct ConditionsReport {
 /// # Errors
 /// As [`network_conditions`].
 pub fn conditions_report(scenario: &NetworkScenario) -> Result<ConditionsReport, NetworkError> {
+    let conditions = network_conditions(scenario)?;
+    let k_condition = network_k_condition(scenario)?;
+    let remark_6_3 = network_k_conflict(scenario)?;
+    let mut verdict = Vec::new();
+    for (ok, what) in [
+        (
+            conditions.razumikhin_ideal.holds,
+            "Razumikhin with perfect cancellation (6.18) fails",
+        ),
+        (
+            conditions.razumikhin.holds,
+            "Razumikhin of the adaptive network (6.55) fails",
+        ),
+        (
+            conditions.krasovskii.holds,
+            "the Lyapunov–Krasovskii LMI (6.67)–(6.70) fails",
+        ),
+    ] {
+        if !ok {
+            verdict.push(what.to_string());
+        }
+    }
+    if !k_condition.holds {
+        verdict.push(format!(
+            "the condition on k {} fails",
+            k_condition.equation
+        ));
+    }
+    if let Some(c) = &remark_6_3
+        && c.conflict
+    {
+        let (lo, hi, _) = CONFLICT_K_RANGE;
+        verdict.push(match c.k_min {
+            Some(k) => format!(
+                "(6.80) conflicts with (6.70) (Remark 6.3): (6.80) holds from k = {k:.4} rad/s, the LMI at no k in [{lo}, {hi}] where (6.80) holds"
+            ),
+            None => format!(
+                "(6.80) conflicts with (6.70) (Remark 6.3): no k in [{lo}, {hi}] rad/s satisfies both"
+            ),
+        });
+    }
     Ok(ConditionsReport {
         scenario: scenario.name.clone(),
-        conditions: network_conditions(scenario)?,
+        conditions,
+        k_condition,
+        remark_6_3,
+        verdict,
     })
 }
 

@@ -3,7 +3,8 @@
 //! per-edge constant and bounded time-varying link delays, the networked adaptive controllers
 //! (synchronisation (6.2), (6.13), (6.19)–(6.24); the alternate design (6.123); consensus
 //! (7.1); leader–follower (7.35)), their stability conditions (Razumikhin (6.55),
-//! Lyapunov–Krasovskii (6.67)–(6.70); the filter-bandwidth condition of the consensus reference
+//! Lyapunov–Krasovskii (6.67)–(6.70); the conditions on k (6.80), (7.11) and their conflict
+//! with (6.70) (Remark 6.3), [`k_conditions`]; the filter-bandwidth condition of the consensus reference
 //! loop (7.3)–(7.5), [`bandwidth`]), metrics, and the validated scenario they run
 //! ([`NetworkScenario`], plain data; the files and presets are read by `lacs_scenario`).
 //!
@@ -23,6 +24,7 @@ pub mod bandwidth;
 pub mod conditions;
 pub mod error;
 pub mod graph;
+pub mod k_conditions;
 pub mod linear;
 pub mod links;
 pub mod metrics;
@@ -33,8 +35,9 @@ pub mod scenario;
 pub mod testbed;
 
 pub use api::{
-    ConditionsReport, NetworkResult, build_network_loop, build_network_loop_on, conditions_report,
-    network_conditions, run_network, run_network_loop,
+    CONFLICT_K_RANGE, ConditionsReport, NetworkResult, build_network_loop, build_network_loop_on,
+    condition_inputs, conditions_report, initial_r, k_inputs, network_conditions,
+    network_k_condition, network_k_conflict, run_network, run_network_loop,
 };
 pub use conditions::Conditions;
 pub use error::NetworkError;

@@ -83,6 +83,8 @@ pub struct NetworkScenario {
     pub omega_h: f64,
     /// Razumikhin p.
     pub p: f64,
+    /// The plant-dependent constants of (6.80)/(7.11) (`[conditions]` `eta_d0`, …).
+    pub eta: crate::k_conditions::EtaBounds,
 }
 
 impl NetworkScenario {

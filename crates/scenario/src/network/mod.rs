@@ -239,6 +239,21 @@ pub fn parse(source_name: &str, text: &str) -> Result<NetworkScenario, ScenarioE
         let span = cond.p.as_ref().map_or(raw.mode.span(), |v| v.span());
         return Err(cx.err(span, "conditions.p", "Razumikhin's p must be at least 1"));
     }
+    let nonneg = |v: &Option<Spanned<f64>>, key: &str, default: f64| {
+        cx.opt(v, key, default, Ctx::non_negative)
+    };
+    let eta = lacs_network::k_conditions::EtaBounds {
+        d0: nonneg(&cond.eta_d0, "conditions.eta_d0", 0.0)?,
+        d1: nonneg(&cond.eta_d1, "conditions.eta_d1", 0.0)?,
+        z: nonneg(&cond.eta_z, "conditions.eta_z", 0.0)?,
+        q_bar: nonneg(&cond.q_bar, "conditions.q_bar", 0.0)?,
+        r1: cx.opt(&cond.r1, "conditions.r1", 1.0, Ctx::positive)?,
+        r2: nonneg(&cond.r2, "conditions.r2", 0.0)?,
+    };
+    if eta.r1 < 1.0 {
+        let span = cond.r1.as_ref().map_or(raw.mode.span(), |v| v.span());
+        return Err(cx.err(span, "conditions.r1", "R_1 of (7.8) must be at least 1"));
+    }
     let name = cx.name(raw.name.as_ref(), &default_name(source_name))?;
     Ok(NetworkScenario {
         name,
@@ -258,6 +273,7 @@ pub fn parse(source_name: &str, text: &str) -> Result<NetworkScenario, ScenarioE
         omega_l,
         omega_h,
         p,
+        eta,
     })
 }
 

@@ -67,6 +67,18 @@ pub struct RawConditions {
     pub omega_h: Option<Spanned<f64>>,
     /// Razumikhin p ≥ 1 (default 1).
     pub p: Option<Spanned<f64>>,
+    /// d_0 of d_i(δ) = [‖A_m‖∞] + d_0 + d_1 δ in (6.80)/(7.11) (default 0).
+    pub eta_d0: Option<Spanned<f64>>,
+    /// d_1 (default 0).
+    pub eta_d1: Option<Spanned<f64>>,
+    /// Z ≥ sup ‖η_i(t, 0)‖∞ (default 0).
+    pub eta_z: Option<Spanned<f64>>,
+    /// q̄ of (6.83) (default 0).
+    pub q_bar: Option<Spanned<f64>>,
+    /// R_1 ≥ 1 of (7.8) (default 1).
+    pub r1: Option<Spanned<f64>>,
+    /// R_2 ≥ 0 of (7.8) (default 0).
+    pub r2: Option<Spanned<f64>>,
 }
 
 /// The whole network scenario file.
