@@ -129,7 +129,10 @@ pub fn network_k_condition(scenario: &NetworkScenario) -> Result<KCondition, Net
 }
 
 /// The k range of the Remark 6.3 scan (rad/s) and its number of points.
-pub const CONFLICT_K_RANGE: (f64, f64, usize) = (0.1, 1e4, 21);
+///
+/// Above 1000 rad/s the filter modes are stiff for the explicit integrator of the impulse
+/// responses (seconds per point).
+pub const CONFLICT_K_RANGE: (f64, f64, usize) = (0.1, 1e3, 11);
 
 /// Remark 6.3 for a synchronisation scenario: (6.80) and the LMI (6.67) over
 /// [`CONFLICT_K_RANGE`]; `None` for consensus and leader scenarios, whose (7.11) does not

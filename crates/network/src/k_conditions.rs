@@ -290,13 +290,13 @@ const MAX_DOUBLINGS: usize = 4;
 fn integrate(lp: &mut Loop, t_first: f64) -> Result<(f64, Vec<f64>, bool), NetworkError> {
     let m = lp.m;
     let opts = Options {
-        rtol: 1e-8,
-        atol: 1e-12,
+        rtol: 1e-7,
+        atol: 1e-11,
         ..Options::default()
     };
     let mut t_end = t_first;
     for _ in 0..=MAX_DOUBLINGS {
-        let grid = uniform_grid(0.0, t_end, t_end / 4000.0);
+        let grid = uniform_grid(0.0, t_end, t_end / 1000.0);
         let sol = solve(lp, 0.0, t_end, &grid, &opts);
         if !sol.outcome.is_completed() {
             return Err(NetworkError::Numerics(format!(
@@ -544,7 +544,7 @@ pub fn k_condition(graph: &Digraph, inp: &KInputs) -> Result<KCondition, Network
 }
 
 /// Remark 6.3 on one network: (6.80)/(7.11) and the LMI (6.67) over `points` log-spaced k in
-/// [k_lo, k_hi], and the smallest k at which (6.80)/(7.11) holds (bisected to 1e-4 relative,
+/// [k_lo, k_hi], and the smallest k at which (6.80)/(7.11) holds (bisected to 1e-3 relative,
 /// assuming it holds from there on, as b_1 = O(1/k) (6.79) suggests).
 ///
 /// # Errors
@@ -587,7 +587,7 @@ pub fn k_conflict(
         Some(0) => Some(k_grid[0]),
         Some(i) => {
             let (mut a, mut b) = (k_grid[i - 1], k_grid[i]);
-            while b / a > 1.0 + 1e-4 {
+            while b / a > 1.0 + 1e-3 {
                 let mid = (a * b).sqrt();
                 if at(mid)?.holds {
                     b = mid;
