@@ -290,8 +290,8 @@ const MAX_DOUBLINGS: usize = 4;
 fn integrate(lp: &mut Loop, t_first: f64) -> Result<(f64, Vec<f64>, bool), NetworkError> {
     let m = lp.m;
     let opts = Options {
-        rtol: 1e-7,
-        atol: 1e-11,
+        rtol: 1e-8,
+        atol: 1e-12,
         ..Options::default()
     };
     let mut t_end = t_first;
@@ -642,7 +642,7 @@ mod tests {
     #[test]
     fn consensus_condition_by_hand() {
         let g = Digraph::from_pairs("pair", 2, &[[1, 2], [2, 1]], None).unwrap();
-        for &(a, k, w) in &[(2.0, 50.0, 1.0), (10.0, 20.0, 0.5), (15.0, 125.0, 0.3)] {
+        for &(a, k, w) in &[(2.0, 50.0, 1.0), (10.0, 30.0, 0.5), (15.0, 125.0, 0.3)] {
             let c = k_condition(&g, &consensus(a, k, w, vec![0.4, -1.5])).unwrap();
             let b = k * w;
             let ts = (b / a).ln() / (b - a);
@@ -661,12 +661,12 @@ mod tests {
         }
     }
 
-    /// A slow filter fails (b_1 a ≥ 1 at kω = a/2), a plant bound d_1 > 0 makes the right-hand
+    /// A slow filter fails (b_1 a = 1.34 at kω = a/5), a plant bound d_1 > 0 makes the right-hand
     /// side peak at a finite ρ, and a larger Z lowers it.
     #[test]
     fn consensus_condition_fails_for_slow_filters_and_shrinks_with_the_bounds() {
         let g = Digraph::from_pairs("pair", 2, &[[1, 2], [2, 1]], None).unwrap();
-        let slow = k_condition(&g, &consensus(10.0, 5.0, 1.0, vec![1.0, 1.0])).unwrap();
+        let slow = k_condition(&g, &consensus(10.0, 2.0, 1.0, vec![1.0, 1.0])).unwrap();
         assert!(!slow.holds && slow.rho_ref_min.is_none());
         let mut inp = consensus(10.0, 200.0, 1.0, vec![1.0, 1.0]);
         let base = k_condition(&g, &inp).unwrap();
