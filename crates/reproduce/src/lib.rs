@@ -15,6 +15,7 @@ pub mod chapter3_hopf;
 pub mod chapter4;
 pub mod chapter4_pade;
 pub mod chapter6_7;
+pub mod chapter6_7_claims;
 pub mod claim;
 pub mod page;
 pub mod plan;
@@ -55,6 +56,8 @@ pub fn registry() -> Vec<Box<dyn Study>> {
         Box::new(chapter6_7::Fig7_3),
         Box::new(chapter6_7::Fig7_4),
         Box::new(chapter6_7::BandwidthTradeOff),
+        Box::new(chapter6_7_claims::Sec6Conditions),
+        Box::new(chapter6_7_claims::Sec7Observations),
     ]
 }
 

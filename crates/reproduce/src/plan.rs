@@ -280,6 +280,24 @@ pub const PLANS: &[Plan] = &[
         reduced_claims: &[],
         filings: &[],
     },
+    Plan {
+        id: "sec6.3-6.8",
+        reduced: "the same as the paper's resolution: (6.15) integrated at T = 1 and 10 s, (6.55), (6.80) by impulse responses of (6.42) over a 5-point k scan with bisection, the (6.67) LMI over grids of a and k",
+        full: "the same",
+        cost_reduced_s: 1.5,
+        cost_full_s: 1.5,
+        reduced_claims: &[],
+        filings: &[],
+    },
+    Plan {
+        id: "sec7.4-observations",
+        reduced: "the ideal leader–follower dynamics (7.36) with b_i = 0: eight 80 s linear delay runs",
+        full: "also robots 1–2 on the 40 s ship-arm run of Fig 7.4 (net-leader-sine)",
+        cost_reduced_s: 0.3,
+        cost_full_s: 50.0,
+        reduced_claims: &[],
+        filings: &[],
+    },
 ];
 
 /// The plan of study `id`.
