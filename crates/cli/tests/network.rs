@@ -66,9 +66,35 @@ fn network_conditions_report_holds_and_margins() {
     }
     assert_eq!(c["razumikhin_ideal"]["holds"], true);
     assert_eq!(c["krasovskii"]["delay_s"], 1.0);
+    // (6.80) at k = 20 rad/s on the Table 6.1 ring: b_1 just above the bound 1/‖A_m‖∞ = 0.05,
+    // holding from k ≈ 20.8 rad/s, where the LMI does not: Remark 6.3's conflict.
+    let k = &v["k_condition"];
+    assert_eq!(k["equation"], "(6.80)");
+    let (b1, bound) = (k["b1"].as_f64().unwrap(), k["bound"].as_f64().unwrap());
+    assert_eq!(k["holds"].as_bool().unwrap(), b1 < bound, "{k}");
+    assert!((bound - 0.05).abs() < 1e-6 && b1 > bound, "{k}");
+    let r = &v["remark_6_3"];
+    let k_min = r["k_min"].as_f64().unwrap();
+    assert!(k_min > 20.0 && k_min < 22.0, "{r}");
+    assert_eq!(r["conflict"], true);
+    let verdict = v["verdict"].to_string();
+    assert!(
+        verdict.contains("(6.80) conflicts with (6.70)"),
+        "{verdict}"
+    );
     let t = lacs(&["network", "conditions", "net-consensus"]);
     let text = String::from_utf8_lossy(&t.stdout);
     assert!(text.contains("(6.55)") && text.contains("(6.67)"), "{text}");
+    assert!(text.contains("condition on k (7.11): holds"), "{text}");
+    assert!(!text.contains("Remark 6.3"), "{text}");
+    let bad = lacs(&[
+        "network",
+        "conditions",
+        "net-consensus",
+        "--set",
+        "conditions.r1=0.5",
+    ]);
+    assert_exit(&bad, 2, "conditions.r1");
 }
 
 /// `lacs run net-consensus --json` (short horizon): the single-robot JSON shape, one

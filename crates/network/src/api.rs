@@ -10,12 +10,12 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 
 use crate::conditions::{ConditionInputs, Conditions, conditions};
-use crate::k_conditions::{KCondition, KConflict, KEquation, KInputs, k_condition, k_conflict};
-use crate::links::PreHistory;
-use crate::network_loop::Mode;
 use crate::error::NetworkError;
+use crate::k_conditions::{KCondition, KConflict, KEquation, KInputs, k_condition, k_conflict};
 use crate::links::Links;
+use crate::links::PreHistory;
 use crate::metrics::{NetworkMetrics, network_metrics};
+use crate::network_loop::Mode;
 use crate::network_loop::{NetworkConfig, NetworkLoop, RobotMap};
 use crate::run::{NetworkRun, simulate};
 use crate::scenario::{NetworkScenario, PlantModel};
@@ -201,10 +201,7 @@ pub fn conditions_report(scenario: &NetworkScenario) -> Result<ConditionsReport,
         }
     }
     if !k_condition.holds {
-        verdict.push(format!(
-            "the condition on k {} fails",
-            k_condition.equation
-        ));
+        verdict.push(format!("the condition on k {} fails", k_condition.equation));
     }
     if let Some(c) = &remark_6_3
         && c.conflict

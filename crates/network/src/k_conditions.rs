@@ -323,23 +323,18 @@ fn integrate(lp: &mut Loop, t_first: f64) -> Result<(f64, Vec<f64>, bool), Netwo
 
 /// A first horizon: 40 time constants of the slowest of A_m, kω and the delay.
 fn first_horizon(inp: &KInputs, omega: f64) -> f64 {
-    let abscissa = lacs_lti::Matrix::from_fn(inp.a_m.nrows(), inp.a_m.ncols(), |i, j| {
-        inp.a_m[(i, j)]
-    })
-    .spectral_abscissa()
-    .unwrap_or(-1.0)
-    .abs()
-    .max(1e-3);
+    let abscissa =
+        lacs_lti::Matrix::from_fn(inp.a_m.nrows(), inp.a_m.ncols(), |i, j| inp.a_m[(i, j)])
+            .spectral_abscissa()
+            .unwrap_or(-1.0)
+            .abs()
+            .max(1e-3);
     let slow = abscissa.min(inp.k * omega).max(1e-3);
     (40.0 / slow).max(20.0 * inp.delay_s).clamp(1.0, 2000.0)
 }
 
 /// b_1 and ρ_ic at one ω_0: (b_1, ρ_ic, decayed).
-fn b1_rho_ic(
-    inp: &KInputs,
-    graph: &Digraph,
-    omega: f64,
-) -> Result<(f64, f64, bool), NetworkError> {
+fn b1_rho_ic(inp: &KInputs, graph: &Digraph, omega: f64) -> Result<(f64, f64, bool), NetworkError> {
     let mut lp = Loop::new(inp, graph, omega);
     let m = lp.m;
     let t0 = first_horizon(inp, omega);
@@ -439,10 +434,7 @@ fn rhs(inp: &KInputs, d_am: f64, rho_ic: f64, rho: f64) -> (f64, f64) {
     let e = &inp.eta;
     let (rho_bar, factor) = match inp.equation {
         KEquation::Sync680 => (rho + 1.0 + e.q_bar, 1.0),
-        KEquation::Consensus711 => (
-            (rho + 1.0).max(e.r1 * (rho + 1.0) + e.r2),
-            e.r1.max(1.0),
-        ),
+        KEquation::Consensus711 => ((rho + 1.0).max(e.r1 * (rho + 1.0) + e.r2), e.r1.max(1.0)),
     };
     let d = d_am + e.d0 + e.d1 * rho_bar;
     let l = rho_bar / rho * d * factor;
@@ -488,7 +480,10 @@ pub fn k_condition(graph: &Digraph, inp: &KInputs) -> Result<KCondition, Network
         .enumerate()
         .max_by(|a, b| a.1.total_cmp(b.1))
         .unwrap_or((0, &f64::NAN));
-    let (mut lo, mut hi) = (grid[ib.saturating_sub(1)], grid[(ib + 1).min(grid.len() - 1)]);
+    let (mut lo, mut hi) = (
+        grid[ib.saturating_sub(1)],
+        grid[(ib + 1).min(grid.len() - 1)],
+    );
     let g = (5f64.sqrt() - 1.0) / 2.0;
     for _ in 0..80 {
         let a = hi - g * (hi - lo);
@@ -512,7 +507,10 @@ pub fn k_condition(graph: &Digraph, inp: &KInputs) -> Result<KCondition, Network
             .iter()
             .position(|&r| rhs(inp, d_am, rho_ic, r).0 > b1)
             .unwrap_or(ib);
-        let (mut a, mut b) = (if first == 0 { rho_ic } else { grid[first - 1] }, grid[first]);
+        let (mut a, mut b) = (
+            if first == 0 { rho_ic } else { grid[first - 1] },
+            grid[first],
+        );
         for _ in 0..100 {
             let mid = 0.5 * (a + b);
             if rhs(inp, d_am, rho_ic, mid).0 > b1 {
@@ -647,7 +645,11 @@ mod tests {
             let b = k * w;
             let ts = (b / a).ln() / (b - a);
             let l1 = 2.0 * ((-a * ts).exp() - (-b * ts).exp()) / (b - a);
-            assert!((c.b1 - l1).abs() < 1e-6 * l1, "a {a} k {k}: {} vs {l1}", c.b1);
+            assert!(
+                (c.b1 - l1).abs() < 1e-6 * l1,
+                "a {a} k {k}: {} vs {l1}",
+                c.b1
+            );
             assert!((c.rho_ic - 1.5).abs() < 1e-9, "{}", c.rho_ic);
             assert_eq!(c.d_from_a_m, a);
             let holds = l1 * a < 1.0;

@@ -29,7 +29,11 @@ fn sync_inputs(a: f64, k: f64, t: f64, omega: f64, r0: Vec<f64>, eta: EtaBounds)
 fn sync_condition_on_a_single_robot_by_hand() {
     let g = Digraph::from_pairs("one", 1, &[], None).unwrap();
     let (a, k, w) = (3.0, 30.0, 0.6);
-    let c = k_condition(&g, &sync_inputs(a, k, 0.5, w, vec![-0.8], EtaBounds::default())).unwrap();
+    let c = k_condition(
+        &g,
+        &sync_inputs(a, k, 0.5, w, vec![-0.8], EtaBounds::default()),
+    )
+    .unwrap();
     let b = k * w;
     let ts = (b / a).ln() / (b - a);
     let l1 = 2.0 * ((-a * ts).exp() - (-b * ts).exp()) / (b - a);

@@ -35,7 +35,7 @@ fn round(v: f64, digits: i32) -> f64 {
 
 /// The k scan of the reduced resolution (rad/s, points): enough to bracket the smallest k
 /// of (6.80) on the Table 6.1 ring (about 21 rad/s) and to show where the LMI holds.
-const K_SCAN: (f64, f64, usize) = (2.0, 200.0, 5);
+const K_SCAN: (f64, f64, usize) = (5.0, 100.0, 4);
 
 /// Secs 6.3–6.8: perfect cancellation, the Razumikhin margin, (6.80) and Remark 6.3, and the
 /// alternate design, on the Table 6.1 network of `net-sync`.
@@ -89,10 +89,17 @@ fn perfect_cancellation(
     let r0_norm = r0.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let mut ratios = Vec::new();
     for &t in &[1.0, 10.0] {
-        let links = Links::from_graph(&sc.graph, LinkDelay::Constant(t)).map_err(|e| e.to_string())?;
-        let mut p = LinearNetwork::new(n, vec![a.clone(); sc.graph.nodes()], links, r0.clone(), r0.clone())
-            .map_err(|e| e.to_string())?;
-        let horizon = 20.0 + 2.0 * t;
+        let links =
+            Links::from_graph(&sc.graph, LinkDelay::Constant(t)).map_err(|e| e.to_string())?;
+        let mut p = LinearNetwork::new(
+            n,
+            vec![a.clone(); sc.graph.nodes()],
+            links,
+            r0.clone(),
+            r0.clone(),
+        )
+        .map_err(|e| e.to_string())?;
+        let horizon = 20.0 + 10.0 * t;
         let grid = uniform_grid(0.0, horizon, 0.05);
         let opts = Options {
             rtol: 1e-9,
@@ -114,7 +121,7 @@ fn perfect_cancellation(
             study,
             "with perfect cancellation (6.11), (6.15) is uniformly asymptotically stable, independently of the delay, once A_m satisfies (6.18): r_i → r_j → 0",
             &format!(
-                "(6.18) holds on the ring (a = {:.1} > {:.4}); ‖r(t_end)‖∞/‖r(0)‖∞ = {:.1e} at T = 1 s (t_end = 22 s) and {:.1e} at T = 10 s (t_end = 40 s)",
+                "(6.18) holds on the ring (a = {:.1} > {:.4}); ‖r(t_end)‖∞/‖r(0)‖∞ = {:.1e} at T = 1 s (t_end = 30 s) and {:.1e} at T = 10 s (t_end = 120 s)",
                 c.razumikhin_ideal.a, c.razumikhin_ideal.threshold, ratios[0], ratios[1]
             ),
             c.razumikhin_ideal.holds && worst < 1e-6,
@@ -324,7 +331,7 @@ fn alternate_claims(
             "",
         )
         .paper_error(
-            "in (6.66) the decay rate a of V̇ + aV < 0 is the a of A_m, and it also enters Q = diag(e^{aT}k² I, I) (6.64) and the aP term (P = I here); the (1,1) block of (6.67) then carries −2aω_0 + a + e^{aT}k² + …, so a more negative a adds −(2ω_0 − 1)a (which helps only when ω_0 > 1/2) while (6.69) needs k ≳ (1 + a)/(2ω_0), whose k² grows faster than a: the argument that only A_ω depends on a (Sec 6.8) drops these terms",
+            "in (6.66) the decay rate a of V̇ + aV < 0 is the a of A_m, and it also enters Q = diag(e^{aT}k² I, I) (6.64) and the aI term (P = I, so the printed and our forms of (6.67) coincide); the (1,1) block of (6.67) carries A_ωᵀ + A_ω + (e^{aT}k² + a) I + … = (e^{aT}k² + a − 2aω_0) I + … for uniform ω_0, while (6.69) needs k > (1 + a + …)/(2ω_0): at that k the block grows like e^{aT}a²/(4ω_0²), faster than the (2ω_0 − 1)a that a more negative A_m gains, so a larger a does not satisfy (6.70); the argument of Sec 6.8 that only A_ω depends on a drops these terms",
         )
         .same_at_every_resolution(),
     );
@@ -405,21 +412,22 @@ fn ideal_run(graph: &Digraph, freq: f64, delay: f64, q0: &[f64]) -> Result<Ideal
     if !sol.outcome.is_completed() {
         return Err(format!("ideal leader run: {}", sol.outcome));
     }
-    let start = sol
-        .t
-        .iter()
-        .position(|&t| t >= IDEAL_WINDOW_S)
-        .unwrap_or(0);
+    let start = sol.t.iter().position(|&t| t >= IDEAL_WINDOW_S).unwrap_or(0);
     let t: Vec<f64> = sol.t[start..].to_vec();
     let series = |i: usize| -> Vec<f64> { (start..sol.t.len()).map(|s| sol.state(s)[i]).collect() };
     let lead = series(leader);
     let followers: Vec<usize> = (0..q0.len()).filter(|&i| i != leader).collect();
     let mut lags = Vec::new();
     for &i in &followers {
-        lags.push(best_fit_lag(&t, &series(i), &lead, 10.0).unwrap_or(f64::NAN));
+        // Lags up to half a period of q_d: beyond it a shift is ambiguous.
+        let half_period = std::f64::consts::PI / freq;
+        lags.push(best_fit_lag(&t, &series(i), &lead, half_period.min(10.0)).unwrap_or(f64::NAN));
     }
     let (s1, s2) = (series(0), series(1));
-    let diff12 = s1.iter().zip(&s2).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    let diff12 = s1
+        .iter()
+        .zip(&s2)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     let mut spread: f64 = 0.0;
     for k in 0..t.len() {
         let vals: Vec<f64> = followers.iter().map(|&i| sol.state(start + k)[i]).collect();
@@ -432,6 +440,15 @@ fn ideal_run(graph: &Digraph, freq: f64, delay: f64, q0: &[f64]) -> Result<Ideal
         diff12,
         spread,
     })
+}
+
+/// A small difference in words: below 1e-12 it is at the level of the integration.
+fn tiny(v: f64) -> String {
+    if v < 1e-12 {
+        "below 1e-12".into()
+    } else {
+        format!("{v:.1e}")
+    }
 }
 
 /// Our reading of "without any lag and tracking error" / "converge to each other" in the
@@ -502,8 +519,8 @@ impl Study for Sec7Observations {
                 study,
                 "robots 1 and 2 converge without any lag and tracking error between them despite the initial mismatch",
                 &format!(
-                    "q_d = sin 0.2t, T = 0.5 s: largest |q_1 − q_2| {:.1e} rad; lags of followers 1, 2, 3 behind the leader {} s",
-                    base.diff12,
+                    "q_d = sin 0.2t, T = 0.5 s: largest |q_1 − q_2| {} rad; lags of followers 1, 2, 3 behind the leader {} s",
+                    tiny(base.diff12),
                     lag_text(&base)
                 ),
                 base.diff12 < IDEAL_MATCH_RAD,
@@ -519,8 +536,8 @@ impl Study for Sec7Observations {
                 study,
                 "when all the followers receive the leader's motion data, the lag among the followers' motions vanishes and they converge to each other",
                 &format!(
-                    "largest spread among the followers {:.1e} rad with the edge 4 → 3 added (lags {} s), {:.3} rad without it (lags {} s)",
-                    heard.spread,
+                    "largest spread among the followers {} rad with the edge 4 → 3 added (lags {} s), {:.3} rad without it (lags {} s)",
+                    tiny(heard.spread),
                     lag_text(&heard),
                     base.spread,
                     lag_text(&base)
@@ -580,12 +597,15 @@ impl Study for Sec7Observations {
             out.claims.push(Claim::not_run(
                 "sec7.4-robots12-no-lag-ship",
                 study,
-                serde_json::json!("robots 1 and 2 converge without any lag and tracking error between them"),
+                serde_json::json!(
+                    "robots 1 and 2 converge without any lag and tracking error between them"
+                ),
                 "rad",
                 "paper's resolution only (--full): the Fig 7.4 ship-arm run takes about 45 s",
             ));
         } else {
-            let ship = load("net-leader-sine", &[]).and_then(|s| run_network(&s).map_err(|e| e.to_string()));
+            let ship = load("net-leader-sine", &[])
+                .and_then(|s| run_network(&s).map_err(|e| e.to_string()));
             match ship {
                 Ok(res) => {
                     let run = &res.run;
