@@ -96,8 +96,8 @@ fn list_prints_every_study_with_both_resolutions_and_costs() {
             "{id} missing:\n{text}"
         );
     }
-    assert_eq!(text.matches("default: ").count(), 21);
-    assert_eq!(text.matches("--full:  ").count(), 21);
+    assert_eq!(text.matches("default: ").count(), 23);
+    assert_eq!(text.matches("--full:  ").count(), 23);
     assert!(text.contains(" s "), "costs in seconds");
 }
 

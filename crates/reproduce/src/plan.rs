@@ -282,7 +282,7 @@ pub const PLANS: &[Plan] = &[
     },
     Plan {
         id: "sec6.3-6.8",
-        reduced: "the same as the paper's resolution: (6.15) integrated at T = 1 and 10 s, (6.55), (6.80) by impulse responses of (6.42) over a 5-point k scan with bisection, the (6.67) LMI over grids of a and k",
+        reduced: "the same as the paper's resolution: (6.15) integrated at T = 1 and 10 s, (6.55), (6.80) by impulse responses of (6.42) over a 4-point k scan with bisection, the (6.67) LMI over grids of a and k",
         full: "the same",
         cost_reduced_s: 1.6,
         cost_full_s: 1.6,
