@@ -67,12 +67,25 @@ pub fn initial_r(scenario: &NetworkScenario) -> Vec<f64> {
     let n = scenario.tuning.a_m.len();
     let lambda = scenario.tuning.lambda;
     let mut r0 = Vec::with_capacity(scenario.q0.len() * n);
+    let reference = &scenario.reference;
+    let qd = |k: usize| {
+        if k < reference.dim() {
+            reference.joint_value(0.0, k)
+        } else {
+            0.0
+        }
+    };
+    let qd_dot = |k: usize| {
+        if k < reference.dim() {
+            reference.joint_derivative(0.0, k)
+        } else {
+            0.0
+        }
+    };
     for (i, q) in scenario.q0.iter().enumerate() {
-        for k in 0..n {
-            let qd = scenario.reference.joint_value(0.0, k);
-            let qd_dot = scenario.reference.joint_derivative(0.0, k);
+        for (k, &qk) in q.iter().enumerate().take(n) {
             let r = match scenario.mode {
-                Mode::Sync | Mode::SyncAlternate => -qd_dot + lambda * (q[k] - qd),
+                Mode::Sync | Mode::SyncAlternate => -qd_dot(k) + lambda * (qk - qd(k)),
                 Mode::Consensus | Mode::Leader { .. } => {
                     let mut r: f64 = scenario
                         .graph
@@ -83,13 +96,13 @@ pub fn initial_r(scenario: &NetworkScenario) -> Vec<f64> {
                                 PreHistory::Initial => scenario.q0[j][k],
                                 PreHistory::Zero => 0.0,
                             };
-                            q[k] - sent
+                            qk - sent
                         })
                         .sum();
                     if let Mode::Leader { leader, gain } = scenario.mode
                         && leader == i
                     {
-                        r -= gain * (qd - q[k]);
+                        r -= gain * (qd(k) - qk);
                     }
                     r
                 }
