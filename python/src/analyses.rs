@@ -139,7 +139,8 @@ fn graph_info(py: Python<'_>, graph: &Bound<'_, PyAny>) -> PyResult<String> {
     to_json_text(&info)
 }
 
-/// The Razumikhin and Lyapunov–Krasovskii conditions (6.18), (6.55), (6.67)–(6.70) of a
+/// The Razumikhin and Lyapunov–Krasovskii conditions (6.18), (6.55), (6.67)–(6.70), the
+/// condition on k (6.80) or (7.11) and, for synchronisation, the Remark 6.3 k scan, of a
 /// network scenario as the JSON of `lacs network conditions --json`.
 #[pyfunction]
 fn network_conditions(py: Python<'_>, scenario: &PyScenario) -> PyResult<String> {
