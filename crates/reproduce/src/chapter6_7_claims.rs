@@ -618,6 +618,11 @@ impl Study for Sec7Observations {
                             d13 = d13.max((run.q[0][k][s] - run.q[2][k][s]).abs());
                         }
                     }
+                    // Best-fit shifts of robot 1 behind robot 2 and back, joint 1, t ≥ 30 s.
+                    let t = &run.t[start..];
+                    let (a1, a2) = (&run.q[0][0][start..], &run.q[1][0][start..]);
+                    let lag12 = best_fit_lag(t, a1, a2, 3.0).unwrap_or(f64::NAN);
+                    let lag21 = best_fit_lag(t, a2, a1, 3.0).unwrap_or(f64::NAN);
                     out.claims.push(Claim::qualitative(
                         "sec7.4-robots12-no-lag-ship",
                         study,
@@ -627,7 +632,9 @@ impl Study for Sec7Observations {
                             if res.completed { "completed" } else { "stopped early" }
                         ),
                         res.completed && d12 < 0.1 * d13,
-                        "our reading: robots 1–2 at least ten times closer to each other than robot 1 to robot 3 (the ship arms differ, so their angles do not coincide exactly)",
+                        format!(
+                            "our reading: robots 1–2 at least ten times closer to each other than robot 1 to robot 3 (the ship arms differ, so their angles need not coincide exactly); best-fit shift of joint 1 of robot 1 behind robot 2 {lag12:.3} s, of robot 2 behind robot 1 {lag21:.3} s (the ideal dynamics (7.36) give no lag and no offset; an offset that remains with no lag would be the biases b_i of the unequal arms, Sec 7.2)"
+                        ),
                     ));
                 }
                 Err(e) => {
