@@ -1,5 +1,8 @@
 //! Rightmost characteristic roots of the 4-state example of Sec 3.3 (target ≤ 2 ms per
-//! parameter point) and the three Hopf curves of Fig 3.7 (target ≤ 1 s in total).
+//! parameter point; the ten rightmost at N = 24 are the workload compared with DDE-BIFTOOL's
+//! `p_stabil` in docs/performance.md), the same through the full collocation matrix of size
+//! n(N + 1) (the eigen-solve the reduction avoids), and the three Hopf curves of Fig 3.7
+//! (target ≤ 1 s in total) and the single ω = 10 curve set compared with `br_contn`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use lacs_lti::examples::scalar_l1_example;
@@ -13,6 +16,17 @@ fn spectrum(c: &mut Criterion) {
             b.iter(|| rightmost_roots(black_box(&sys), 4, n))
         });
     }
+    c.bench_function("rightmost_roots_10_sec3_3_N24", |b| {
+        b.iter(|| rightmost_roots(black_box(&sys), 10, 24))
+    });
+    c.bench_function("eigenvalues_full_collocation_sec3_3_N24", |b| {
+        let m = sys.collocation_matrix(24).unwrap();
+        b.iter(|| black_box(&m).eigenvalues())
+    });
+    c.bench_function("eigenvalues_reduced_collocation_sec3_3_N24", |b| {
+        let m = sys.reduced_collocation_matrix(24).unwrap();
+        b.iter(|| black_box(&m).eigenvalues())
+    });
 }
 
 fn hopf(c: &mut Criterion) {
@@ -31,6 +45,19 @@ fn hopf(c: &mut Criterion) {
                     .ok(),
                 );
             }
+        })
+    });
+    group.bench_function("omega_10_gamma_1_5000", |b| {
+        b.iter(|| {
+            black_box(
+                hopf_branches(
+                    |g, tau| scalar_l1_example(g, tau, 10.0),
+                    (1.0, 5000.0),
+                    1.0,
+                    &HopfOptions::default(),
+                )
+                .ok(),
+            )
         })
     });
     group.finish();
