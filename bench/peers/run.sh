@@ -70,7 +70,12 @@ cargo build --release -p lacs-lti --example dde_roots
 {
   echo "machine: $(nproc) cores, $(uname -srm)"
   echo "lacs: $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown), $(rustc --version)"
-  [ $need_python = 1 ] && python3 -c 'import sys, scipy, pinocchio; print("python", sys.version.split()[0], "scipy", scipy.__version__, "pinocchio", pinocchio.__version__)'
-  [ $need_octave = 1 ] && { octave --version 2>/dev/null | head -n 1; echo "DDE-BIFTOOL: $(git -C "$DDE_BIFTOOL_DIR" log -1 --format='%h %cs' 2>/dev/null || echo "$DDE_BIFTOOL_DIR")"; }
-} | tee /dev/stderr >/dev/null
+  if [ $need_python = 1 ]; then
+    python3 -c 'import sys, scipy, pinocchio; print("python", sys.version.split()[0], "scipy", scipy.__version__, "pinocchio", pinocchio.__version__)'
+  fi
+  if [ $need_octave = 1 ]; then
+    octave --version 2>/dev/null | head -n 1
+    echo "DDE-BIFTOOL: $(git -C "$DDE_BIFTOOL_DIR" log -1 --format='%h %cs' 2>/dev/null || echo "$DDE_BIFTOOL_DIR")"
+  fi
+} >&2
 exec python3 "$here/table.py" "${args[@]}"
