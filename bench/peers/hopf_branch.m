@@ -7,8 +7,9 @@
 % DDE_BIFTOOL_DIR is a checkout of the DDE-BifTool/DDE-Biftool repository. SEEDS is the
 % branches.csv that `lacs analyze hopf` writes (columns branch,gamma,tau_s,omega_hopf_rad_s):
 % each curve is started from its middle point there and continued both ways until it leaves the
-% window, so both tools trace the same curves. MAX_STEP (default 0.02) bounds the step in log10 Γ
-% and in τ (s). Prints per curve `curve,K,points,gamma_min,gamma_max,cpu_s,wall_s` and the total
+% window, so both tools trace the same curves. STEP (default 0.01) is the first step and
+% MAX_STEP (default 0.05) bounds the steps, in log10 Γ and in τ (s) alike; MAX_POINTS (default
+% 1000) bounds the points per direction. Prints per curve `curve,K,points,gamma_min,gamma_max,cpu_s,wall_s` and the total
 % `total,points,cpu_s,wall_s`.
 1;
 function v = envnum(name, default)
@@ -35,8 +36,9 @@ if isempty(seeds_file) || ~exist(seeds_file, 'file')
   exit(2);
 end
 omega = envnum('OMEGA', 10);
-max_step = envnum('MAX_STEP', 0.02);
-max_points = envnum('MAX_POINTS', 2000);
+step = envnum('STEP', 0.01);
+max_step = envnum('MAX_STEP', 0.05);
+max_points = envnum('MAX_POINTS', 1000);
 seeds = dlmread(seeds_file, ',', 1, 0);
 if size(seeds, 2) < 3
   fprintf(2, '%s: expected columns branch,gamma,tau_s,omega_hopf_rad_s\n', seeds_file);
@@ -56,7 +58,7 @@ for b = unique(seeds(:, 1))'
   t0 = cputime(); tic();
   [st, ok] = SetupStst(funcs, 'x', zeros(4, 1), 'parameter', [log10(s(2)), s(3), omega], ...
                        'contpar', 1, 'step', 0);
-  [hb, ok] = SetupHopf(funcs, st, 1, 'contpar', [1, 2], 'dir', 1, 'step', 1e-3, bounds{:});
+  [hb, ok] = SetupHopf(funcs, st, 1, 'contpar', [1, 2], 'dir', 1, 'step', step, bounds{:});
   if ~ok
     fprintf(2, 'hopf_branch.m: no Hopf point near curve %d at gamma = %g, tau = %g\n', b, s(2), s(3));
     continue
@@ -68,6 +70,7 @@ for b = unique(seeds(:, 1))'
   wall = toc(); cpu = cputime() - t0;
   g = arrayfun(@(p) 10^p.parameter(1), hb.point);
   fprintf('curve,%d,%d,%.6g,%.6g,%.4f,%.4f\n', b, numel(hb.point), min(g), max(g), cpu, wall);
+  fflush(stdout);
   total_points += numel(hb.point); total_cpu += cpu; total_wall += wall;
 end
 fprintf('total,%d,%.4f,%.4f\n', total_points, total_cpu, total_wall);
