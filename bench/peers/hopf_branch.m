@@ -6,8 +6,8 @@
 %
 % DDE_BIFTOOL_DIR is a checkout of the DDE-BifTool/DDE-Biftool repository. SEEDS is the
 % branches.csv that `lacs analyze hopf` writes (columns branch,gamma,tau_s,omega_hopf_rad_s):
-% each curve is started from its middle point there and continued both ways until it leaves the
-% window, so both tools trace the same curves. STEP (default 0.01) is the first step and
+% each curve is started from its middle point there (or another one, if the first correction
+% fails near a fold) and continued both ways until it leaves the window, so both tools trace the same curves. STEP (default 0.01) is the first step and
 % MAX_STEP (default 0.05) bounds the steps, in log10 Γ and in τ (s) alike; MAX_POINTS (default
 % 1000) bounds the points per direction. Prints per curve `curve,K,points,gamma_min,gamma_max,cpu_s,wall_s` and the total
 % `total,points,cpu_s,wall_s`.
@@ -54,13 +54,24 @@ bounds = {'min_bound', [1, 0; 2, 0], 'max_bound', [1, log10(5000); 2, 1], ...
 total_points = 0; total_cpu = 0; total_wall = 0;
 for b = unique(seeds(:, 1))'
   rows = seeds(seeds(:, 1) == b, :);
-  s = rows(ceil(end / 2), :);
   t0 = cputime(); tic();
-  [st, ok] = SetupStst(funcs, 'x', zeros(4, 1), 'parameter', [log10(s(2)), s(3), omega], ...
-                       'contpar', 1, 'step', 0);
-  [hb, ok] = SetupHopf(funcs, st, 1, 'contpar', [1, 2], 'dir', 1, 'step', step, bounds{:});
+  % start from the middle point; near a fold the first correction can fail, then try others
+  ok = false;
+  for f = [1/2, 1/3, 2/3, 1/6, 5/6]
+    s = rows(max(1, round(f * size(rows, 1))), :);
+    try
+      [st, ok] = SetupStst(funcs, 'x', zeros(4, 1), 'parameter', [log10(s(2)), s(3), omega], ...
+                           'contpar', 1, 'step', 0);
+      [hb, ok] = SetupHopf(funcs, st, 1, 'contpar', [1, 2], 'dir', 1, 'step', step, bounds{:});
+    catch
+      ok = false;
+    end
+    if ok
+      break
+    end
+  end
   if ~ok
-    fprintf(2, 'hopf_branch.m: no Hopf point near curve %d at gamma = %g, tau = %g\n', b, s(2), s(3));
+    fprintf(2, 'hopf_branch.m: no Hopf point found from curve %d of %s\n', b, seeds_file);
     continue
   end
   hb.method.continuation.plot = 0;
