@@ -9,6 +9,7 @@
 % the roots with Re λ ≥ MINREAL (default -10, the ten rightmost here) as `root,re,im`, the
 % accuracy requested from the Newton correction being ROOT_ACCURACY (default 1e-10).
 1;
+crash_dumps_octave_core(false);  % no octave-workspace file if Octave stumbles at exit
 base = getenv('DDE_BIFTOOL_DIR');
 if isempty(base) || ~exist(fullfile(base, 'ddebiftool', 'p_stabil.m'), 'file')
   fprintf(2, 'dde_roots.m: set DDE_BIFTOOL_DIR to a DDE-Biftool checkout (with ddebiftool/p_stabil.m); got "%s"\n', base);

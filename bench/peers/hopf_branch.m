@@ -12,6 +12,7 @@
 % 1000) bounds the points per direction. Prints per curve `curve,K,points,gamma_min,gamma_max,cpu_s,wall_s` and the total
 % `total,points,cpu_s,wall_s`.
 1;
+crash_dumps_octave_core(false);  % no octave-workspace file if Octave stumbles at exit
 function v = envnum(name, default)
   s = getenv(name);
   if isempty(s)

@@ -53,7 +53,7 @@ class Workloads:
         self.a = a
         self.lacs = os.path.join(ROOT, "target", "release", "lacs")
         self.ex = os.path.join(ROOT, "target", "release", "examples")
-        self.out = a.out
+        self.out = os.path.abspath(a.out)
         self.env = dict(os.environ, DDE_BIFTOOL_DIR=a.ddebiftool or "")
         self.octave = ["octave", "--no-gui", "-q", "--no-window-system"]
 
@@ -112,7 +112,7 @@ class Workloads:
 
     def dde_peer(self):
         env = dict(self.env, REPS=str(self.a.dde_reps + 1))
-        o, _, _ = run(self.octave + [os.path.join(HERE, "dde_roots.m")], env=env)
+        o, _, _ = run(self.octave + [os.path.join(HERE, "dde_roots.m")], env=env, cwd=self.out)
         reps = lines(o, "rep")[1:]  # the first call reads and parses the m-files
         roots = [complex(float(r), float(i)) for r, i in lines(o, "root")]
         return {"cpu_s": statistics.median(float(r[1]) for r in reps),
@@ -135,7 +135,7 @@ class Workloads:
         if not os.path.exists(seeds):
             self.hopf_ours()
         env = dict(self.env, SEEDS=seeds)
-        o, _, _ = run(self.octave + [os.path.join(HERE, "hopf_branch.m")], env=env)
+        o, _, _ = run(self.octave + [os.path.join(HERE, "hopf_branch.m")], env=env, cwd=self.out)
         total = lines(o, "total")[0]
         return {"cpu_s": float(total[1]), "wall_s": float(total[2]), "points": int(total[0]),
                 "curves": lines(o, "curve"),
@@ -177,8 +177,8 @@ def main():
     unknown = [k for k in only if k not in {r[0] for r in ROWS}]
     if unknown or a.reps < 1:
         raise SystemExit(f"table.py: unknown workload(s) {unknown} (aba, ship, sine, dde, hopf) or --reps < 1")
-    os.makedirs(a.out, exist_ok=True)
     w = Workloads(a)
+    os.makedirs(w.out, exist_ok=True)
     results = {"load_average": [], "reps": a.reps, "rows": {}}
     for rep in range(a.reps):
         for key, *_ in ROWS:
@@ -217,9 +217,9 @@ def main():
     table.append(f"Medians of {a.reps} repetition(s); load average (1 min) "
                  f"{min(la):.1f}–{max(la):.1f} during the runs.")
     text = "\n".join(table)
-    with open(os.path.join(a.out, "results.json"), "w") as f:
+    with open(os.path.join(w.out, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
-    with open(os.path.join(a.out, "table.md"), "w") as f:
+    with open(os.path.join(w.out, "table.md"), "w") as f:
         f.write(text + "\n")
     print(text)
 
