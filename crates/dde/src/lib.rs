@@ -108,7 +108,7 @@ mod tableau;
 pub use options::{InputError, Method, Options};
 pub use problem::{DdeProblem, History};
 pub use solution::{DivergenceCause, Outcome, Solution, Stats};
-pub use solver::solve;
+pub use solver::{Streamed, solve, solve_streaming};
 
 /// Most points [`uniform_grid`] returns.
 pub const MAX_GRID_POINTS: usize = 1 << 28;
@@ -118,27 +118,74 @@ pub const MAX_GRID_POINTS: usize = 1 << 28;
 /// Points are t0 + k·dt. t_end is the last point when (t_end − t0)/dt is an integer to within
 /// 10⁻⁹ (it is then stored exactly as t_end); otherwise the last point is the largest grid point
 /// below t_end. Empty for non-finite input, dt ≤ 0, t_end < t0, or more than
-/// [`MAX_GRID_POINTS`] points.
+/// [`MAX_GRID_POINTS`] points. The same points as [`UniformGrid`] computes one at a time.
 pub fn uniform_grid(t0: f64, t_end: f64, dt: f64) -> Vec<f64> {
-    if !(t0.is_finite() && t_end.is_finite() && dt.is_finite() && dt > 0.0 && t_end >= t0) {
-        return Vec::new();
+    let grid = UniformGrid::new(t0, t_end, dt);
+    (0..grid.len()).map(|k| grid.get(k)).collect()
+}
+
+/// The points of [`uniform_grid`] without storing them: the output grid of a streamed solve
+/// ([`solve_streaming`]), whose memory does not grow with the number of points.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UniformGrid {
+    t0: f64,
+    t_end: f64,
+    dt: f64,
+    /// Number of points (0 for an empty grid).
+    points: usize,
+    /// Whether the last point is t_end exactly.
+    ends_on_grid: bool,
+}
+
+impl UniformGrid {
+    /// The grid t0, t0 + dt, …, as [`uniform_grid`] defines it (empty in the same cases).
+    pub fn new(t0: f64, t_end: f64, dt: f64) -> Self {
+        let empty = Self {
+            t0,
+            t_end,
+            dt,
+            points: 0,
+            ends_on_grid: false,
+        };
+        if !(t0.is_finite() && t_end.is_finite() && dt.is_finite() && dt > 0.0 && t_end >= t0) {
+            return empty;
+        }
+        let ratio = (t_end - t0) / dt;
+        let nearest = ratio.round();
+        let (intervals, ends_on_grid) = if (ratio - nearest).abs() <= 1e-9 * nearest.max(1.0) {
+            (nearest, true)
+        } else {
+            (ratio.floor(), false)
+        };
+        if intervals.is_nan() || intervals >= MAX_GRID_POINTS as f64 {
+            return empty;
+        }
+        Self {
+            points: intervals as usize + 1,
+            ends_on_grid,
+            ..empty
+        }
     }
-    let ratio = (t_end - t0) / dt;
-    let nearest = ratio.round();
-    let (intervals, ends_on_grid) = if (ratio - nearest).abs() <= 1e-9 * nearest.max(1.0) {
-        (nearest, true)
-    } else {
-        (ratio.floor(), false)
-    };
-    if intervals.is_nan() || intervals >= MAX_GRID_POINTS as f64 {
-        return Vec::new();
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.points
     }
-    let n = intervals as usize;
-    let mut grid: Vec<f64> = (0..=n).map(|k| (t0 + k as f64 * dt).min(t_end)).collect();
-    if ends_on_grid {
-        grid[n] = t_end;
+
+    /// Whether the grid has no point.
+    pub fn is_empty(&self) -> bool {
+        self.points == 0
     }
-    grid
+
+    /// Point `k` (`k < len()`): t0 + k·dt, at most t_end, and t_end exactly for the last point
+    /// of a grid that ends on t_end.
+    pub fn get(&self, k: usize) -> f64 {
+        if self.ends_on_grid && k + 1 == self.points {
+            self.t_end
+        } else {
+            (self.t0 + k as f64 * self.dt).min(self.t_end)
+        }
+    }
 }
 
 #[cfg(test)]
@@ -158,5 +205,18 @@ mod tests {
         assert!(uniform_grid(0.0, 1.0, 0.0).is_empty());
         assert!(uniform_grid(1.0, 0.0, 0.1).is_empty());
         assert_eq!(uniform_grid(2.0, 2.0, 0.1), vec![2.0]);
+    }
+
+    /// The lazy grid has the points of the stored one, bit for bit, on grids that end on t_end
+    /// and on grids that do not.
+    #[test]
+    fn lazy_grid_matches_the_stored_one() {
+        for (t0, t_end, dt) in [(0.0, 20.0, 0.005), (0.0, 1.05, 0.1), (0.3, 7.7, 0.013)] {
+            let stored = uniform_grid(t0, t_end, dt);
+            let lazy = UniformGrid::new(t0, t_end, dt);
+            assert_eq!(lazy.len(), stored.len());
+            assert!(stored.iter().enumerate().all(|(k, t)| lazy.get(k).to_bits() == t.to_bits()));
+        }
+        assert!(UniformGrid::new(0.0, 1.0, 0.0).is_empty());
     }
 }

@@ -227,7 +227,7 @@ pub(crate) fn validate_run(
     t0: f64,
     t_end: f64,
     delays: &[f64],
-    output_times: &[f64],
+    output_times: impl IntoIterator<Item = f64>,
     stiff_blocks: &[std::ops::Range<usize>],
     dim: usize,
 ) -> Result<(), InputError> {
@@ -252,7 +252,7 @@ pub(crate) fn validate_run(
         }
     }
     let mut previous = t0;
-    for (index, &value) in output_times.iter().enumerate() {
+    for (index, value) in output_times.into_iter().enumerate() {
         if !(value >= previous && value <= t_end) {
             return Err(InputError::OutputTime {
                 index,

@@ -80,6 +80,12 @@ pub trait DdeProblem {
     fn after_step(&mut self, _t: f64, _x: &mut [f64]) -> bool {
         false
     }
+    /// Called with every output time, in increasing order, and the state there, as the
+    /// integration reaches it (output times inside a step are read from the step's continuous
+    /// extension, see [`crate::solve`]). Lets a problem stream its outputs instead of the solver
+    /// storing them ([`crate::solve_streaming`]); nothing by default. Must not change persistent
+    /// state, like [`DdeProblem::rhs`].
+    fn output(&mut self, _t: f64, _x: &[f64]) {}
     /// Norm compared with [`crate::Options::divergence_bound`] after every accepted step
     /// (default: the max-abs norm of the whole state).
     fn monitor_norm(&self, _t: f64, x: &[f64]) -> f64 {

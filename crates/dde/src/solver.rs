@@ -127,47 +127,94 @@ impl PredictiveControl {
     }
 }
 
-/// Samples the user grid as steps are accepted.
+/// The output times of a solve: a list, or a uniform grid computed point by point.
+#[derive(Clone, Copy)]
+enum Times<'a> {
+    Listed(&'a [f64]),
+    Uniform(crate::UniformGrid),
+}
+
+impl Times<'_> {
+    fn len(&self) -> usize {
+        match self {
+            Times::Listed(t) => t.len(),
+            Times::Uniform(g) => g.len(),
+        }
+    }
+
+    fn get(&self, k: usize) -> f64 {
+        match self {
+            Times::Listed(t) => t[k],
+            Times::Uniform(g) => g.get(k),
+        }
+    }
+}
+
+/// Samples the output times as steps are accepted: hands each sample to
+/// [`DdeProblem::output`] and, unless streaming, stores it.
 struct Sampler<'a> {
-    times: &'a [f64],
+    times: Times<'a>,
     next: usize,
     dim: usize,
+    /// Whether samples are stored in `t` and `x` (not when streaming).
+    keep: bool,
     t: Vec<f64>,
     x: Vec<f64>,
+    /// One sample, when they are not stored.
+    scratch: Vec<f64>,
 }
 
 impl<'a> Sampler<'a> {
-    fn new(times: &'a [f64], dim: usize) -> Self {
+    fn new(times: Times<'a>, dim: usize, keep: bool) -> Self {
+        let stored = if keep { times.len() } else { 0 };
         Self {
             times,
             next: 0,
             dim,
-            t: Vec::with_capacity(times.len()),
-            x: Vec::with_capacity(times.len() * dim),
+            keep,
+            t: Vec::with_capacity(stored),
+            x: Vec::with_capacity(stored * dim),
+            scratch: vec![0.0; dim],
         }
     }
 
     /// Records every output time equal to `t` with state `x`.
-    fn at_point(&mut self, t: f64, x: &[f64]) {
-        while self.next < self.times.len() && self.times[self.next] <= t {
-            self.t.push(self.times[self.next]);
-            self.x.extend_from_slice(x);
+    fn at_point<P: DdeProblem + ?Sized>(&mut self, problem: &mut P, t: f64, x: &[f64]) {
+        while self.next < self.times.len() && self.times.get(self.next) <= t {
+            let s = self.times.get(self.next);
+            if self.keep {
+                self.t.push(s);
+                self.x.extend_from_slice(x);
+            }
+            problem.output(s, x);
             self.next += 1;
         }
     }
 
     /// Records the output times in (t_a, t_b) from the last step's continuous extension and
     /// those equal to `t_b` with the accepted (post-update) state `x_b`.
-    fn over_step(&mut self, history: &DenseHistory, t_b: f64, x_b: &[f64]) {
-        while self.next < self.times.len() && self.times[self.next] < t_b {
-            let s = self.times[self.next];
-            let len = self.x.len();
-            self.x.resize(len + self.dim, 0.0);
-            history.eval_last(s, &mut self.x[len..]);
-            self.t.push(s);
+    fn over_step<P: DdeProblem + ?Sized>(
+        &mut self,
+        problem: &mut P,
+        history: &DenseHistory,
+        t_b: f64,
+        x_b: &[f64],
+    ) {
+        while self.next < self.times.len() && self.times.get(self.next) < t_b {
+            let s = self.times.get(self.next);
+            if self.keep {
+                let len = self.x.len();
+                self.x.resize(len + self.dim, 0.0);
+                history.eval_last(s, &mut self.x[len..]);
+                self.t.push(s);
+                problem.output(s, &self.x[len..]);
+            } else {
+                history.eval_last(s, &mut self.scratch);
+                problem.output(s, &self.scratch);
+            }
             self.next += 1;
         }
-        self.at_point(t_b, x_b);
+        self.at_point(problem, t_b, x_b);
     }
 }
 
@@ -282,7 +329,7 @@ impl Run<'_> {
         if changed {
             self.history.record_jump(&self.x);
         }
-        self.out.over_step(&self.history, t_new, &self.x);
+        self.out.over_step(problem, &self.history, t_new, &self.x);
         self.stats.accepted += 1;
         if landing {
             self.next_landing += 1;
@@ -698,7 +745,8 @@ fn hermite(slot: &mut [f64], x: &[f64], y: &[f64], f0: &[f64], f1: &[f64], hh: f
 /// [`Outcome::InvalidInput`] with no output.
 ///
 /// Output times inside a step are read from that step's continuous extension; an output time
-/// equal to a step end gives the state after [`DdeProblem::after_step`].
+/// equal to a step end gives the state after [`DdeProblem::after_step`]. Each sample is also
+/// handed to [`DdeProblem::output`] as it is reached.
 pub fn solve<P: DdeProblem + ?Sized>(
     problem: &mut P,
     t0: f64,
@@ -706,21 +754,76 @@ pub fn solve<P: DdeProblem + ?Sized>(
     output_times: &[f64],
     options: &Options,
 ) -> Solution {
+    let (out, end) = solve_on(problem, t0, t_end, Times::Listed(output_times), true, options);
+    Solution {
+        dim: out.dim,
+        t: out.t,
+        x: out.x,
+        outcome: end.outcome,
+        stats: end.stats,
+        t_final: end.t_final,
+    }
+}
+
+/// How a streamed solve ([`solve_streaming`]) ended: everything [`Solution`] holds but the
+/// samples, which went to [`DdeProblem::output`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Streamed {
+    /// Why the integration stopped.
+    pub outcome: Outcome,
+    /// Work counters.
+    pub stats: Stats,
+    /// Time the integration stopped (seconds): `t_end` when completed, else the last accepted
+    /// time.
+    pub t_final: f64,
+    /// Output times reached (samples handed to [`DdeProblem::output`]).
+    pub samples: usize,
+}
+
+/// [`solve`] on a uniform output grid whose samples go only to [`DdeProblem::output`], in
+/// order, as the integration reaches them: nothing is stored per output time, so memory does
+/// not grow with the number of samples. The same steps, samples and outcome as [`solve`] on
+/// the grid's points.
+pub fn solve_streaming<P: DdeProblem + ?Sized>(
+    problem: &mut P,
+    t0: f64,
+    t_end: f64,
+    output_times: crate::UniformGrid,
+    options: &Options,
+) -> Streamed {
+    let (out, end) = solve_on(problem, t0, t_end, Times::Uniform(output_times), false, options);
+    Streamed {
+        samples: out.next,
+        ..end
+    }
+}
+
+/// The solve of [`solve`] and [`solve_streaming`]; `keep` stores the samples.
+fn solve_on<'a, P: DdeProblem + ?Sized>(
+    problem: &mut P,
+    t0: f64,
+    t_end: f64,
+    output_times: Times<'a>,
+    keep: bool,
+    options: &Options,
+) -> (Sampler<'a>, Streamed) {
     let dim = problem.dim();
     let delays = problem.delays();
     let stiff_blocks = problem.stiff_blocks();
+    let times = (0..output_times.len()).map(|k| output_times.get(k));
     if let Err(e) = options
         .validate()
-        .and_then(|()| validate_run(t0, t_end, &delays, output_times, &stiff_blocks, dim))
+        .and_then(|()| validate_run(t0, t_end, &delays, times, &stiff_blocks, dim))
     {
-        return Solution {
-            dim,
-            t: Vec::new(),
-            x: Vec::new(),
-            outcome: Outcome::InvalidInput(e),
-            stats: Stats::default(),
-            t_final: t0,
-        };
+        return (
+            Sampler::new(Times::Listed(&[]), dim, keep),
+            Streamed {
+                outcome: Outcome::InvalidInput(e),
+                stats: Stats::default(),
+                t_final: t0,
+                samples: 0,
+            },
+        );
     }
     let positive = delays.iter().copied().filter(|d| *d > 0.0);
     let max_delay = positive.clone().fold(0.0, f64::max);
@@ -740,7 +843,7 @@ pub fn solve<P: DdeProblem + ?Sized>(
         t_end,
         opts: options,
         history: DenseHistory::new(initial, t0, &x0, max_delay),
-        out: Sampler::new(output_times, dim),
+        out: Sampler::new(output_times, dim, keep),
         stats: Stats::default(),
         schedule,
         next_landing: 0,
@@ -749,7 +852,9 @@ pub fn solve<P: DdeProblem + ?Sized>(
         t: t0,
         x: x0,
     };
-    run.out.at_point(t0, &run.x);
+    let x = std::mem::take(&mut run.x);
+    run.out.at_point(problem, t0, &x);
+    run.x = x;
     let norm0 = problem.monitor_norm(t0, &run.x);
     let outcome = if !all_finite(&run.x) || norm0.is_nan() {
         non_finite(t0)
@@ -770,12 +875,13 @@ pub fn solve<P: DdeProblem + ?Sized>(
         }
     };
     run.stats.peak_history_steps = run.history.peak();
-    Solution {
-        dim,
-        t: run.out.t,
-        x: run.out.x,
-        outcome,
-        stats: run.stats,
-        t_final: run.t,
-    }
+    (
+        run.out,
+        Streamed {
+            outcome,
+            stats: run.stats,
+            t_final: run.t,
+            samples: 0,
+        },
+    )
 }

@@ -115,6 +115,17 @@ pub enum ReportError {
         reason: String,
     },
 
+    /// A table lacs wrote could not be read back (a line that is not a row of numbers).
+    #[error("{path}, line {line}: {reason}")]
+    TableRead {
+        /// The table's path.
+        path: PathBuf,
+        /// The line (1-based).
+        line: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
+
     /// A figure referenced from the HTML page is not an SVG next to `index.html` that can be
     /// inlined safely.
     #[error("figure {path}: {reason}")]

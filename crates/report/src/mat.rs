@@ -92,6 +92,122 @@ pub fn write_mat(names: &[String], columns: &[Vec<f64>]) -> Result<Vec<u8>, Repo
     Ok(out)
 }
 
+/// A `.mat` file written row by row, with [`write_mat`]'s bytes for the same table: each
+/// column's doubles go to its own spill file in `spill_dir` as the rows arrive (a `.mat`
+/// variable holds one column contiguously, so rows cannot go straight into it), and
+/// [`MatColumns::finish`] writes the header and the variables, copying each spill file, then
+/// removes the spill files. Memory is a write buffer per column, whatever the number of rows.
+#[derive(Debug)]
+pub struct MatColumns {
+    names: Vec<String>,
+    spill: Vec<(std::path::PathBuf, std::io::BufWriter<std::fs::File>)>,
+    rows: usize,
+}
+
+impl MatColumns {
+    /// Checks `names` as [`write_mat`] does and opens one spill file per column in `spill_dir`
+    /// (which must exist).
+    pub fn new(names: &[String], spill_dir: &std::path::Path) -> Result<Self, ReportError> {
+        check_names(names)?;
+        let mut spill = Vec::with_capacity(names.len());
+        for (j, _) in names.iter().enumerate() {
+            let path = spill_dir.join(format!("column-{j}.f64"));
+            let file = std::fs::File::create(&path)
+                .map_err(|e| ReportError::io("creating", &path, e))?;
+            spill.push((path, std::io::BufWriter::with_capacity(1 << 13, file)));
+        }
+        Ok(Self {
+            names: names.to_vec(),
+            spill,
+            rows: 0,
+        })
+    }
+
+    /// Appends one row (one value per column).
+    pub fn row(&mut self, values: &[f64]) -> Result<(), ReportError> {
+        use std::io::Write as _;
+        if values.len() != self.names.len() {
+            return Err(ReportError::ColumnCount {
+                names: self.names.len(),
+                columns: values.len(),
+            });
+        }
+        for ((path, out), v) in self.spill.iter_mut().zip(values) {
+            out.write_all(&v.to_le_bytes())
+                .map_err(|e| ReportError::io("writing", &*path, e))?;
+        }
+        self.rows += 1;
+        Ok(())
+    }
+
+    /// Writes the `.mat` file to `out` and removes the spill files.
+    pub fn finish(self, out: &mut impl std::io::Write) -> Result<(), ReportError> {
+        let rows_i32 = i32::try_from(self.rows).map_err(|_| ReportError::Header {
+            reason: format!("{} rows exceed a .mat dimension", self.rows),
+        })?;
+        let write = |out: &mut dyn std::io::Write, bytes: &[u8]| {
+            out.write_all(bytes)
+                .map_err(|e| ReportError::io("writing", "trajectory.mat", e))
+        };
+        write(out, &header())?;
+        for (name, (path, spill)) in self.names.iter().zip(self.spill) {
+            drop(
+                spill
+                    .into_inner()
+                    .map_err(|e| ReportError::io("writing", &path, e.into_error()))?,
+            );
+            let mut head = Vec::with_capacity(64);
+            element(
+                &mut head,
+                MI_UINT32,
+                &[MX_DOUBLE_CLASS.to_le_bytes(), [0; 4]].concat(),
+            );
+            element(
+                &mut head,
+                MI_INT32,
+                &[rows_i32.to_le_bytes(), 1i32.to_le_bytes()].concat(),
+            );
+            element(&mut head, MI_INT8, name.as_bytes());
+            let data_len = 8 * self.rows;
+            let size = u32::try_from(head.len() + 8 + data_len).map_err(|_| ReportError::Header {
+                reason: format!("column {name:?} exceeds the 4 GiB of a .mat v5 variable"),
+            })?;
+            // Below 4 GiB, checked with the whole variable just above.
+            let data_len_u32 = u32::try_from(data_len).unwrap_or(u32::MAX);
+            write(out, &MI_MATRIX.to_le_bytes())?;
+            write(out, &size.to_le_bytes())?;
+            write(out, &head)?;
+            write(out, &MI_DOUBLE.to_le_bytes())?;
+            write(out, &data_len_u32.to_le_bytes())?;
+            let mut file =
+                std::fs::File::open(&path).map_err(|e| ReportError::io("opening", &path, e))?;
+            std::io::copy(&mut file, out).map_err(|e| ReportError::io("copying", &path, e))?;
+            std::fs::remove_file(&path).map_err(|e| ReportError::io("removing", &path, e))?;
+        }
+        Ok(())
+    }
+}
+
+/// [`write_mat`]'s checks of the names: MATLAB identifiers, each once.
+fn check_names(names: &[String]) -> Result<(), ReportError> {
+    let mut seen = std::collections::HashSet::new();
+    for name in names {
+        if !is_identifier(name) {
+            return Err(ReportError::Header {
+                reason: format!(
+                    "{name:?} is not a MATLAB variable name (a letter, then letters, digits or _, at most {MAX_NAME_LEN})"
+                ),
+            });
+        }
+        if !seen.insert(name.as_str()) {
+            return Err(ReportError::Header {
+                reason: format!("column name {name:?} appears twice"),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// The 128-byte header: descriptive text padded with spaces to 116 bytes, 8 bytes of
 /// subsystem offset (none), version 0x0100 and the endian indicator `IM` (little-endian).
 fn header() -> Vec<u8> {
@@ -165,5 +281,27 @@ mod tests {
         assert!(write_mat(&["a".into(), "b".into()], &[vec![1.0], vec![]]).is_err());
         assert!(write_mat(&["a".into()], &[]).is_err());
         assert!(write_mat(&["x".repeat(64)], &[vec![1.0]]).is_err());
+    }
+
+    /// Row by row through spill files gives the bytes of the whole table at once.
+    #[test]
+    fn streamed_columns_match_the_whole_table() {
+        let names = vec!["t_s".to_string(), "y1".to_string(), "longer_name_7".to_string()];
+        let columns = vec![
+            vec![0.0, 0.5, 1.0, 1.5],
+            vec![1.0, f64::NAN, -2.0, 3.0],
+            vec![9.0, 8.0, 7.0, 6.0],
+        ];
+        let whole = write_mat(&names, &columns).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let mut m = MatColumns::new(&names, dir.path()).unwrap();
+        for i in 0..4 {
+            m.row(&[columns[0][i], columns[1][i], columns[2][i]]).unwrap();
+        }
+        let mut out = Vec::new();
+        m.finish(&mut out).unwrap();
+        assert_eq!(out, whole);
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+        assert!(MatColumns::new(&["1y".to_string()], dir.path()).is_err());
     }
 }

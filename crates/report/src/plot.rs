@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::ReportError;
 use crate::scale::{Scale, to_plot};
-use crate::thin::thin_m4;
+use crate::thin::{M4Stream, thin_m4};
 
 /// The embedded DejaVu Sans, used to measure text for the layout.
 static DEJAVU_SANS: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
@@ -174,11 +174,38 @@ pub fn render_svg(figure: &Figure) -> Result<String, ReportError> {
             .map(PreparedPanel::new)
             .collect::<Result<_, _>>()?
     };
-    let has_title = !figure.title.is_empty();
-    let panels = u32::try_from(prepared.len()).unwrap_or(u32::MAX);
-    let height = PANEL_HEIGHT_PX
+    render_prepared(figure, &prepared)
+}
+
+/// The figure's height in pixels for `panels` panels.
+fn figure_height(figure: &Figure, panels: usize) -> u32 {
+    let panels = u32::try_from(panels).unwrap_or(u32::MAX);
+    PANEL_HEIGHT_PX
         .saturating_mul(panels)
-        .saturating_add(if has_title { TITLE_HEIGHT_PX } else { 0 });
+        .saturating_add(if figure.title.is_empty() {
+            0
+        } else {
+            TITLE_HEIGHT_PX
+        })
+}
+
+/// The drawing areas of the panels of `figure` (with `panels` panels) on `root`.
+fn panel_areas<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    figure: &Figure,
+    panels: usize,
+) -> Result<Vec<DrawingArea<DB, Shift>>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let body = if figure.title.is_empty() {
+        root.clone()
+    } else {
+        root.titled(&figure.title, (FAMILY, 28))?
+    };
+    Ok(body.split_evenly((panels, 1)))
+}
+
+/// Renders prepared panels as the SVG of `figure`.
+fn render_prepared(figure: &Figure, prepared: &[PreparedPanel<'_>]) -> Result<String, ReportError> {
+    let height = figure_height(figure, prepared.len());
     let mut svg = String::new();
     {
         let render_error = |e: String| ReportError::Render {
@@ -187,19 +214,68 @@ pub fn render_svg(figure: &Figure) -> Result<String, ReportError> {
         };
         let root = SVGBackend::with_string(&mut svg, (WIDTH_PX, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| render_error(e.to_string()))?;
-        let body = if has_title {
-            root.titled(&figure.title, (FAMILY, 28))
-                .map_err(|e| render_error(e.to_string()))?
-        } else {
-            root.clone()
-        };
-        let areas = body.split_evenly((prepared.len(), 1));
-        for (area, panel) in areas.iter().zip(&prepared) {
+        let areas =
+            panel_areas(&root, figure, prepared.len()).map_err(|e| render_error(e.to_string()))?;
+        for (area, panel) in areas.iter().zip(prepared) {
             draw_panel(area, panel).map_err(|e| render_error(e.to_string()))?;
         }
         root.present().map_err(|e| render_error(e.to_string()))?;
     }
     Ok(svg)
+}
+
+/// The width in pixels of each panel's plotting area in `figure` (what thinning divides into
+/// columns): the layout of [`render_svg`], built on a scratch canvas.
+fn plot_widths(figure: &Figure) -> Result<Vec<u32>, ReportError> {
+    let mut scratch = String::new();
+    let render_error = |e: String| ReportError::Render {
+        figure: figure.title.clone(),
+        message: e,
+    };
+    let height = figure_height(figure, figure.panels.len());
+    let root = SVGBackend::with_string(&mut scratch, (WIDTH_PX, height)).into_drawing_area();
+    let areas = panel_areas(&root, figure, figure.panels.len())
+        .map_err(|e| render_error(e.to_string()))?;
+    let mut widths = Vec::with_capacity(areas.len());
+    for (area, panel) in areas.iter().zip(&figure.panels) {
+        let (plot_area, _) = split_legend(area, panel);
+        let chart = chart_builder(&plot_area, panel)
+            .build_cartesian_2d(0.0..1.0, 0.0..1.0)
+            .map_err(|e| render_error(e.to_string()))?;
+        widths.push(chart.plotting_area().dim_in_pixel().0);
+    }
+    Ok(widths)
+}
+
+/// The panel's area split into the plot and the legend column right of it.
+fn split_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+) -> (DrawingArea<DB, Shift>, DrawingArea<DB, Shift>) {
+    let labels: Vec<&str> = panel
+        .series
+        .iter()
+        .map(|s| s.label.as_str())
+        .filter(|l| !l.is_empty())
+        .collect();
+    let legend_width = legend_width(&labels, area.dim_in_pixel().0);
+    area.split_horizontally(area.dim_in_pixel().0 - legend_width)
+}
+
+/// The chart builder of a panel: margins, label areas and caption.
+fn chart_builder<'a, 'b, DB: DrawingBackend>(
+    plot_area: &'a DrawingArea<DB, Shift>,
+    panel: &'b Panel,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut builder = ChartBuilder::on(plot_area);
+    builder
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(70);
+    if !panel.title.is_empty() {
+        builder.caption(&panel.title, (FAMILY, 20));
+    }
+    builder
 }
 
 /// A series reduced to drawable plot-space segments.
@@ -210,6 +286,8 @@ struct PreparedSeries<'a> {
     segments: Vec<Vec<(f64, f64)>>,
     /// Number of drawable points over all segments.
     points: usize,
+    /// Whether `segments` are already thinned (a [`FigureStream`] thins as points arrive).
+    thinned: bool,
 }
 
 /// A panel with its series in plot space and its axes.
@@ -264,6 +342,7 @@ impl<'a> PreparedPanel<'a> {
                 series: s,
                 segments,
                 points,
+                thinned: false,
             });
         }
         Ok(Self {
@@ -307,22 +386,8 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
     prepared: &PreparedPanel<'_>,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let panel = prepared.panel;
-    let labels: Vec<&str> = prepared
-        .series
-        .iter()
-        .map(|s| s.series.label.as_str())
-        .filter(|l| !l.is_empty())
-        .collect();
-    let legend_width = legend_width(&labels, area.dim_in_pixel().0);
-    let (plot_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0 - legend_width);
-    let mut builder = ChartBuilder::on(&plot_area);
-    builder
-        .margin(12)
-        .x_label_area_size(44)
-        .y_label_area_size(70);
-    if !panel.title.is_empty() {
-        builder.caption(&panel.title, (FAMILY, 20));
-    }
+    let (plot_area, legend_area) = split_legend(area, panel);
+    let mut builder = chart_builder(&plot_area, panel);
     let mut chart = builder.build_cartesian_2d(prepared.x.clone(), prepared.y.clone())?;
     chart
         .configure_mesh()
@@ -353,7 +418,9 @@ fn draw_panel<'a, DB: DrawingBackend + 'a>(
             &prepared_series.segments[..]
         };
         for segment in segments {
-            let points: &[(f64, f64)] = if prepared_series.points > MAX_POINTS_BEFORE_THINNING {
+            let points: &[(f64, f64)] = if prepared_series.points > MAX_POINTS_BEFORE_THINNING
+                && !prepared_series.thinned
+            {
                 thinned.clear();
                 thin_m4(
                     segment,
@@ -479,5 +546,166 @@ fn legend_parts(style: LineStyle, colour: RGBColor) -> (i32, ShapeStyle, ShapeSt
         LineStyle::Solid => (20, line, hidden, hidden),
         LineStyle::Dashed => (7, line, line, hidden),
         LineStyle::Markers => (20, hidden, hidden, colour.filled()),
+    }
+}
+
+/// A figure whose series arrive point by point, drawn with [`render_svg`]'s bytes while holding
+/// only what the drawing keeps: every point of a series short enough not to be thinned, and the
+/// thinned envelope (first, lowest, highest, last point per pixel column) of a longer one.
+///
+/// Thinning needs the axes, which depend on all the points, so the points are given twice:
+/// first to [`FigureStream::observe`] (extents and counts), then, after
+/// [`FigureStream::start_drawing`], in the same order to [`FigureStream::push`]. Memory is bounded
+/// by the plot width for series whose x increases (time series), whatever their length.
+#[derive(Debug)]
+pub struct FigureStream {
+    /// The figure's titles, labels and styles; the series' data are not used.
+    figure: Figure,
+    panels: Vec<PanelStream>,
+    /// Plot widths (pixels) per panel, set by `start_drawing`.
+    widths: Vec<f64>,
+}
+
+/// One panel of a [`FigureStream`].
+#[derive(Debug)]
+struct PanelStream {
+    x_extent: Option<(f64, f64)>,
+    y_extent: Option<(f64, f64)>,
+    x: Option<Scale>,
+    y: Option<Scale>,
+    series: Vec<SeriesStream>,
+}
+
+/// One series of a [`FigureStream`].
+#[derive(Debug, Default)]
+struct SeriesStream {
+    /// Drawable points seen by `observe`.
+    points: usize,
+    /// Drawable points seen by `push`.
+    pushed: usize,
+    /// Finished segments (thinned when the series is).
+    segments: Vec<Vec<(f64, f64)>>,
+    /// The segment being built.
+    current: Vec<(f64, f64)>,
+    /// The pixel column run being thinned, for a thinned series.
+    run: M4Stream,
+}
+
+impl FigureStream {
+    /// A stream for `figure`'s panels and series (their data are ignored).
+    pub fn new(figure: Figure) -> Self {
+        let panels = figure
+            .panels
+            .iter()
+            .map(|p| PanelStream {
+                x_extent: None,
+                y_extent: None,
+                x: None,
+                y: None,
+                series: p.series.iter().map(|_| SeriesStream::default()).collect(),
+            })
+            .collect();
+        Self {
+            figure,
+            panels,
+            widths: Vec::new(),
+        }
+    }
+
+    /// First pass: point (x, y) of series `series` of panel `panel` (indices into the figure).
+    pub fn observe(&mut self, panel: usize, series: usize, x: f64, y: f64) {
+        let (log_x, log_y) = (self.figure.panels[panel].log_x, self.figure.panels[panel].log_y);
+        let p = &mut self.panels[panel];
+        if let (Some(px), Some(py)) = (to_plot(x, log_x), to_plot(y, log_y)) {
+            extend(&mut p.x_extent, px);
+            extend(&mut p.y_extent, py);
+            p.series[series].points += 1;
+        }
+    }
+
+    /// Ends the first pass: fixes the axes and the pixel columns.
+    pub fn start_drawing(&mut self) -> Result<(), ReportError> {
+        ensure_font()?;
+        for (p, panel) in self.panels.iter_mut().zip(&self.figure.panels) {
+            p.x = Some(Scale::for_data(p.x_extent, panel.log_x, X_LABELS));
+            p.y = Some(Scale::for_data(p.y_extent, panel.log_y, Y_LABELS));
+        }
+        self.widths = plot_widths(&self.figure)?
+            .into_iter()
+            .map(|w| f64::from(w.max(1)))
+            .collect();
+        Ok(())
+    }
+
+    /// Second pass: the same points as [`FigureStream::observe`] got, in the same order.
+    pub fn push(&mut self, panel: usize, series: usize, x: f64, y: f64) {
+        let (log_x, log_y) = (self.figure.panels[panel].log_x, self.figure.panels[panel].log_y);
+        let width = self.widths.get(panel).copied().unwrap_or(1.0);
+        let p = &mut self.panels[panel];
+        let s = &mut p.series[series];
+        let thin = s.points > MAX_POINTS_BEFORE_THINNING;
+        match (to_plot(x, log_x), to_plot(y, log_y)) {
+            (Some(px), Some(py)) => {
+                s.pushed += 1;
+                if thin {
+                    let scale = p.x.as_ref();
+                    let column = scale.map_or(0, |sc| (sc.fraction_of(px) * width).floor() as i64);
+                    s.run.push(column, (px, py), &mut s.current);
+                } else {
+                    s.current.push((px, py));
+                }
+            }
+            _ => s.end_segment(),
+        }
+    }
+
+    /// Renders the figure from what the two passes kept.
+    pub fn render(mut self) -> Result<String, ReportError> {
+        if self.figure.panels.is_empty() {
+            return render_svg(&self.figure);
+        }
+        ensure_font()?;
+        for p in &mut self.panels {
+            for s in &mut p.series {
+                s.end_segment();
+            }
+        }
+        let mut prepared = Vec::with_capacity(self.panels.len());
+        for (p, panel) in self.panels.iter_mut().zip(&self.figure.panels) {
+            let series = p
+                .series
+                .iter_mut()
+                .zip(&panel.series)
+                .map(|(s, source)| PreparedSeries {
+                    series: source,
+                    segments: std::mem::take(&mut s.segments),
+                    points: s.points,
+                    thinned: true,
+                })
+                .collect();
+            prepared.push(PreparedPanel {
+                panel,
+                series,
+                x: p
+                    .x
+                    .clone()
+                    .unwrap_or_else(|| Scale::for_data(p.x_extent, panel.log_x, X_LABELS)),
+                y: p
+                    .y
+                    .clone()
+                    .unwrap_or_else(|| Scale::for_data(p.y_extent, panel.log_y, Y_LABELS)),
+            });
+        }
+        render_prepared(&self.figure, &prepared)
+    }
+}
+
+impl SeriesStream {
+    /// Closes the segment being built at an undrawable point (or at the end).
+    fn end_segment(&mut self) {
+        self.run.flush(&mut self.current);
+        if !self.current.is_empty() {
+            self.segments.push(std::mem::take(&mut self.current));
+        }
     }
 }

@@ -49,6 +49,70 @@ fn push_run(run: &[(f64, f64)], out: &mut Vec<(f64, f64)>) {
     }
 }
 
+/// [`thin_m4`] one point at a time: the run of the current pixel column, emitted (first,
+/// lowest, highest, last, as `push_run` keeps them) when a point of another column arrives or the
+/// segment ends.
+#[derive(Debug, Default)]
+pub(crate) struct M4Stream {
+    /// The current run: its column, first point, lowest and highest (index in the run, point)
+    /// and last (index, point).
+    run: Option<Run>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Run {
+    column: i64,
+    first: (f64, f64),
+    lo: (usize, (f64, f64)),
+    hi: (usize, (f64, f64)),
+    last: (usize, (f64, f64)),
+}
+
+impl M4Stream {
+    /// Adds a point of pixel column `column`; a finished run's kept points go to `out`.
+    pub(crate) fn push(&mut self, column: i64, p: (f64, f64), out: &mut Vec<(f64, f64)>) {
+        match &mut self.run {
+            Some(r) if r.column == column => {
+                let i = r.last.0 + 1;
+                if p.1 < r.lo.1.1 {
+                    r.lo = (i, p);
+                }
+                if p.1 > r.hi.1.1 {
+                    r.hi = (i, p);
+                }
+                r.last = (i, p);
+            }
+            _ => {
+                self.flush(out);
+                self.run = Some(Run {
+                    column,
+                    first: p,
+                    lo: (0, p),
+                    hi: (0, p),
+                    last: (0, p),
+                });
+            }
+        }
+    }
+
+    /// Emits the current run, if any (at the end of a segment).
+    pub(crate) fn flush(&mut self, out: &mut Vec<(f64, f64)>) {
+        let Some(r) = self.run.take() else {
+            return;
+        };
+        let (a, b) = if r.lo.0 <= r.hi.0 { (r.lo, r.hi) } else { (r.hi, r.lo) };
+        let mut keep = [(0, r.first), a, b, r.last];
+        keep.sort_by_key(|k| k.0);
+        let mut previous = None;
+        for (i, p) in keep {
+            if previous != Some(i) {
+                out.push(p);
+                previous = Some(i);
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -73,6 +137,28 @@ mod tests {
         assert_eq!(out.last(), points.last());
         // Order is preserved.
         assert!(out.windows(2).all(|w| w[0].0 <= w[1].0));
+    }
+
+    /// Point by point keeps exactly the points of the whole-slice thinning, ties included.
+    #[test]
+    fn streamed_thinning_equals_the_slice_thinning() {
+        let points: Vec<(f64, f64)> = (0..5000)
+            .map(|i| {
+                let x = i as f64 / 5000.0;
+                (x, ((x * 700.0).sin() * 4.0).round())
+            })
+            .collect();
+        let column = |x: f64| (x * 137.0).floor() as i64;
+        let mut whole = Vec::new();
+        thin_m4(&points, column, &mut whole);
+        let mut streamed = Vec::new();
+        let mut m4 = M4Stream::default();
+        for p in &points {
+            m4.push(column(p.0), *p, &mut streamed);
+        }
+        m4.flush(&mut streamed);
+        assert_eq!(streamed, whole);
+        assert!(whole.len() < points.len());
     }
 
     #[test]

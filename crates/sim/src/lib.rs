@@ -14,5 +14,8 @@ pub use controller::{Controller, ControllerInput, SignalSpec};
 pub use controllers::{Baseline, BaselineKind, ComputedTorque, Pd};
 pub use lacs_dde::{DivergenceCause, Outcome, Stats};
 pub use noise::HeldNoise;
-pub use run::{SignalSeries, SimOptions, SimResult, Solver, Trajectory, simulate};
+pub use run::{
+    Row, SignalSeries, SimOptions, SimResult, Solver, StreamedRun, Trajectory, simulate,
+    simulate_streaming,
+};
 pub use signal::{Reference, Signal};

@@ -1,7 +1,11 @@
 //! Simulating a closed loop over a horizon and collecting its signals on an output grid.
 
 use crate::closed_loop::ClosedLoop;
-use lacs_dde::{Method, Options, Outcome, Stats, solve, uniform_grid};
+use crate::closed_loop::Signals;
+use lacs_dde::{
+    DdeProblem, History, Method, Options, Outcome, Stats, UniformGrid, solve, solve_streaming,
+    uniform_grid,
+};
 
 /// How to integrate a closed loop.
 #[derive(Debug, Clone, PartialEq)]
@@ -136,9 +140,8 @@ impl SimResult {
     }
 }
 
-/// Integrates the loop from t = 0 to `options.t_end`.
-pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
-    let grid = uniform_grid(0.0, options.t_end, options.dt_out);
+/// The solver options of a run of `cl` under `options`.
+fn solver_options(cl: &ClosedLoop, options: &SimOptions) -> Options {
     let method = match (options.fixed_step, options.solver) {
         (Some(h), _) => Method::Rk4 { h },
         (None, Solver::DormandPrince45) => Method::DormandPrince45,
@@ -146,7 +149,7 @@ pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
         (None, Solver::RosenbrockW) => Method::RosenbrockW,
         (None, Solver::Auto) => Method::Auto,
     };
-    let opts = Options {
+    Options {
         method,
         rtol: options.rtol,
         atol: options.atol,
@@ -155,7 +158,13 @@ pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
         divergence_bound: options.divergence_bound,
         max_steps: options.max_steps,
         ..Options::default()
-    };
+    }
+}
+
+/// Integrates the loop from t = 0 to `options.t_end`.
+pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
+    let grid = uniform_grid(0.0, options.t_end, options.dt_out);
+    let opts = solver_options(cl, options);
     let sol = solve(cl, 0.0, options.t_end, &grid, &opts);
     let mut tr = Trajectory {
         t: sol.t.clone(),
@@ -199,6 +208,94 @@ pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
         trajectory: tr,
         outcome: sol.outcome,
         stats: sol.stats,
+    }
+}
+
+/// One output row of a streamed run ([`simulate_streaming`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Row<'a> {
+    /// Output time (s).
+    pub t: f64,
+    /// The plant state at `t`.
+    pub plant: &'a [f64],
+    /// The loop's signals at `t` ([`ClosedLoop::signals`]).
+    pub signals: &'a Signals,
+}
+
+/// How a streamed run ([`simulate_streaming`]) ended: [`SimResult`] without the trajectory.
+#[derive(Debug, Clone)]
+pub struct StreamedRun {
+    /// How the integration ended.
+    pub outcome: Outcome,
+    /// Integrator work.
+    pub stats: Stats,
+    /// Rows handed to the sink.
+    pub rows: usize,
+}
+
+/// Integrates the loop like [`simulate`], handing each output row to `sink` as the integration
+/// reaches it instead of collecting a [`Trajectory`]: the same rows, in order, with the same
+/// values (the sink sees what `simulate` would have stored), while memory does not grow with the
+/// horizon.
+pub fn simulate_streaming(
+    cl: &mut ClosedLoop,
+    options: &SimOptions,
+    sink: &mut dyn FnMut(Row<'_>),
+) -> StreamedRun {
+    let grid = UniformGrid::new(0.0, options.t_end, options.dt_out);
+    let opts = solver_options(cl, options);
+    let mut problem = Streaming { cl, sink };
+    let end = solve_streaming(&mut problem, 0.0, options.t_end, grid, &opts);
+    StreamedRun {
+        outcome: end.outcome,
+        stats: end.stats,
+        rows: end.samples,
+    }
+}
+
+/// The closed loop with an output sink: a [`DdeProblem`] that is the loop's own, except that
+/// each output sample becomes a [`Row`] for the sink.
+struct Streaming<'a, 'b> {
+    cl: &'a mut ClosedLoop,
+    sink: &'b mut dyn FnMut(Row<'_>),
+}
+
+impl DdeProblem for Streaming<'_, '_> {
+    fn dim(&self) -> usize {
+        self.cl.dim()
+    }
+    fn delays(&self) -> Vec<f64> {
+        self.cl.delays()
+    }
+    fn initial_history(&self, t: f64, out: &mut [f64]) {
+        self.cl.initial_history(t, out);
+    }
+    fn initial_state(&self, t0: f64, out: &mut [f64]) {
+        self.cl.initial_state(t0, out);
+    }
+    fn rhs(&mut self, t: f64, x: &[f64], history: &dyn History, dx: &mut [f64]) {
+        self.cl.rhs(t, x, history, dx);
+    }
+    fn stiff_blocks(&self) -> Vec<std::ops::Range<usize>> {
+        self.cl.stiff_blocks()
+    }
+    fn jacobian_estimate(&mut self, t: f64, x: &[f64], history: &dyn History, blocks: &mut [f64]) {
+        self.cl.jacobian_estimate(t, x, history, blocks);
+    }
+    fn after_step(&mut self, t: f64, x: &mut [f64]) -> bool {
+        self.cl.after_step(t, x)
+    }
+    fn monitor_norm(&self, t: f64, x: &[f64]) -> f64 {
+        self.cl.monitor_norm(t, x)
+    }
+    fn output(&mut self, t: f64, x: &[f64]) {
+        let signals = self.cl.signals(t, x);
+        let plant = &x[self.cl.plant_range()];
+        (self.sink)(Row {
+            t,
+            plant,
+            signals: &signals,
+        });
     }
 }
 
