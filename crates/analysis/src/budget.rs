@@ -186,6 +186,71 @@ pub fn run(sc: &Scenario) -> Result<Estimate, BuildError> {
     Ok(e)
 }
 
+/// Drawable points a figure series keeps when streamed: every point up to the thinning
+/// threshold of the figures (4000), and at most first/lowest/highest/last per pixel column
+/// (4 × 900) above it.
+const FIGURE_POINTS_PER_SERIES: f64 = 4000.0;
+/// Bytes per kept figure point (x and y).
+const BYTES_PER_FIGURE_POINT: f64 = 16.0;
+/// Bytes of the write buffers of a streamed run: 64 kB for `trajectory.csv` and, for
+/// `trajectory.mat`, 8 kB per column.
+const CSV_BUFFER_BYTES: f64 = 65_536.0;
+/// See [`CSV_BUFFER_BYTES`].
+const MAT_BUFFER_BYTES_PER_COLUMN: f64 = 8_192.0;
+/// Characters of one CSV value and its separator, at most (`-1.2345678901234567e-300,`).
+pub const CSV_BYTES_PER_VALUE: f64 = 25.0;
+
+/// The estimate of `lacs run` of `sc`, which streams its rows to disk
+/// (`lacs_reproduce::streamed`): the delay history and the noise holds as for [`run`], the
+/// figures' thinned copies and the write buffers, but no output rows, whatever the horizon.
+/// `mat`: also `trajectory.mat` (one spill buffer per column).
+///
+/// # Errors
+/// As [`run`].
+pub fn streamed_run(sc: &Scenario, mat: bool) -> Result<Estimate, BuildError> {
+    let cl = sc.build_loop()?;
+    let mut e = run(sc)?;
+    e.items.retain(|i| !i.what.starts_with("output rows"));
+    let signals: usize = cl.controller().signals().iter().map(|s| s.len).sum();
+    let series = 2 * cl.output_dim() + cl.input_dim() + signals;
+    e.add(
+        "figure points (thinned, per series)",
+        FIGURE_POINTS_PER_SERIES * series as f64,
+        BYTES_PER_FIGURE_POINT,
+    );
+    let columns = trajectory_columns(&cl) as f64;
+    e.add(
+        "write buffers",
+        1.0,
+        CSV_BUFFER_BYTES + if mat { MAT_BUFFER_BYTES_PER_COLUMN * columns } else { 0.0 },
+    );
+    Ok(e)
+}
+
+/// The disk space `lacs run` of `sc` writes for its trajectory: `trajectory.csv` at most
+/// [`CSV_BYTES_PER_VALUE`] per value, and `trajectory.mat` (when `mat`) 8 bytes per value,
+/// plus as much again for its spill files while it is assembled. Figures and `metrics.json`
+/// are bounded (a few MB) and not counted.
+///
+/// # Errors
+/// As [`run`].
+pub fn streamed_run_disk(sc: &Scenario, mat: bool) -> Result<Estimate, BuildError> {
+    let cl = sc.build_loop()?;
+    let s = &sc.simulation;
+    let rows = (s.t_end / s.dt_out).floor() + 1.0;
+    let columns = trajectory_columns(&cl) as f64;
+    let mut e = Estimate::default();
+    e.add(
+        "trajectory.csv (rows × columns)",
+        rows * columns,
+        CSV_BYTES_PER_VALUE,
+    );
+    if mat {
+        e.add("trajectory.mat and its spill files", rows * columns, 16.0);
+    }
+    Ok(e)
+}
+
 /// The columns of the trajectory a run of `cl` records (and writes to `trajectory.csv`): the
 /// time, the plant state, r, y, y_d, u, the controller's signals and the running maximum of
 /// ‖r‖∞.

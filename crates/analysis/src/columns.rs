@@ -162,40 +162,154 @@ impl RunRecord {
     /// outputs, desired outputs, controls, r, the controller's signals, ‖r_t‖∞, the plant state.
     /// `sc` is the scenario that was run (its plant and input form give the units).
     pub fn trajectory_columns(&self, sc: &Scenario) -> Vec<(String, &[f64])> {
-        let units = SignalUnits::of(sc);
         let tr = &self.result.trajectory;
-        let mut out: Vec<(String, &[f64])> = vec![("t_s".to_string(), &tr.t)];
-        push_channels(&mut out, "y", &tr.y, |i| units.y_unit(i).to_string());
-        push_channels(&mut out, "y_d", &tr.y_d, |i| units.y_unit(i).to_string());
-        push_channels(&mut out, "u", &tr.u, |j| units.u_unit(j).to_string());
-        push_channels(&mut out, "r", &tr.r, |i| units.r_unit(i).to_string());
+        let layout = TableLayout {
+            n_y: tr.y.len(),
+            n_u: tr.u.len(),
+            n_r: tr.r.len(),
+            signals: tr
+                .controller
+                .iter()
+                .map(|s| (s.name, s.symbol, s.columns.len()))
+                .collect(),
+            state_names: self.state_names.clone(),
+        };
+        let mut data: Vec<&[f64]> = vec![&tr.t];
+        data.extend(tr.y.iter().map(Vec::as_slice));
+        data.extend(tr.y_d.iter().map(Vec::as_slice));
+        data.extend(tr.u.iter().map(Vec::as_slice));
+        data.extend(tr.r.iter().map(Vec::as_slice));
         for s in &tr.controller {
-            push_channels(&mut out, s.name, &s.columns, |i| {
-                units.signal_unit(s.name, i)
-            });
+            data.extend(s.columns.iter().map(Vec::as_slice));
         }
-        out.push((format!("r_max_{}", units.r_norm), &tr.r_max));
-        for (name, c) in self.state_names.iter().zip(&tr.plant) {
-            let name = if state_unit(name).is_some() {
+        data.push(&tr.r_max);
+        data.extend(tr.plant.iter().map(Vec::as_slice));
+        layout.names(sc).into_iter().zip(data).collect()
+    }
+}
+
+/// The shape of a run's trajectory table: how many columns of each signal, in the order of
+/// [`RunRecord::trajectory_columns`] (t, y, y_d, u, r, the controller's signals, ‖r_t‖∞, the
+/// plant state), so that a run streamed row by row writes the same table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableLayout {
+    /// Outputs (and desired outputs).
+    pub n_y: usize,
+    /// Control inputs.
+    pub n_u: usize,
+    /// Components of r.
+    pub n_r: usize,
+    /// The controller's signals: name, plot symbol, components.
+    pub signals: Vec<(&'static str, &'static str, usize)>,
+    /// The plant's state names.
+    pub state_names: Vec<String>,
+}
+
+impl TableLayout {
+    /// The layout of runs of the loop `cl`.
+    pub fn of(cl: &lacs_sim::ClosedLoop) -> Self {
+        Self {
+            n_y: cl.output_dim(),
+            n_u: cl.input_dim(),
+            n_r: cl.r_dim(),
+            signals: cl
+                .controller()
+                .signals()
+                .into_iter()
+                .map(|s| (s.name, s.symbol, s.len))
+                .collect(),
+            state_names: cl.plant().state_names(),
+        }
+    }
+
+    /// Number of columns.
+    pub fn len(&self) -> usize {
+        1 + 2 * self.n_y
+            + self.n_u
+            + self.n_r
+            + self.signals.iter().map(|s| s.2).sum::<usize>()
+            + 1
+            + self.state_names.len()
+    }
+
+    /// Whether the table has no column (never: it always has the time).
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Column of output `i`.
+    pub fn y(&self, i: usize) -> usize {
+        1 + i
+    }
+
+    /// Column of desired output `i`.
+    pub fn y_d(&self, i: usize) -> usize {
+        1 + self.n_y + i
+    }
+
+    /// Column of control input `j`.
+    pub fn u(&self, j: usize) -> usize {
+        1 + 2 * self.n_y + j
+    }
+
+    /// First column of the controller signal `name` and its number of components, if the
+    /// controller has it.
+    pub fn signal(&self, name: &str) -> Option<(usize, usize)> {
+        let mut col = 1 + 2 * self.n_y + self.n_u + self.n_r;
+        for (n, _, len) in &self.signals {
+            if *n == name {
+                return Some((col, *len));
+            }
+            col += len;
+        }
+        None
+    }
+
+    /// Column of ‖r_t‖∞.
+    pub fn r_max(&self) -> usize {
+        1 + 2 * self.n_y + self.n_u + self.n_r + self.signals.iter().map(|s| s.2).sum::<usize>()
+    }
+
+    /// Writes one table row into `row` (cleared first) from a streamed run's row.
+    pub fn fill_row(&self, r: &lacs_sim::Row<'_>, row: &mut Vec<f64>) {
+        row.clear();
+        row.push(r.t);
+        row.extend_from_slice(&r.signals.y);
+        row.extend_from_slice(&r.signals.y_d);
+        row.extend_from_slice(&r.signals.u);
+        row.extend_from_slice(&r.signals.r);
+        row.extend_from_slice(&r.signals.controller);
+        row.push(r.signals.r_max);
+        row.extend_from_slice(r.plant);
+    }
+
+    /// The column names, each with its unit (module docs); `sc` is the scenario run.
+    pub fn names(&self, sc: &Scenario) -> Vec<String> {
+        let units = SignalUnits::of(sc);
+        let mut out = vec!["t_s".to_string()];
+        push_channels(&mut out, "y", self.n_y, |i| units.y_unit(i).to_string());
+        push_channels(&mut out, "y_d", self.n_y, |i| units.y_unit(i).to_string());
+        push_channels(&mut out, "u", self.n_u, |j| units.u_unit(j).to_string());
+        push_channels(&mut out, "r", self.n_r, |i| units.r_unit(i).to_string());
+        for (name, _, len) in &self.signals {
+            push_channels(&mut out, name, *len, |i| units.signal_unit(name, i));
+        }
+        out.push(format!("r_max_{}", units.r_norm));
+        for name in &self.state_names {
+            out.push(if state_unit(name).is_some() {
                 format!("x_{name}")
             } else {
                 format!("x_{name}_{UNKNOWN_UNIT}")
-            };
-            out.push((name, c));
+            });
         }
         out
     }
 }
 
-/// Appends `prefix1_unit`, `prefix2_unit`, … for the columns of `data`, `unit(i)` each.
-fn push_channels<'a>(
-    out: &mut Vec<(String, &'a [f64])>,
-    prefix: &str,
-    data: &'a [Vec<f64>],
-    unit: impl Fn(usize) -> String,
-) {
-    for (i, c) in data.iter().enumerate() {
-        out.push((format!("{prefix}{}_{}", i + 1, unit(i)), c));
+/// Appends `prefix1_unit`, `prefix2_unit`, … for `n` columns, `unit(i)` each.
+fn push_channels(out: &mut Vec<String>, prefix: &str, n: usize, unit: impl Fn(usize) -> String) {
+    for i in 0..n {
+        out.push(format!("{prefix}{}_{}", i + 1, unit(i)));
     }
 }
 

@@ -20,10 +20,10 @@ pub mod sweep;
 pub use critical_delay::{
     CriticalDelay, CriticalDelayOptions, bounded_pockets, critical_delay, critical_delay_report,
 };
-pub use metrics::{RunMetrics, run_metrics};
+pub use metrics::{MetricsAccumulator, RunMetrics, run_metrics};
 pub use run::{
     DelaySummary, IntegratorSummary, NetworkSummary, OutcomeSummary, RunRecord, RunSummary,
-    network_summary, run,
+    StreamedRecord, network_summary, run, run_streaming,
 };
 pub use sweep::{
     Metric, MetricSpec, Param, Progress, RunOptions, Shard, Sweep, SweepError, SweepReport,

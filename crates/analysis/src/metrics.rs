@@ -162,6 +162,208 @@ pub fn run_metrics(result: &SimResult) -> RunMetrics {
     m
 }
 
+/// [`run_metrics`] computed row by row, for a run streamed to disk: the same numbers, bit for
+/// bit, from running accumulators. The tail peak-to-peak needs the run's last time, so it
+/// takes a second pass over the rows ([`MetricsAccumulator::tail_row`], from
+/// [`MetricsAccumulator::tail_start`] on) after the first ([`MetricsAccumulator::row`]).
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    rows: usize,
+    t_first: f64,
+    t_last: f64,
+    channels: Vec<ChannelAccumulator>,
+    max_abs_u: Vec<f64>,
+    max_prediction_error: f64,
+}
+
+/// The running state of one output's metrics.
+#[derive(Debug, Clone)]
+struct ChannelAccumulator {
+    y0: f64,
+    yd0: f64,
+    constant: bool,
+    worst_overshoot: f64,
+    /// Whether the last row seen was outside the 2 % band.
+    outside: bool,
+    /// Whether any row was outside the band.
+    ever_outside: bool,
+    /// Time of the row after the latest row outside the band.
+    t_after_outside: Option<f64>,
+    sum_sq: f64,
+    yd_lo: f64,
+    yd_hi: f64,
+    y_lo: f64,
+    y_hi: f64,
+    y_last: f64,
+    yd_last: f64,
+    tail_lo: f64,
+    tail_hi: f64,
+}
+
+impl MetricsAccumulator {
+    /// Accumulators for `outputs` outputs and `inputs` control inputs.
+    pub fn new(outputs: usize, inputs: usize) -> Self {
+        Self {
+            rows: 0,
+            t_first: 0.0,
+            t_last: 0.0,
+            channels: (0..outputs)
+                .map(|_| ChannelAccumulator {
+                    y0: 0.0,
+                    yd0: 0.0,
+                    constant: true,
+                    worst_overshoot: 0.0,
+                    outside: false,
+                    ever_outside: false,
+                    t_after_outside: None,
+                    sum_sq: -0.0,
+                    yd_lo: f64::INFINITY,
+                    yd_hi: f64::NEG_INFINITY,
+                    y_lo: f64::INFINITY,
+                    y_hi: f64::NEG_INFINITY,
+                    y_last: f64::NAN,
+                    yd_last: f64::NAN,
+                    tail_lo: f64::INFINITY,
+                    tail_hi: f64::NEG_INFINITY,
+                })
+                .collect(),
+            max_abs_u: vec![0.0; inputs],
+            max_prediction_error: 0.0,
+        }
+    }
+
+    /// First pass: the row at time `t` with outputs `y`, desired outputs `y_d`, controls `u`
+    /// and the prediction error r̃ (empty without one).
+    pub fn row(&mut self, t: f64, y: &[f64], y_d: &[f64], u: &[f64], r_tilde: &[f64]) {
+        let first = self.rows == 0;
+        if first {
+            self.t_first = t;
+        }
+        self.rows += 1;
+        self.t_last = t;
+        for ((c, &v), &yd) in self.channels.iter_mut().zip(y).zip(y_d) {
+            if first {
+                c.y0 = v;
+                c.yd0 = yd;
+            }
+            c.constant &= yd == c.yd0;
+            let step = c.yd0 - c.y0;
+            c.worst_overshoot = c.worst_overshoot.max((v - c.yd0) * step.signum());
+            let scale = if c.yd0.abs() > 1e-12 {
+                c.yd0.abs()
+            } else {
+                step.abs()
+            };
+            if c.outside {
+                c.t_after_outside = Some(t);
+            }
+            c.outside = (v - c.yd0).abs() > 0.02 * scale;
+            c.ever_outside |= c.outside;
+            c.sum_sq += (v - yd).powi(2);
+            c.yd_lo = c.yd_lo.min(yd);
+            c.yd_hi = c.yd_hi.max(yd);
+            c.y_lo = c.y_lo.min(v);
+            c.y_hi = c.y_hi.max(v);
+            c.y_last = v;
+            c.yd_last = yd;
+        }
+        for (m, &x) in self.max_abs_u.iter_mut().zip(u) {
+            *m = m.max(x.abs());
+        }
+        for &x in r_tilde {
+            self.max_prediction_error = self.max_prediction_error.max(x.abs());
+        }
+    }
+
+    /// Where the tail of the run begins (0.75 × its last time): rows at or after it go to
+    /// [`MetricsAccumulator::tail_row`].
+    pub fn tail_start(&self) -> f64 {
+        if self.rows == 0 {
+            0.0
+        } else {
+            0.75 * self.t_last
+        }
+    }
+
+    /// Second pass: a row at or after [`MetricsAccumulator::tail_start`].
+    pub fn tail_row(&mut self, y: &[f64], y_d: &[f64]) {
+        for ((c, &v), &yd) in self.channels.iter_mut().zip(y).zip(y_d) {
+            let e = v - yd;
+            c.tail_lo = c.tail_lo.min(e);
+            c.tail_hi = c.tail_hi.max(e);
+        }
+    }
+
+    /// The metrics of the run, which ended with `outcome`.
+    pub fn finish(self, outcome: &lacs_sim::Outcome) -> RunMetrics {
+        let diverged_at_s = match outcome {
+            lacs_sim::Outcome::Diverged { t, .. } => Some(*t),
+            _ => None,
+        };
+        let ptp = |lo: f64, hi: f64| {
+            if lo.is_finite() && hi.is_finite() {
+                hi - lo
+            } else {
+                0.0
+            }
+        };
+        let mut m = RunMetrics {
+            overshoot_pct: Vec::new(),
+            settling_time_s: Vec::new(),
+            rmsd_pct: Vec::new(),
+            peak_to_peak: Vec::new(),
+            tail_error_peak_to_peak: Vec::new(),
+            final_error: Vec::new(),
+            max_abs_u: self.max_abs_u,
+            max_prediction_error: self.max_prediction_error,
+            diverged_at_s,
+            completed: matches!(outcome, lacs_sim::Outcome::Completed),
+            final_time_s: diverged_at_s.unwrap_or(if self.rows == 0 { 0.0 } else { self.t_last }),
+        };
+        for c in &self.channels {
+            if self.rows == 0 {
+                m.overshoot_pct.push(None);
+                m.settling_time_s.push(None);
+                m.rmsd_pct.push(None);
+                m.peak_to_peak.push(0.0);
+                m.tail_error_peak_to_peak.push(0.0);
+                m.final_error.push(f64::NAN);
+                continue;
+            }
+            let step = c.yd0 - c.y0;
+            m.overshoot_pct.push(if c.constant && step.abs() >= 1e-12 {
+                Some(100.0 * c.worst_overshoot / step.abs())
+            } else {
+                None
+            });
+            let scale = if c.yd0.abs() > 1e-12 {
+                c.yd0.abs()
+            } else {
+                step.abs()
+            };
+            m.settling_time_s.push(if !c.constant || scale < 1e-12 {
+                None
+            } else if !c.ever_outside {
+                Some(self.t_first)
+            } else if c.outside {
+                None
+            } else {
+                c.t_after_outside
+            });
+            let yd_ptp = ptp(c.yd_lo, c.yd_hi);
+            m.rmsd_pct.push(if yd_ptp < 1e-12 {
+                None
+            } else {
+                Some(100.0 * (c.sum_sq / self.rows as f64).sqrt() / yd_ptp)
+            });
+            m.peak_to_peak.push(ptp(c.y_lo, c.y_hi));
+            m.tail_error_peak_to_peak.push(ptp(c.tail_lo, c.tail_hi));
+            m.final_error.push(c.yd_last - c.y_last);
+        }
+        m
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -20,7 +20,7 @@ use lacs_dde::{Method, Stats};
 use lacs_network::links::LinkDelay;
 use lacs_network::{NetworkMetrics, NetworkResult, NetworkScenario};
 use lacs_scenario::{BuildError, Scenario};
-use lacs_sim::{Outcome, SimResult, simulate};
+use lacs_sim::{Outcome, SimResult, simulate, simulate_streaming};
 use serde::Serialize;
 
 /// The record of one run: the sampled signals, how the run ended, what it cost and its metrics.
@@ -221,6 +221,124 @@ pub fn run(sc: &Scenario) -> Result<RunRecord, BuildError> {
     })
 }
 
+/// A run streamed row by row ([`run_streaming`]): [`RunRecord`] without the trajectory, whose
+/// rows went to a sink. The metrics need a second pass over the rows for their tail
+/// ([`crate::metrics::MetricsAccumulator`]), so they are left to the caller to finish.
+#[derive(Debug, Clone)]
+pub struct StreamedRecord {
+    /// The scenario's name.
+    pub scenario: String,
+    /// The shape of the rows handed to the sink.
+    pub layout: crate::columns::TableLayout,
+    /// How the integration ended.
+    pub outcome: Outcome,
+    /// Integrator statistics.
+    pub stats: lacs_dde::Stats,
+    /// Rows handed to the sink.
+    pub rows: usize,
+    /// The metrics' first pass.
+    pub metrics: crate::metrics::MetricsAccumulator,
+    /// As [`RunRecord::adaptation_loop_rad_s`].
+    pub adaptation_loop_rad_s: Option<f64>,
+}
+
+/// [`run`] with each row of the trajectory table ([`RunRecord::trajectory_columns`]'s order,
+/// see [`crate::columns::TableLayout`]) handed to `sink` as the integration produces it,
+/// instead of kept: memory does not grow with the horizon. The same rows, bit for bit, as
+/// [`run`] records. `sink` returns `false` to record that it failed (e.g. a write error); the
+/// run goes on but the sink is not called again, and [`StreamedRecord::rows`] counts the rows
+/// it took.
+///
+/// # Errors
+/// As [`run`].
+pub fn run_streaming(
+    sc: &Scenario,
+    sink: &mut dyn FnMut(&[f64]) -> bool,
+) -> Result<StreamedRecord, BuildError> {
+    let mut cl = sc.build_loop()?;
+    let layout = crate::columns::TableLayout::of(&cl);
+    let mut metrics = crate::metrics::MetricsAccumulator::new(layout.n_y, layout.n_u);
+    let r_tilde = layout.signal(lacs_sim::controllers::adaptive::R_TILDE);
+    let mut row = Vec::with_capacity(layout.len());
+    let mut last_r_max = None;
+    let mut taken = 0usize;
+    let mut failed = false;
+    let end = simulate_streaming(&mut cl, &sc.simulation, &mut |r| {
+        layout.fill_row(&r, &mut row);
+        let (ny, nu) = (layout.n_y, layout.n_u);
+        let rt = r_tilde.map_or(&row[0..0], |(c, n)| &row[c..c + n]);
+        metrics.row(
+            r.t,
+            &row[layout.y(0)..layout.y(0) + ny],
+            &row[layout.y_d(0)..layout.y_d(0) + ny],
+            &row[layout.u(0)..layout.u(0) + nu],
+            rt,
+        );
+        last_r_max = Some(r.signals.r_max);
+        if !failed {
+            if sink(&row) {
+                taken += 1;
+            } else {
+                failed = true;
+            }
+        }
+    });
+    let adaptation_loop_rad_s =
+        last_r_max.and_then(|m| cl.controller().adaptation_loop_frequency(m));
+    Ok(StreamedRecord {
+        scenario: sc.name.clone(),
+        layout,
+        outcome: end.outcome,
+        stats: end.stats,
+        rows: taken,
+        metrics,
+        adaptation_loop_rad_s,
+    })
+}
+
+impl StreamedRecord {
+    /// The run's summary with its finished `metrics`; `sc` is the scenario that was run.
+    pub fn summary(&self, sc: &Scenario, metrics: RunMetrics) -> RunSummary<RunMetrics> {
+        robot_summary(
+            &self.scenario,
+            sc,
+            &self.outcome,
+            &self.stats,
+            metrics,
+            self.adaptation_loop_rad_s,
+        )
+    }
+}
+
+/// The summary of a single-robot run of `sc` named `scenario`.
+fn robot_summary(
+    scenario: &str,
+    sc: &Scenario,
+    outcome: &Outcome,
+    stats: &lacs_dde::Stats,
+    metrics: RunMetrics,
+    adaptation_loop_rad_s: Option<f64>,
+) -> RunSummary<RunMetrics> {
+    let solver = match sc.simulation.fixed_step {
+        Some(_) => "rk4",
+        None => sc.simulation.solver.name(),
+    };
+    RunSummary {
+        scenario: scenario.to_string(),
+        kind: "robot",
+        plant: sc.plant.model().to_string(),
+        status: outcome.status(),
+        outcome: OutcomeSummary::of(outcome),
+        delay: DelaySummary::Robot {
+            input_s: sc.input_delay_s,
+            predictor_s: sc.predictor_delay_s,
+        },
+        network: None,
+        metrics,
+        integrator: IntegratorSummary::of(solver, stats, adaptation_loop_rad_s),
+    }
+}
+
 impl RunRecord {
     /// How the run ended.
     pub fn outcome(&self) -> &Outcome {
@@ -243,20 +361,14 @@ impl RunRecord {
 
     /// The run's summary ([`RunSummary`]); `sc` is the scenario that was run.
     pub fn summary(&self, sc: &Scenario) -> RunSummary<RunMetrics> {
-        RunSummary {
-            scenario: self.scenario.clone(),
-            kind: "robot",
-            plant: sc.plant.model().to_string(),
-            status: self.outcome().status(),
-            outcome: self.outcome_summary(),
-            delay: DelaySummary::Robot {
-                input_s: sc.input_delay_s,
-                predictor_s: sc.predictor_delay_s,
-            },
-            network: None,
-            metrics: self.metrics.clone(),
-            integrator: self.integrator_summary(sc),
-        }
+        robot_summary(
+            &self.scenario,
+            sc,
+            self.outcome(),
+            &self.result.stats,
+            self.metrics.clone(),
+            self.adaptation_loop_rad_s,
+        )
     }
 
     /// The run's `metrics.json` document (the same for `lacs run --json`), [`RunRecord::summary`]

@@ -2,11 +2,10 @@
 
 use crate::stdout::{out, outln};
 use crate::{EXIT_DIVERGED, Overrides, TableFormat};
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use lacs_analysis::critical_delay::{CriticalDelayOptions, critical_delay};
 use lacs_report::output::OutputDir;
-use lacs_report::render_svg;
-use lacs_reproduce::artifacts::{run_figures, trajectory_csv, trajectory_mat};
+use lacs_reproduce::streamed::{StreamError, write_run};
 use lacs_scenario::Kind;
 use lacs_scenario::presets::{NETWORK_PRESETS, PRESETS};
 use serde_json::json;
@@ -30,32 +29,28 @@ pub fn run(
     };
     crate::budget::check(
         &format!("lacs run {scenario}"),
-        lacs_analysis::budget::run(&sc)?,
+        lacs_analysis::budget::streamed_run(&sc, format == TableFormat::Mat)?,
     )?;
     let start = std::time::Instant::now();
-    let record = lacs_analysis::run(&sc).context("building the closed loop")?;
-    let wall = start.elapsed().as_secs_f64();
-    let (res, metrics) = (&record.result, &record.metrics);
     let dir = OutputDir::create(&out_dir)?;
-    dir.write("trajectory.csv", trajectory_csv(&record, &sc)?.as_bytes())?;
-    if format == TableFormat::Mat {
-        dir.write("trajectory.mat", &trajectory_mat(&record, &sc)?)?;
-    }
-    let report = record.summary_json(&sc);
-    dir.write(
-        "metrics.json",
-        serde_json::to_string_pretty(&report)?.as_bytes(),
-    )?;
-    for (name, fig) in run_figures(&sc, res) {
-        dir.write(&name, render_svg(&fig)?.as_bytes())?;
-    }
+    let streamed = write_run(&sc, &dir, format == TableFormat::Mat).map_err(|e| match e {
+        StreamError::Build(e) => anyhow::Error::new(e).context("building the closed loop"),
+        e => anyhow::Error::new(e),
+    })?;
+    let wall = start.elapsed().as_secs_f64();
+    let (outcome, stats, metrics) = (
+        &streamed.record.outcome,
+        &streamed.record.stats,
+        &streamed.metrics,
+    );
+    let report = streamed.summary.clone();
     let written = dir.commit()?;
     if as_json {
         let mut r = report;
         r["output_dir"] = json!(written.display().to_string());
         outln!("{}", serde_json::to_string(&r)?)?;
     } else {
-        outln!("{}: {} ({})", sc.name, res.outcome.status(), res.outcome)?;
+        outln!("{}: {} ({})", sc.name, outcome.status(), outcome)?;
         let fmt = |v: &[Option<f64>]| {
             v.iter()
                 .map(|x| x.map_or("—".to_string(), |x| format!("{x:.3}")))
@@ -86,13 +81,13 @@ pub fn run(
         outln!("  max ‖r̃‖∞         {:.3e}", metrics.max_prediction_error)?;
         outln!(
             "  {} accepted / {} rejected steps, {} rhs evaluations, {wall:.2} s",
-            res.stats.accepted,
-            res.stats.rejected,
-            res.stats.rhs_evals
+            stats.accepted,
+            stats.rejected,
+            stats.rhs_evals
         )?;
         outln!("  wrote {}", written.display())?;
     }
-    Ok(if !res.outcome.is_completed() {
+    Ok(if !outcome.is_completed() {
         EXIT_DIVERGED
     } else {
         0

@@ -805,7 +805,7 @@ fn solve_on<'a, P: DdeProblem + ?Sized>(
     t_end: f64,
     output_times: Times<'a>,
     keep: bool,
-    options: &Options,
+    options: &'a Options,
 ) -> (Sampler<'a>, Streamed) {
     let dim = problem.dim();
     let delays = problem.delays();

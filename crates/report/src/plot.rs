@@ -612,6 +612,17 @@ impl FigureStream {
         }
     }
 
+    /// Sets the figure's title (before [`FigureStream::start_drawing`]: the layout depends on
+    /// it).
+    pub fn set_title(&mut self, title: &str) {
+        self.figure.title = title.to_string();
+    }
+
+    /// The figure's title.
+    pub fn title(&self) -> &str {
+        &self.figure.title
+    }
+
     /// First pass: point (x, y) of series `series` of panel `panel` (indices into the figure).
     pub fn observe(&mut self, panel: usize, series: usize, x: f64, y: f64) {
         let (log_x, log_y) = (self.figure.panels[panel].log_x, self.figure.panels[panel].log_y);

@@ -18,6 +18,7 @@ pub mod chapter6_7;
 pub mod claim;
 pub mod page;
 pub mod plan;
+pub mod streamed;
 pub mod study;
 
 pub use claim::{Category, Claim, Criterion, Status};
