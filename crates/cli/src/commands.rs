@@ -31,6 +31,10 @@ pub fn run(
         &format!("lacs run {scenario}"),
         lacs_analysis::budget::streamed_run(&sc, format == TableFormat::Mat)?,
     )?;
+    crate::budget::check_disk(
+        &format!("lacs run {scenario}"),
+        lacs_analysis::budget::streamed_run_disk(&sc, format == TableFormat::Mat)?,
+    )?;
     let start = std::time::Instant::now();
     let dir = OutputDir::create(&out_dir)?;
     let streamed = write_run(&sc, &dir, format == TableFormat::Mat).map_err(|e| match e {

@@ -40,6 +40,11 @@ struct Cli {
     /// anything runs, with the estimate (exit code 2); `inf` lifts the limit.
     #[arg(long, global = true, value_name = "GB", default_value_t = 2.0)]
     max_memory: f64,
+    /// Disk budget (GB) of `lacs run`'s trajectory files, which are streamed to disk: a run
+    /// whose files would exceed it is refused before anything runs (exit code 2); `inf` lifts
+    /// the limit.
+    #[arg(long, global = true, value_name = "GB", default_value_t = 20.0)]
+    max_disk: f64,
 }
 
 /// Scenario overrides shared by the commands that run a scenario.
@@ -302,7 +307,7 @@ enum DelayAction {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     signals::clean_up_on_termination();
-    if let Err(e) = budget::set(cli.max_memory) {
+    if let Err(e) = budget::set(cli.max_memory).and_then(|()| budget::set_disk(cli.max_disk)) {
         stdout::errln!("error: {e:#}");
         return ExitCode::from(EXIT_BAD_INPUT);
     }
