@@ -5,8 +5,10 @@
 //!
 //! The estimates are upper-bound-style counts of the large buffers, each one named: output rows
 //! (the solver's solution, 8 bytes per state component and row, and the recorded trajectory, its
-//! copy and its CSV text, about 40 bytes per trajectory column and row), the dense delay history (5 coefficients per component for every step inside the
-//! longest delay, at the largest or fixed step), the noise hold boundaries (one breakpoint per
+//! copy and its CSV text, about 40 bytes per trajectory column and row; none for `lacs run`,
+//! which streams them to disk, see [`streamed_run`]), the dense delay history (5 coefficients
+//! per component for every step inside the longest delay, up to the history's limit
+//! [`lacs_sim::history_limit`], at which a run stops), the noise hold boundaries (one breakpoint per
 //! hold), scan and grid points. `docs/bad-input.md` documents the default budget.
 
 use crate::critical_delay::{CriticalDelayOptions, DelayRun, OUTPUT_SAMPLES};
@@ -25,8 +27,6 @@ const BYTES_PER_ROW_VALUE: f64 = 40.0;
 /// Bytes per state component (and the time and output grid) of the solver's solution per output
 /// row.
 const BYTES_PER_SOLUTION_VALUE: f64 = 8.0;
-/// Bytes per state component and history step: five coefficients of the continuous extension.
-const BYTES_PER_HISTORY_VALUE: f64 = 40.0;
 /// Bytes per noise hold boundary (one breakpoint).
 const BYTES_PER_BREAKPOINT: f64 = 8.0;
 /// Bytes per grid point of a sweep besides its runs: its result row and bookkeeping.
@@ -164,16 +164,15 @@ pub fn run(sc: &Scenario) -> Result<Estimate, BuildError> {
             + BYTES_PER_ROW_VALUE * trajectory_columns(&cl) as f64,
     );
     let delay = sc.input_delay_s.max(sc.predictor_delay_s);
-    // Steps land on every noise hold boundary, so a hold shorter than the step is the step.
-    let step = s
-        .fixed_step
-        .unwrap_or(s.h_max)
-        .min(sc.noise.as_ref().map_or(f64::INFINITY, |n| n.hold_s));
     if delay > 0.0 {
+        // Every accepted step inside the longest delay stays in the history; the steps can be
+        // far shorter than h_max or the noise hold (a collapsing or diverging loop), so the
+        // bound is the history's own limit, at which the run stops.
+        let limit = lacs_sim::history_limit(cl.dim());
         e.add(
-            "delay-history steps (delay / step)",
-            (delay / step).ceil() + 1.0,
-            BYTES_PER_HISTORY_VALUE * dim,
+            "delay-history steps (at most, the history limit)",
+            limit as f64,
+            lacs_dde::history_bytes(cl.dim(), limit) / limit as f64,
         );
     }
     if let Some(n) = &sc.noise {
@@ -381,11 +380,11 @@ mod tests {
     }
 
     #[test]
-    fn every_preset_fits_a_hundredth_of_the_default_budget() {
+    fn every_preset_fits_a_tenth_of_the_default_budget() {
         for p in PRESETS {
             let e = run(&preset(p.name, &[])).unwrap();
             assert!(
-                e.bytes() < DEFAULT_MAX_BYTES / 100.0,
+                e.bytes() < DEFAULT_MAX_BYTES / 10.0,
                 "{}: {}",
                 p.name,
                 human_bytes(e.bytes())
@@ -405,7 +404,8 @@ mod tests {
         let rows = |e: &Estimate| item(e, "output rows").count;
         assert_eq!(rows(&short), 1.0 / 0.005 + 1.0);
         assert_eq!(rows(&long), 1000.0 / 0.005 + 1.0);
-        assert!(long.bytes() > 900.0 * short.bytes());
+        let row_bytes = |e: &Estimate| item(e, "output rows").bytes;
+        assert!(row_bytes(&long) > 900.0 * row_bytes(&short));
         let refused = run(&preset("ch4-3d", &["simulation.horizon_s=1e6"]))
             .unwrap()
             .check(DEFAULT_MAX_BYTES)
@@ -416,6 +416,29 @@ mod tests {
             "{msg}"
         );
         assert!(msg.contains("over the budget of 2.0 GB"), "{msg}");
+    }
+
+    /// `lacs run` streams its rows: its memory estimate has no output rows and does not grow
+    /// with the horizon, while its disk estimate does.
+    #[test]
+    fn a_streamed_run_counts_rows_on_disk_not_in_memory() {
+        for mat in [false, true] {
+            let short = streamed_run(&preset("ch4-3d", &["simulation.horizon_s=1"]), mat).unwrap();
+            let long = streamed_run(&preset("ch4-3d", &["simulation.horizon_s=1e6"]), mat).unwrap();
+            assert!(long.items.iter().all(|i| !i.what.starts_with("output rows")));
+            assert_eq!(short.bytes(), long.bytes());
+            assert!(long.check(DEFAULT_MAX_BYTES).is_ok());
+            let disk = |h: &str| {
+                streamed_run_disk(&preset("ch4-3d", &[&format!("simulation.horizon_s={h}")]), mat)
+                    .unwrap()
+                    .bytes()
+            };
+            let cl = preset("ch4-3d", &[]).build_loop().unwrap();
+            let values = (1000.0f64 / 0.005 + 1.0) * trajectory_columns(&cl) as f64;
+            let per_value = if mat { CSV_BYTES_PER_VALUE + 16.0 } else { CSV_BYTES_PER_VALUE };
+            assert_eq!(disk("1000"), values * per_value);
+            assert!(disk("1e6") > 900.0 * disk("1000"));
+        }
     }
 
     #[test]
@@ -464,17 +487,11 @@ mod tests {
     #[test]
     fn delay_history_and_noise_holds_are_counted() {
         let e = run(&preset("ship-sine-delay-noise", &[])).unwrap();
-        assert_eq!(
-            item(&e, "delay-history").count,
-            (0.05f64 / 0.005).ceil() + 1.0
-        );
+        let cl = preset("ship-sine-delay-noise", &[]).build_loop().unwrap();
+        let limit = lacs_sim::history_limit(cl.dim());
+        assert_eq!(item(&e, "delay-history").count, limit as f64);
+        assert!(item(&e, "delay-history").bytes <= lacs_sim::MAX_HISTORY_BYTES);
         assert_eq!(item(&e, "noise holds").count, (20.0f64 / 0.01).floor());
-        let short_hold = run(&preset("ship-sine-delay-noise", &["noise.hold_s=1e-4"])).unwrap();
-        assert_eq!(
-            item(&short_hold, "delay-history").count,
-            (0.05f64 / 1e-4).ceil() + 1.0,
-            "a hold shorter than h_max is the step"
-        );
         let tiny = run(&preset("ship-sine-delay-noise", &["noise.hold_s=5e-324"])).unwrap();
         let msg = tiny.check(DEFAULT_MAX_BYTES).unwrap_err().to_string();
         assert!(
@@ -483,6 +500,39 @@ mod tests {
         );
         let without = run(&preset("ship-sine", &[])).unwrap();
         assert!(without.items.iter().all(|i| !i.what.starts_with("noise")));
+        assert!(without.items.iter().all(|i| !i.what.starts_with("delay")));
+    }
+
+    /// The history estimate bounds what the solver holds, measured as the steps it held (not
+    /// the process's memory), on runs whose steps collapse far below h_max and the noise hold:
+    /// a 10⁻⁴ s hold that diverges, and a run stopped at the history's limit. The estimate is
+    /// within a small factor of the history's memory when the history fills up.
+    #[test]
+    fn history_estimate_bounds_the_steps_held() {
+        for set in [
+            vec!["noise.hold_s=1e-4", "simulation.horizon_s=0.3"],
+            vec!["noise.hold_s=1e-5", "simulation.horizon_s=0.3"],
+        ] {
+            let sc = preset("ship-sine-delay-noise", &set);
+            let dim = sc.build_loop().unwrap().dim();
+            let estimate = item(&run(&sc).unwrap(), "delay-history").clone();
+            let record = crate::run(&sc).unwrap();
+            let held = record.result.stats.peak_history_steps;
+            let held_bytes = lacs_dde::history_bytes(dim, held);
+            assert!(
+                estimate.count >= held as f64 && estimate.bytes >= held_bytes,
+                "{set:?}: estimate {} steps ({}), held {held} ({})",
+                estimate.count,
+                human_bytes(estimate.bytes),
+                human_bytes(held_bytes)
+            );
+            // Far more steps than delay / min(h_max, hold), the old estimate.
+            assert!(held > 10 * 501, "{set:?}: {held} steps");
+            if held + 1 >= estimate.count as usize {
+                assert_eq!(record.outcome().status(), "step-size-underflow", "{set:?}");
+                assert!(estimate.bytes <= 2.0 * held_bytes, "{set:?}");
+            }
+        }
     }
 
     #[test]

@@ -406,6 +406,11 @@ impl DenseHistory {
         }
     }
 
+    /// Number of accepted steps held.
+    pub(crate) fn len(&self) -> usize {
+        self.steps.len()
+    }
+
     /// Largest number of steps held at once.
     pub(crate) fn peak(&self) -> usize {
         self.peak

@@ -105,7 +105,7 @@ mod solution;
 mod solver;
 mod tableau;
 
-pub use options::{InputError, Method, Options};
+pub use options::{InputError, Method, Options, history_bytes, history_step_bytes};
 pub use problem::{DdeProblem, History};
 pub use solution::{DivergenceCause, Outcome, Solution, Stats};
 pub use solver::{Streamed, solve, solve_streaming};

@@ -64,6 +64,26 @@ pub struct Options {
     /// How many levels of propagated delay discontinuities t0 + d_i, t0 + d_i + d_j, … to land
     /// steps on (default 5; 0 disables them).
     pub discontinuity_order: usize,
+    /// Most accepted steps the dense history may hold over the longest delay (default
+    /// unlimited). Steps older than the longest delay are dropped, so the history holds
+    /// delay / (mean step) of them; when the steps become so small that it would hold this many,
+    /// the run stops with [`crate::Outcome::StepSizeUnderflow`] at the step reached, and the
+    /// history's memory stays below [`history_bytes`] of this many steps.
+    pub max_history_steps: usize,
+}
+
+/// Bytes the dense history of a state of dimension `dim` takes for one stored step: the five
+/// coefficient vectors of its continuous extension, its start and end times and its jump flag.
+pub fn history_step_bytes(dim: usize) -> usize {
+    crate::history::NCOEF * dim * 8 + 8 + 8 + 1
+}
+
+/// Largest memory (bytes) of a dense history of a state of dimension `dim` that holds at most
+/// `steps` steps: its ring grows by doubling to the power of two at or above `steps`, and while
+/// it grows the old ring (half that) and the new one exist at once.
+pub fn history_bytes(dim: usize, steps: usize) -> f64 {
+    let ring = steps.max(64).checked_next_power_of_two().unwrap_or(usize::MAX);
+    1.5 * ring as f64 * history_step_bytes(dim) as f64
 }
 
 impl Default for Options {
@@ -79,6 +99,7 @@ impl Default for Options {
             breakpoints: Vec::new(),
             divergence_bound: f64::INFINITY,
             discontinuity_order: 5,
+            max_history_steps: usize::MAX,
         }
     }
 }

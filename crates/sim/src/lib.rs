@@ -15,7 +15,7 @@ pub use controllers::{Baseline, BaselineKind, ComputedTorque, Pd};
 pub use lacs_dde::{DivergenceCause, Outcome, Stats};
 pub use noise::HeldNoise;
 pub use run::{
-    Row, SignalSeries, SimOptions, SimResult, Solver, StreamedRun, Trajectory, simulate,
-    simulate_streaming,
+    MAX_HISTORY_BYTES, Row, SignalSeries, SimOptions, SimResult, Solver, StreamedRun, Trajectory,
+    history_limit, simulate, simulate_streaming,
 };
 pub use signal::{Reference, Signal};

@@ -28,7 +28,8 @@ pub struct SimOptions {
     /// The adaptive solver.
     pub solver: Solver,
     /// Step budget (accepted and rejected): a run that exhausts it ends with
-    /// `Outcome::MaxStepsReached` (a stiff runaway, typically) instead of running for hours.
+    /// `Outcome::MaxStepsReached` (a stiff runaway, typically) instead of running for hours. (The
+    /// delay history has a limit of its own, [`history_limit`].)
     pub max_steps: usize,
 }
 
@@ -140,6 +141,23 @@ impl SimResult {
     }
 }
 
+/// The memory the dense delay history of a run may take (bytes): 128 MB. A run whose steps
+/// shrink so far that the history over its longest delay would need more stops as a step-size
+/// underflow ([`Outcome::StepSizeUnderflow`]) instead of growing without bound; no built-in
+/// preset comes near it (the rover's collapse at t = 0.43 s peaks at 53 517 steps, 61 MB).
+pub const MAX_HISTORY_BYTES: f64 = 128e6;
+
+/// The most steps the delay history of a loop with state dimension `dim` holds
+/// ([`lacs_dde::Options::max_history_steps`]): the largest power of two whose history fits
+/// [`MAX_HISTORY_BYTES`] ([`lacs_dde::history_bytes`]), at least 64.
+pub fn history_limit(dim: usize) -> usize {
+    let mut steps = 64usize;
+    while steps < 1 << 40 && lacs_dde::history_bytes(dim, 2 * steps) <= MAX_HISTORY_BYTES {
+        steps *= 2;
+    }
+    steps
+}
+
 /// The solver options of a run of `cl` under `options`.
 fn solver_options(cl: &ClosedLoop, options: &SimOptions) -> Options {
     let method = match (options.fixed_step, options.solver) {
@@ -157,6 +175,7 @@ fn solver_options(cl: &ClosedLoop, options: &SimOptions) -> Options {
         breakpoints: cl.breakpoints(0.0, options.t_end),
         divergence_bound: options.divergence_bound,
         max_steps: options.max_steps,
+        max_history_steps: history_limit(cl.dim()),
         ..Options::default()
     }
 }
