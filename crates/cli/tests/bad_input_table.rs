@@ -341,13 +341,25 @@ fn memory_budget_flag_sets_and_lifts_the_limit() {
 // Issue item 2: valid inputs too large to run are refused with the estimate.
 
 #[test]
-fn run_output_rows_over_budget() {
-    check("run-output-rows-over-budget");
+fn run_output_rows_over_disk_budget() {
+    check("run-output-rows-over-disk-budget");
 }
 
 #[test]
-fn run_output_step_over_budget() {
-    check("run-output-step-over-budget");
+fn run_output_step_over_disk_budget() {
+    check("run-output-step-over-disk-budget");
+}
+
+/// `lacs run` streams its rows to disk: a horizon whose rows would not fit in memory runs
+/// (here until its step budget stops it) once the disk budget allows its files.
+#[test]
+fn run_long_horizon_streams() {
+    check("run-long-horizon-streams");
+}
+
+#[test]
+fn max_disk_invalid() {
+    check("max-disk-invalid");
 }
 
 #[test]
