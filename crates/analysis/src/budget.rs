@@ -221,7 +221,12 @@ pub fn streamed_run(sc: &Scenario, mat: bool) -> Result<Estimate, BuildError> {
     e.add(
         "write buffers",
         1.0,
-        CSV_BUFFER_BYTES + if mat { MAT_BUFFER_BYTES_PER_COLUMN * columns } else { 0.0 },
+        CSV_BUFFER_BYTES
+            + if mat {
+                MAT_BUFFER_BYTES_PER_COLUMN * columns
+            } else {
+                0.0
+            },
     );
     Ok(e)
 }
@@ -425,17 +430,28 @@ mod tests {
         for mat in [false, true] {
             let short = streamed_run(&preset("ch4-3d", &["simulation.horizon_s=1"]), mat).unwrap();
             let long = streamed_run(&preset("ch4-3d", &["simulation.horizon_s=1e6"]), mat).unwrap();
-            assert!(long.items.iter().all(|i| !i.what.starts_with("output rows")));
+            assert!(
+                long.items
+                    .iter()
+                    .all(|i| !i.what.starts_with("output rows"))
+            );
             assert_eq!(short.bytes(), long.bytes());
             assert!(long.check(DEFAULT_MAX_BYTES).is_ok());
             let disk = |h: &str| {
-                streamed_run_disk(&preset("ch4-3d", &[&format!("simulation.horizon_s={h}")]), mat)
-                    .unwrap()
-                    .bytes()
+                streamed_run_disk(
+                    &preset("ch4-3d", &[&format!("simulation.horizon_s={h}")]),
+                    mat,
+                )
+                .unwrap()
+                .bytes()
             };
             let cl = preset("ch4-3d", &[]).build_loop().unwrap();
             let values = (1000.0f64 / 0.005 + 1.0) * trajectory_columns(&cl) as f64;
-            let per_value = if mat { CSV_BYTES_PER_VALUE + 16.0 } else { CSV_BYTES_PER_VALUE };
+            let per_value = if mat {
+                CSV_BYTES_PER_VALUE + 16.0
+            } else {
+                CSV_BYTES_PER_VALUE
+            };
             assert_eq!(disk("1000"), values * per_value);
             assert!(disk("1e6") > 900.0 * disk("1000"));
         }

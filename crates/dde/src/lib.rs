@@ -215,7 +215,12 @@ mod tests {
             let stored = uniform_grid(t0, t_end, dt);
             let lazy = UniformGrid::new(t0, t_end, dt);
             assert_eq!(lazy.len(), stored.len());
-            assert!(stored.iter().enumerate().all(|(k, t)| lazy.get(k).to_bits() == t.to_bits()));
+            assert!(
+                stored
+                    .iter()
+                    .enumerate()
+                    .all(|(k, t)| lazy.get(k).to_bits() == t.to_bits())
+            );
         }
         assert!(UniformGrid::new(0.0, 1.0, 0.0).is_empty());
     }

@@ -82,7 +82,10 @@ pub fn history_step_bytes(dim: usize) -> usize {
 /// `steps` steps: its ring grows by doubling to the power of two at or above `steps`, and while
 /// it grows the old ring (half that) and the new one exist at once.
 pub fn history_bytes(dim: usize, steps: usize) -> f64 {
-    let ring = steps.max(64).checked_next_power_of_two().unwrap_or(usize::MAX);
+    let ring = steps
+        .max(64)
+        .checked_next_power_of_two()
+        .unwrap_or(usize::MAX);
     1.5 * ring as f64 * history_step_bytes(dim) as f64
 }
 

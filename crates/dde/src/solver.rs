@@ -760,7 +760,14 @@ pub fn solve<P: DdeProblem + ?Sized>(
     output_times: &[f64],
     options: &Options,
 ) -> Solution {
-    let (out, end) = solve_on(problem, t0, t_end, Times::Listed(output_times), true, options);
+    let (out, end) = solve_on(
+        problem,
+        t0,
+        t_end,
+        Times::Listed(output_times),
+        true,
+        options,
+    );
     Solution {
         dim: out.dim,
         t: out.t,
@@ -797,7 +804,14 @@ pub fn solve_streaming<P: DdeProblem + ?Sized>(
     output_times: crate::UniformGrid,
     options: &Options,
 ) -> Streamed {
-    let (out, end) = solve_on(problem, t0, t_end, Times::Uniform(output_times), false, options);
+    let (out, end) = solve_on(
+        problem,
+        t0,
+        t_end,
+        Times::Uniform(output_times),
+        false,
+        options,
+    );
     Streamed {
         samples: out.next,
         ..end

@@ -193,7 +193,10 @@ pub fn read_rows(
             return Err(ReportError::TableRead {
                 path: path.to_owned(),
                 line: number,
-                reason: format!("{} values where the table has {columns} columns", values.len()),
+                reason: format!(
+                    "{} values where the table has {columns} columns",
+                    values.len()
+                ),
             });
         }
         row(&values);

@@ -40,6 +40,6 @@ mod thin;
 
 pub use error::ReportError;
 pub use plot::{
-    Figure, FigureStream, LineStyle, MAX_POINTS_BEFORE_THINNING, OKABE_ITO, PANEL_HEIGHT_PX, Panel, Series,
-    WIDTH_PX, render_svg, series_colour,
+    Figure, FigureStream, LineStyle, MAX_POINTS_BEFORE_THINNING, OKABE_ITO, PANEL_HEIGHT_PX, Panel,
+    Series, WIDTH_PX, render_svg, series_colour,
 };

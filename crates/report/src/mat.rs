@@ -112,8 +112,8 @@ impl MatColumns {
         let mut spill = Vec::with_capacity(names.len());
         for (j, _) in names.iter().enumerate() {
             let path = spill_dir.join(format!("column-{j}.f64"));
-            let file = std::fs::File::create(&path)
-                .map_err(|e| ReportError::io("creating", &path, e))?;
+            let file =
+                std::fs::File::create(&path).map_err(|e| ReportError::io("creating", &path, e))?;
             spill.push((path, std::io::BufWriter::with_capacity(1 << 13, file)));
         }
         Ok(Self {
@@ -169,9 +169,10 @@ impl MatColumns {
             );
             element(&mut head, MI_INT8, name.as_bytes());
             let data_len = 8 * self.rows;
-            let size = u32::try_from(head.len() + 8 + data_len).map_err(|_| ReportError::Header {
-                reason: format!("column {name:?} exceeds the 4 GiB of a .mat v5 variable"),
-            })?;
+            let size =
+                u32::try_from(head.len() + 8 + data_len).map_err(|_| ReportError::Header {
+                    reason: format!("column {name:?} exceeds the 4 GiB of a .mat v5 variable"),
+                })?;
             // Below 4 GiB, checked with the whole variable just above.
             let data_len_u32 = u32::try_from(data_len).unwrap_or(u32::MAX);
             write(out, &MI_MATRIX.to_le_bytes())?;
@@ -286,7 +287,11 @@ mod tests {
     /// Row by row through spill files gives the bytes of the whole table at once.
     #[test]
     fn streamed_columns_match_the_whole_table() {
-        let names = vec!["t_s".to_string(), "y1".to_string(), "longer_name_7".to_string()];
+        let names = vec![
+            "t_s".to_string(),
+            "y1".to_string(),
+            "longer_name_7".to_string(),
+        ];
         let columns = vec![
             vec![0.0, 0.5, 1.0, 1.5],
             vec![1.0, f64::NAN, -2.0, 3.0],
@@ -296,7 +301,8 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let mut m = MatColumns::new(&names, dir.path()).unwrap();
         for i in 0..4 {
-            m.row(&[columns[0][i], columns[1][i], columns[2][i]]).unwrap();
+            m.row(&[columns[0][i], columns[1][i], columns[2][i]])
+                .unwrap();
         }
         let mut out = Vec::new();
         m.finish(&mut out).unwrap();

@@ -234,8 +234,8 @@ fn plot_widths(figure: &Figure) -> Result<Vec<u32>, ReportError> {
     };
     let height = figure_height(figure, figure.panels.len());
     let root = SVGBackend::with_string(&mut scratch, (WIDTH_PX, height)).into_drawing_area();
-    let areas = panel_areas(&root, figure, figure.panels.len())
-        .map_err(|e| render_error(e.to_string()))?;
+    let areas =
+        panel_areas(&root, figure, figure.panels.len()).map_err(|e| render_error(e.to_string()))?;
     let mut widths = Vec::with_capacity(areas.len());
     for (area, panel) in areas.iter().zip(&figure.panels) {
         let (plot_area, _) = split_legend(area, panel);
@@ -625,7 +625,10 @@ impl FigureStream {
 
     /// First pass: point (x, y) of series `series` of panel `panel` (indices into the figure).
     pub fn observe(&mut self, panel: usize, series: usize, x: f64, y: f64) {
-        let (log_x, log_y) = (self.figure.panels[panel].log_x, self.figure.panels[panel].log_y);
+        let (log_x, log_y) = (
+            self.figure.panels[panel].log_x,
+            self.figure.panels[panel].log_y,
+        );
         let p = &mut self.panels[panel];
         if let (Some(px), Some(py)) = (to_plot(x, log_x), to_plot(y, log_y)) {
             extend(&mut p.x_extent, px);
@@ -650,7 +653,10 @@ impl FigureStream {
 
     /// Second pass: the same points as [`FigureStream::observe`] got, in the same order.
     pub fn push(&mut self, panel: usize, series: usize, x: f64, y: f64) {
-        let (log_x, log_y) = (self.figure.panels[panel].log_x, self.figure.panels[panel].log_y);
+        let (log_x, log_y) = (
+            self.figure.panels[panel].log_x,
+            self.figure.panels[panel].log_y,
+        );
         let width = self.widths.get(panel).copied().unwrap_or(1.0);
         let p = &mut self.panels[panel];
         let s = &mut p.series[series];
@@ -697,12 +703,10 @@ impl FigureStream {
             prepared.push(PreparedPanel {
                 panel,
                 series,
-                x: p
-                    .x
+                x: p.x
                     .clone()
                     .unwrap_or_else(|| Scale::for_data(p.x_extent, panel.log_x, X_LABELS)),
-                y: p
-                    .y
+                y: p.y
                     .clone()
                     .unwrap_or_else(|| Scale::for_data(p.y_extent, panel.log_y, Y_LABELS)),
             });

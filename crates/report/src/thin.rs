@@ -100,7 +100,11 @@ impl M4Stream {
         let Some(r) = self.run.take() else {
             return;
         };
-        let (a, b) = if r.lo.0 <= r.hi.0 { (r.lo, r.hi) } else { (r.hi, r.lo) };
+        let (a, b) = if r.lo.0 <= r.hi.0 {
+            (r.lo, r.hi)
+        } else {
+            (r.hi, r.lo)
+        };
         let mut keep = [(0, r.first), a, b, r.last];
         keep.sort_by_key(|k| k.0);
         let mut previous = None;

@@ -42,14 +42,31 @@ fn series(label: &str, n: usize, f: impl Fn(f64) -> f64, style: LineStyle) -> Se
 #[test]
 fn streamed_figures_render_the_bytes_of_whole_ones() {
     let mut fast = Panel::new("Fast oscillation", "t (s)", "y (rad)");
-    fast.series.push(series("y1", 20_000, |t| (t * 900.0).sin(), LineStyle::Solid));
-    fast.series.push(series("y_d1", 20_000, |t| (t * 3.0).cos(), LineStyle::Dashed));
-    fast.series.push(series("", 3_000, |t| t * t, LineStyle::Solid));
+    fast.series.push(series(
+        "y1",
+        20_000,
+        |t| (t * 900.0).sin(),
+        LineStyle::Solid,
+    ));
+    fast.series.push(series(
+        "y_d1",
+        20_000,
+        |t| (t * 3.0).cos(),
+        LineStyle::Dashed,
+    ));
+    fast.series
+        .push(series("", 3_000, |t| t * t, LineStyle::Solid));
     let mut gaps = Panel::new("Breaks", "t (s)", "u (N m)");
     gaps.series.push(series(
         "u1",
         9_000,
-        |t| if (2.0..2.5).contains(&t) { f64::NAN } else { t.sin() },
+        |t| {
+            if (2.0..2.5).contains(&t) {
+                f64::NAN
+            } else {
+                t.sin()
+            }
+        },
         LineStyle::Solid,
     ));
     gaps.series.push(series(
@@ -60,9 +77,16 @@ fn streamed_figures_render_the_bytes_of_whole_ones() {
     ));
     let mut log = Panel::new("Log", "t (s)", "|e|");
     log.log_y = true;
-    log.series.push(series("e", 12_000, |t| (-t).exp() * (t * 40.0).sin(), LineStyle::Solid));
+    log.series.push(series(
+        "e",
+        12_000,
+        |t| (-t).exp() * (t * 40.0).sin(),
+        LineStyle::Solid,
+    ));
     let mut empty = Panel::new("Nothing", "t (s)", "x");
-    empty.series.push(Series::new("x", Vec::new(), Vec::new(), LineStyle::Solid));
+    empty
+        .series
+        .push(Series::new("x", Vec::new(), Vec::new(), LineStyle::Solid));
     let figure = Figure {
         title: "run — input delay 0.05 s — diverged at t = 3.214 s".to_string(),
         panels: vec![fast, gaps, log, empty],
@@ -70,7 +94,12 @@ fn streamed_figures_render_the_bytes_of_whole_ones() {
     let whole = render_svg(&figure).unwrap();
     let streamed = streamed(&figure);
     assert!(whole.len() > 10_000);
-    assert!(streamed == whole, "{} vs {} bytes", streamed.len(), whole.len());
+    assert!(
+        streamed == whole,
+        "{} vs {} bytes",
+        streamed.len(),
+        whole.len()
+    );
     let untitled = Figure {
         title: String::new(),
         ..figure

@@ -156,5 +156,8 @@ fn no_spill_files_remain() {
     names.sort();
     assert!(!names.iter().any(|n| n.contains("column")), "{names:?}");
     let marker = std::fs::read_to_string(target.join(".lacs-output")).unwrap();
-    assert!(marker.contains("trajectory.mat") && !marker.contains("mat-columns"), "{marker}");
+    assert!(
+        marker.contains("trajectory.mat") && !marker.contains("mat-columns"),
+        "{marker}"
+    );
 }
