@@ -286,8 +286,8 @@ mod tests {
         let columns = vec![vec![0.0, 0.5, 1.0], vec![1.5e-7, f64::INFINITY, -0.0]];
         let whole = write_columns(&header, &columns).unwrap();
         let mut rows = CsvRows::new(Vec::new(), Path::new("t.csv"), &header).unwrap();
-        for i in 0..3 {
-            rows.row(&[columns[0][i], columns[1][i]]).unwrap();
+        for (a, b) in columns[0].iter().zip(&columns[1]) {
+            rows.row(&[*a, *b]).unwrap();
         }
         assert!(rows.row(&[1.0]).is_err());
         assert_eq!(rows.rows(), 3);

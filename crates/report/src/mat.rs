@@ -300,9 +300,8 @@ mod tests {
         let whole = write_mat(&names, &columns).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let mut m = MatColumns::new(&names, dir.path()).unwrap();
-        for i in 0..4 {
-            m.row(&[columns[0][i], columns[1][i], columns[2][i]])
-                .unwrap();
+        for ((a, b), c) in columns[0].iter().zip(&columns[1]).zip(&columns[2]) {
+            m.row(&[*a, *b, *c]).unwrap();
         }
         let mut out = Vec::new();
         m.finish(&mut out).unwrap();
