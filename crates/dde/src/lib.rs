@@ -79,7 +79,10 @@
 //!
 //! Accepted steps live in a ring buffer; steps that ended more than the largest delay before the
 //! present are dropped, so memory is bounded by the largest delay, not by the horizon, and the
-//! ring's slots are reused once it reached its steady size (no allocation per step). Lookups are
+//! ring's slots are reused once it reached its steady size (no allocation per step). How many
+//! steps that is depends on the step size: a collapsing run can take steps far below `h_max`, so
+//! [`Options::max_history_steps`] bounds them (a run that would hold more stops as a step-size
+//! underflow) and [`history_bytes`] gives the memory that bound allows. Lookups are
 //! a binary search over the stored steps with a cached last-hit index. Because
 //! [`DdeProblem::rhs`] takes the problem mutably, the history cannot call back into
 //! [`DdeProblem::initial_history`] during a step: the initial history is tabulated once, before
@@ -89,6 +92,13 @@
 //! and at every discrete update made by [`DdeProblem::after_step`], except for the stages at the
 //! end of a step: they integrate over the step, so a lookup exactly at t0 or at a discrete update
 //! returns the value just before it (and the next step then starts from a fresh first stage).
+//!
+//! ## Streaming the output
+//!
+//! [`solve`] stores the samples of its output grid; [`solve_streaming`] hands them, in order, to
+//! [`DdeProblem::output`] as the integration reaches them and stores nothing, so a long horizon
+//! costs no memory (the closed loop of `lacs run` writes its rows to disk that way). Both take
+//! the same steps and produce the same samples.
 //!
 //! ## Stop conditions
 //!
