@@ -5,8 +5,10 @@
 //!
 //! The estimates are upper-bound-style counts of the large buffers, each one named: output rows
 //! (the solver's solution, 8 bytes per state component and row, and the recorded trajectory, its
-//! copy and its CSV text, about 40 bytes per trajectory column and row), the dense delay history (5 coefficients per component for every step inside the
-//! longest delay, at the largest or fixed step), the noise hold boundaries (one breakpoint per
+//! copy and its CSV text, about 40 bytes per trajectory column and row; none for `lacs run`,
+//! which streams them to disk, see [`streamed_run`]), the dense delay history (5 coefficients
+//! per component for every step inside the longest delay, up to the history's limit
+//! [`lacs_sim::history_limit`], at which a run stops), the noise hold boundaries (one breakpoint per
 //! hold), scan and grid points. `docs/bad-input.md` documents the default budget.
 
 use crate::critical_delay::{CriticalDelayOptions, DelayRun, OUTPUT_SAMPLES};
@@ -25,8 +27,6 @@ const BYTES_PER_ROW_VALUE: f64 = 40.0;
 /// Bytes per state component (and the time and output grid) of the solver's solution per output
 /// row.
 const BYTES_PER_SOLUTION_VALUE: f64 = 8.0;
-/// Bytes per state component and history step: five coefficients of the continuous extension.
-const BYTES_PER_HISTORY_VALUE: f64 = 40.0;
 /// Bytes per noise hold boundary (one breakpoint).
 const BYTES_PER_BREAKPOINT: f64 = 8.0;
 /// Bytes per grid point of a sweep besides its runs: its result row and bookkeeping.
@@ -164,16 +164,15 @@ pub fn run(sc: &Scenario) -> Result<Estimate, BuildError> {
             + BYTES_PER_ROW_VALUE * trajectory_columns(&cl) as f64,
     );
     let delay = sc.input_delay_s.max(sc.predictor_delay_s);
-    // Steps land on every noise hold boundary, so a hold shorter than the step is the step.
-    let step = s
-        .fixed_step
-        .unwrap_or(s.h_max)
-        .min(sc.noise.as_ref().map_or(f64::INFINITY, |n| n.hold_s));
     if delay > 0.0 {
+        // Every accepted step inside the longest delay stays in the history; the steps can be
+        // far shorter than h_max or the noise hold (a collapsing or diverging loop), so the
+        // bound is the history's own limit, at which the run stops.
+        let limit = lacs_sim::history_limit(cl.dim());
         e.add(
-            "delay-history steps (delay / step)",
-            (delay / step).ceil() + 1.0,
-            BYTES_PER_HISTORY_VALUE * dim,
+            "delay-history steps (at most, the history limit)",
+            limit as f64,
+            lacs_dde::history_bytes(cl.dim(), limit) / limit as f64,
         );
     }
     if let Some(n) = &sc.noise {
@@ -182,6 +181,76 @@ pub fn run(sc: &Scenario) -> Result<Estimate, BuildError> {
             (s.t_end / n.hold_s).floor(),
             BYTES_PER_BREAKPOINT,
         );
+    }
+    Ok(e)
+}
+
+/// Drawable points a figure series keeps when streamed: every point up to the thinning
+/// threshold of the figures (4000), and at most first/lowest/highest/last per pixel column
+/// (4 × 900) above it.
+const FIGURE_POINTS_PER_SERIES: f64 = 4000.0;
+/// Bytes per kept figure point (x and y).
+const BYTES_PER_FIGURE_POINT: f64 = 16.0;
+/// Bytes of the write buffers of a streamed run: 64 kB for `trajectory.csv` and, for
+/// `trajectory.mat`, 8 kB per column.
+const CSV_BUFFER_BYTES: f64 = 65_536.0;
+/// See [`CSV_BUFFER_BYTES`].
+const MAT_BUFFER_BYTES_PER_COLUMN: f64 = 8_192.0;
+/// Characters of one CSV value and its separator, at most (`-1.2345678901234567e-300,`).
+pub const CSV_BYTES_PER_VALUE: f64 = 25.0;
+
+/// The estimate of `lacs run` of `sc`, which streams its rows to disk
+/// (`lacs_reproduce::streamed`): the delay history and the noise holds as for [`run`], the
+/// figures' thinned copies and the write buffers, but no output rows, whatever the horizon.
+/// `mat`: also `trajectory.mat` (one spill buffer per column).
+///
+/// # Errors
+/// As [`run`].
+pub fn streamed_run(sc: &Scenario, mat: bool) -> Result<Estimate, BuildError> {
+    let cl = sc.build_loop()?;
+    let mut e = run(sc)?;
+    e.items.retain(|i| !i.what.starts_with("output rows"));
+    let signals: usize = cl.controller().signals().iter().map(|s| s.len).sum();
+    let series = 2 * cl.output_dim() + cl.input_dim() + signals;
+    e.add(
+        "figure points (thinned, per series)",
+        FIGURE_POINTS_PER_SERIES * series as f64,
+        BYTES_PER_FIGURE_POINT,
+    );
+    let columns = trajectory_columns(&cl) as f64;
+    e.add(
+        "write buffers",
+        1.0,
+        CSV_BUFFER_BYTES
+            + if mat {
+                MAT_BUFFER_BYTES_PER_COLUMN * columns
+            } else {
+                0.0
+            },
+    );
+    Ok(e)
+}
+
+/// The disk space `lacs run` of `sc` writes for its trajectory: `trajectory.csv` at most
+/// [`CSV_BYTES_PER_VALUE`] per value, and `trajectory.mat` (when `mat`) 8 bytes per value,
+/// plus as much again for its spill files while it is assembled. Figures and `metrics.json`
+/// are bounded (a few MB) and not counted.
+///
+/// # Errors
+/// As [`run`].
+pub fn streamed_run_disk(sc: &Scenario, mat: bool) -> Result<Estimate, BuildError> {
+    let cl = sc.build_loop()?;
+    let s = &sc.simulation;
+    let rows = (s.t_end / s.dt_out).floor() + 1.0;
+    let columns = trajectory_columns(&cl) as f64;
+    let mut e = Estimate::default();
+    e.add(
+        "trajectory.csv (rows × columns)",
+        rows * columns,
+        CSV_BYTES_PER_VALUE,
+    );
+    if mat {
+        e.add("trajectory.mat and its spill files", rows * columns, 16.0);
     }
     Ok(e)
 }
@@ -316,11 +385,11 @@ mod tests {
     }
 
     #[test]
-    fn every_preset_fits_a_hundredth_of_the_default_budget() {
+    fn every_preset_fits_a_tenth_of_the_default_budget() {
         for p in PRESETS {
             let e = run(&preset(p.name, &[])).unwrap();
             assert!(
-                e.bytes() < DEFAULT_MAX_BYTES / 100.0,
+                e.bytes() < DEFAULT_MAX_BYTES / 10.0,
                 "{}: {}",
                 p.name,
                 human_bytes(e.bytes())
@@ -340,7 +409,8 @@ mod tests {
         let rows = |e: &Estimate| item(e, "output rows").count;
         assert_eq!(rows(&short), 1.0 / 0.005 + 1.0);
         assert_eq!(rows(&long), 1000.0 / 0.005 + 1.0);
-        assert!(long.bytes() > 900.0 * short.bytes());
+        let row_bytes = |e: &Estimate| item(e, "output rows").bytes;
+        assert!(row_bytes(&long) > 900.0 * row_bytes(&short));
         let refused = run(&preset("ch4-3d", &["simulation.horizon_s=1e6"]))
             .unwrap()
             .check(DEFAULT_MAX_BYTES)
@@ -351,6 +421,40 @@ mod tests {
             "{msg}"
         );
         assert!(msg.contains("over the budget of 2.0 GB"), "{msg}");
+    }
+
+    /// `lacs run` streams its rows: its memory estimate has no output rows and does not grow
+    /// with the horizon, while its disk estimate does.
+    #[test]
+    fn a_streamed_run_counts_rows_on_disk_not_in_memory() {
+        for mat in [false, true] {
+            let short = streamed_run(&preset("ch4-3d", &["simulation.horizon_s=1"]), mat).unwrap();
+            let long = streamed_run(&preset("ch4-3d", &["simulation.horizon_s=1e6"]), mat).unwrap();
+            assert!(
+                long.items
+                    .iter()
+                    .all(|i| !i.what.starts_with("output rows"))
+            );
+            assert_eq!(short.bytes(), long.bytes());
+            assert!(long.check(DEFAULT_MAX_BYTES).is_ok());
+            let disk = |h: &str| {
+                streamed_run_disk(
+                    &preset("ch4-3d", &[&format!("simulation.horizon_s={h}")]),
+                    mat,
+                )
+                .unwrap()
+                .bytes()
+            };
+            let cl = preset("ch4-3d", &[]).build_loop().unwrap();
+            let values = (1000.0f64 / 0.005 + 1.0) * trajectory_columns(&cl) as f64;
+            let per_value = if mat {
+                CSV_BYTES_PER_VALUE + 16.0
+            } else {
+                CSV_BYTES_PER_VALUE
+            };
+            assert_eq!(disk("1000"), values * per_value);
+            assert!(disk("1e6") > 900.0 * disk("1000"));
+        }
     }
 
     #[test]
@@ -399,17 +503,11 @@ mod tests {
     #[test]
     fn delay_history_and_noise_holds_are_counted() {
         let e = run(&preset("ship-sine-delay-noise", &[])).unwrap();
-        assert_eq!(
-            item(&e, "delay-history").count,
-            (0.05f64 / 0.005).ceil() + 1.0
-        );
+        let cl = preset("ship-sine-delay-noise", &[]).build_loop().unwrap();
+        let limit = lacs_sim::history_limit(cl.dim());
+        assert_eq!(item(&e, "delay-history").count, limit as f64);
+        assert!(item(&e, "delay-history").bytes <= lacs_sim::MAX_HISTORY_BYTES);
         assert_eq!(item(&e, "noise holds").count, (20.0f64 / 0.01).floor());
-        let short_hold = run(&preset("ship-sine-delay-noise", &["noise.hold_s=1e-4"])).unwrap();
-        assert_eq!(
-            item(&short_hold, "delay-history").count,
-            (0.05f64 / 1e-4).ceil() + 1.0,
-            "a hold shorter than h_max is the step"
-        );
         let tiny = run(&preset("ship-sine-delay-noise", &["noise.hold_s=5e-324"])).unwrap();
         let msg = tiny.check(DEFAULT_MAX_BYTES).unwrap_err().to_string();
         assert!(
@@ -418,6 +516,39 @@ mod tests {
         );
         let without = run(&preset("ship-sine", &[])).unwrap();
         assert!(without.items.iter().all(|i| !i.what.starts_with("noise")));
+        assert!(without.items.iter().all(|i| !i.what.starts_with("delay")));
+    }
+
+    /// The history estimate bounds what the solver holds, measured as the steps it held (not
+    /// the process's memory), on runs whose steps collapse far below h_max and the noise hold:
+    /// a 10⁻⁴ s hold that diverges, and a run stopped at the history's limit. The estimate is
+    /// within a small factor of the history's memory when the history fills up.
+    #[test]
+    fn history_estimate_bounds_the_steps_held() {
+        for set in [
+            vec!["noise.hold_s=1e-4", "simulation.horizon_s=0.3"],
+            vec!["noise.hold_s=1e-5", "simulation.horizon_s=0.3"],
+        ] {
+            let sc = preset("ship-sine-delay-noise", &set);
+            let dim = sc.build_loop().unwrap().dim();
+            let estimate = item(&run(&sc).unwrap(), "delay-history").clone();
+            let record = crate::run(&sc).unwrap();
+            let held = record.result.stats.peak_history_steps;
+            let held_bytes = lacs_dde::history_bytes(dim, held);
+            assert!(
+                estimate.count >= held as f64 && estimate.bytes >= held_bytes,
+                "{set:?}: estimate {} steps ({}), held {held} ({})",
+                estimate.count,
+                human_bytes(estimate.bytes),
+                human_bytes(held_bytes)
+            );
+            // Far more steps than delay / min(h_max, hold), the old estimate.
+            assert!(held > 10 * 501, "{set:?}: {held} steps");
+            if held + 1 >= estimate.count as usize {
+                assert_eq!(record.outcome().status(), "step-size-underflow", "{set:?}");
+                assert!(estimate.bytes <= 2.0 * held_bytes, "{set:?}");
+            }
+        }
     }
 
     #[test]

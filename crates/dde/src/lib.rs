@@ -79,7 +79,10 @@
 //!
 //! Accepted steps live in a ring buffer; steps that ended more than the largest delay before the
 //! present are dropped, so memory is bounded by the largest delay, not by the horizon, and the
-//! ring's slots are reused once it reached its steady size (no allocation per step). Lookups are
+//! ring's slots are reused once it reached its steady size (no allocation per step). How many
+//! steps that is depends on the step size: a collapsing run can take steps far below `h_max`, so
+//! [`Options::max_history_steps`] bounds them (a run that would hold more stops as a step-size
+//! underflow) and [`history_bytes`] gives the memory that bound allows. Lookups are
 //! a binary search over the stored steps with a cached last-hit index. Because
 //! [`DdeProblem::rhs`] takes the problem mutably, the history cannot call back into
 //! [`DdeProblem::initial_history`] during a step: the initial history is tabulated once, before
@@ -89,6 +92,13 @@
 //! and at every discrete update made by [`DdeProblem::after_step`], except for the stages at the
 //! end of a step: they integrate over the step, so a lookup exactly at t0 or at a discrete update
 //! returns the value just before it (and the next step then starts from a fresh first stage).
+//!
+//! ## Streaming the output
+//!
+//! [`solve`] stores the samples of its output grid; [`solve_streaming`] hands them, in order, to
+//! [`DdeProblem::output`] as the integration reaches them and stores nothing, so a long horizon
+//! costs no memory (the closed loop of `lacs run` writes its rows to disk that way). Both take
+//! the same steps and produce the same samples.
 //!
 //! ## Stop conditions
 //!
@@ -105,10 +115,10 @@ mod solution;
 mod solver;
 mod tableau;
 
-pub use options::{InputError, Method, Options};
+pub use options::{InputError, Method, Options, history_bytes, history_step_bytes};
 pub use problem::{DdeProblem, History};
 pub use solution::{DivergenceCause, Outcome, Solution, Stats};
-pub use solver::solve;
+pub use solver::{Streamed, solve, solve_streaming};
 
 /// Most points [`uniform_grid`] returns.
 pub const MAX_GRID_POINTS: usize = 1 << 28;
@@ -118,27 +128,74 @@ pub const MAX_GRID_POINTS: usize = 1 << 28;
 /// Points are t0 + k·dt. t_end is the last point when (t_end − t0)/dt is an integer to within
 /// 10⁻⁹ (it is then stored exactly as t_end); otherwise the last point is the largest grid point
 /// below t_end. Empty for non-finite input, dt ≤ 0, t_end < t0, or more than
-/// [`MAX_GRID_POINTS`] points.
+/// [`MAX_GRID_POINTS`] points. The same points as [`UniformGrid`] computes one at a time.
 pub fn uniform_grid(t0: f64, t_end: f64, dt: f64) -> Vec<f64> {
-    if !(t0.is_finite() && t_end.is_finite() && dt.is_finite() && dt > 0.0 && t_end >= t0) {
-        return Vec::new();
+    let grid = UniformGrid::new(t0, t_end, dt);
+    (0..grid.len()).map(|k| grid.get(k)).collect()
+}
+
+/// The points of [`uniform_grid`] without storing them: the output grid of a streamed solve
+/// ([`solve_streaming`]), whose memory does not grow with the number of points.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UniformGrid {
+    t0: f64,
+    t_end: f64,
+    dt: f64,
+    /// Number of points (0 for an empty grid).
+    points: usize,
+    /// Whether the last point is t_end exactly.
+    ends_on_grid: bool,
+}
+
+impl UniformGrid {
+    /// The grid t0, t0 + dt, …, as [`uniform_grid`] defines it (empty in the same cases).
+    pub fn new(t0: f64, t_end: f64, dt: f64) -> Self {
+        let empty = Self {
+            t0,
+            t_end,
+            dt,
+            points: 0,
+            ends_on_grid: false,
+        };
+        if !(t0.is_finite() && t_end.is_finite() && dt.is_finite() && dt > 0.0 && t_end >= t0) {
+            return empty;
+        }
+        let ratio = (t_end - t0) / dt;
+        let nearest = ratio.round();
+        let (intervals, ends_on_grid) = if (ratio - nearest).abs() <= 1e-9 * nearest.max(1.0) {
+            (nearest, true)
+        } else {
+            (ratio.floor(), false)
+        };
+        if intervals.is_nan() || intervals >= MAX_GRID_POINTS as f64 {
+            return empty;
+        }
+        Self {
+            points: intervals as usize + 1,
+            ends_on_grid,
+            ..empty
+        }
     }
-    let ratio = (t_end - t0) / dt;
-    let nearest = ratio.round();
-    let (intervals, ends_on_grid) = if (ratio - nearest).abs() <= 1e-9 * nearest.max(1.0) {
-        (nearest, true)
-    } else {
-        (ratio.floor(), false)
-    };
-    if intervals.is_nan() || intervals >= MAX_GRID_POINTS as f64 {
-        return Vec::new();
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.points
     }
-    let n = intervals as usize;
-    let mut grid: Vec<f64> = (0..=n).map(|k| (t0 + k as f64 * dt).min(t_end)).collect();
-    if ends_on_grid {
-        grid[n] = t_end;
+
+    /// Whether the grid has no point.
+    pub fn is_empty(&self) -> bool {
+        self.points == 0
     }
-    grid
+
+    /// Point `k` (`k < len()`): t0 + k·dt, at most t_end, and t_end exactly for the last point
+    /// of a grid that ends on t_end.
+    pub fn get(&self, k: usize) -> f64 {
+        if self.ends_on_grid && k + 1 == self.points {
+            self.t_end
+        } else {
+            (self.t0 + k as f64 * self.dt).min(self.t_end)
+        }
+    }
 }
 
 #[cfg(test)]
@@ -158,5 +215,23 @@ mod tests {
         assert!(uniform_grid(0.0, 1.0, 0.0).is_empty());
         assert!(uniform_grid(1.0, 0.0, 0.1).is_empty());
         assert_eq!(uniform_grid(2.0, 2.0, 0.1), vec![2.0]);
+    }
+
+    /// The lazy grid has the points of the stored one, bit for bit, on grids that end on t_end
+    /// and on grids that do not.
+    #[test]
+    fn lazy_grid_matches_the_stored_one() {
+        for (t0, t_end, dt) in [(0.0, 20.0, 0.005), (0.0, 1.05, 0.1), (0.3, 7.7, 0.013)] {
+            let stored = uniform_grid(t0, t_end, dt);
+            let lazy = UniformGrid::new(t0, t_end, dt);
+            assert_eq!(lazy.len(), stored.len());
+            assert!(
+                stored
+                    .iter()
+                    .enumerate()
+                    .all(|(k, t)| lazy.get(k).to_bits() == t.to_bits())
+            );
+        }
+        assert!(UniformGrid::new(0.0, 1.0, 0.0).is_empty());
     }
 }

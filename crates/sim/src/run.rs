@@ -1,7 +1,11 @@
 //! Simulating a closed loop over a horizon and collecting its signals on an output grid.
 
 use crate::closed_loop::ClosedLoop;
-use lacs_dde::{Method, Options, Outcome, Stats, solve, uniform_grid};
+use crate::closed_loop::Signals;
+use lacs_dde::{
+    DdeProblem, History, Method, Options, Outcome, Stats, UniformGrid, solve, solve_streaming,
+    uniform_grid,
+};
 
 /// How to integrate a closed loop.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,7 +28,8 @@ pub struct SimOptions {
     /// The adaptive solver.
     pub solver: Solver,
     /// Step budget (accepted and rejected): a run that exhausts it ends with
-    /// `Outcome::MaxStepsReached` (a stiff runaway, typically) instead of running for hours.
+    /// `Outcome::MaxStepsReached` (a stiff runaway, typically) instead of running for hours. (The
+    /// delay history has a limit of its own, [`history_limit`].)
     pub max_steps: usize,
 }
 
@@ -136,9 +141,25 @@ impl SimResult {
     }
 }
 
-/// Integrates the loop from t = 0 to `options.t_end`.
-pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
-    let grid = uniform_grid(0.0, options.t_end, options.dt_out);
+/// The memory the dense delay history of a run may take (bytes): 128 MB. A run whose steps
+/// shrink so far that the history over its longest delay would need more stops as a step-size
+/// underflow ([`Outcome::StepSizeUnderflow`]) instead of growing without bound; no built-in
+/// preset comes near it (the rover's collapse at t = 0.43 s peaks at 53 517 steps, 61 MB).
+pub const MAX_HISTORY_BYTES: f64 = 128e6;
+
+/// The most steps the delay history of a loop with state dimension `dim` holds
+/// ([`lacs_dde::Options::max_history_steps`]): the largest power of two whose history fits
+/// [`MAX_HISTORY_BYTES`] ([`lacs_dde::history_bytes`]), at least 64.
+pub fn history_limit(dim: usize) -> usize {
+    let mut steps = 64usize;
+    while steps < 1 << 40 && lacs_dde::history_bytes(dim, 2 * steps) <= MAX_HISTORY_BYTES {
+        steps *= 2;
+    }
+    steps
+}
+
+/// The solver options of a run of `cl` under `options`.
+fn solver_options(cl: &ClosedLoop, options: &SimOptions) -> Options {
     let method = match (options.fixed_step, options.solver) {
         (Some(h), _) => Method::Rk4 { h },
         (None, Solver::DormandPrince45) => Method::DormandPrince45,
@@ -146,7 +167,7 @@ pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
         (None, Solver::RosenbrockW) => Method::RosenbrockW,
         (None, Solver::Auto) => Method::Auto,
     };
-    let opts = Options {
+    Options {
         method,
         rtol: options.rtol,
         atol: options.atol,
@@ -154,8 +175,15 @@ pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
         breakpoints: cl.breakpoints(0.0, options.t_end),
         divergence_bound: options.divergence_bound,
         max_steps: options.max_steps,
+        max_history_steps: history_limit(cl.dim()),
         ..Options::default()
-    };
+    }
+}
+
+/// Integrates the loop from t = 0 to `options.t_end`.
+pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
+    let grid = uniform_grid(0.0, options.t_end, options.dt_out);
+    let opts = solver_options(cl, options);
     let sol = solve(cl, 0.0, options.t_end, &grid, &opts);
     let mut tr = Trajectory {
         t: sol.t.clone(),
@@ -199,6 +227,94 @@ pub fn simulate(cl: &mut ClosedLoop, options: &SimOptions) -> SimResult {
         trajectory: tr,
         outcome: sol.outcome,
         stats: sol.stats,
+    }
+}
+
+/// One output row of a streamed run ([`simulate_streaming`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Row<'a> {
+    /// Output time (s).
+    pub t: f64,
+    /// The plant state at `t`.
+    pub plant: &'a [f64],
+    /// The loop's signals at `t` ([`ClosedLoop::signals`]).
+    pub signals: &'a Signals,
+}
+
+/// How a streamed run ([`simulate_streaming`]) ended: [`SimResult`] without the trajectory.
+#[derive(Debug, Clone)]
+pub struct StreamedRun {
+    /// How the integration ended.
+    pub outcome: Outcome,
+    /// Integrator work.
+    pub stats: Stats,
+    /// Rows handed to the sink.
+    pub rows: usize,
+}
+
+/// Integrates the loop like [`simulate`], handing each output row to `sink` as the integration
+/// reaches it instead of collecting a [`Trajectory`]: the same rows, in order, with the same
+/// values (the sink sees what `simulate` would have stored), while memory does not grow with the
+/// horizon.
+pub fn simulate_streaming(
+    cl: &mut ClosedLoop,
+    options: &SimOptions,
+    sink: &mut dyn FnMut(Row<'_>),
+) -> StreamedRun {
+    let grid = UniformGrid::new(0.0, options.t_end, options.dt_out);
+    let opts = solver_options(cl, options);
+    let mut problem = Streaming { cl, sink };
+    let end = solve_streaming(&mut problem, 0.0, options.t_end, grid, &opts);
+    StreamedRun {
+        outcome: end.outcome,
+        stats: end.stats,
+        rows: end.samples,
+    }
+}
+
+/// The closed loop with an output sink: a [`DdeProblem`] that is the loop's own, except that
+/// each output sample becomes a [`Row`] for the sink.
+struct Streaming<'a, 'b> {
+    cl: &'a mut ClosedLoop,
+    sink: &'b mut dyn FnMut(Row<'_>),
+}
+
+impl DdeProblem for Streaming<'_, '_> {
+    fn dim(&self) -> usize {
+        self.cl.dim()
+    }
+    fn delays(&self) -> Vec<f64> {
+        self.cl.delays()
+    }
+    fn initial_history(&self, t: f64, out: &mut [f64]) {
+        self.cl.initial_history(t, out);
+    }
+    fn initial_state(&self, t0: f64, out: &mut [f64]) {
+        self.cl.initial_state(t0, out);
+    }
+    fn rhs(&mut self, t: f64, x: &[f64], history: &dyn History, dx: &mut [f64]) {
+        self.cl.rhs(t, x, history, dx);
+    }
+    fn stiff_blocks(&self) -> Vec<std::ops::Range<usize>> {
+        self.cl.stiff_blocks()
+    }
+    fn jacobian_estimate(&mut self, t: f64, x: &[f64], history: &dyn History, blocks: &mut [f64]) {
+        self.cl.jacobian_estimate(t, x, history, blocks);
+    }
+    fn after_step(&mut self, t: f64, x: &mut [f64]) -> bool {
+        self.cl.after_step(t, x)
+    }
+    fn monitor_norm(&self, t: f64, x: &[f64]) -> f64 {
+        self.cl.monitor_norm(t, x)
+    }
+    fn output(&mut self, t: f64, x: &[f64]) {
+        let signals = self.cl.signals(t, x);
+        let plant = &x[self.cl.plant_range()];
+        (self.sink)(Row {
+            t,
+            plant,
+            signals: &signals,
+        });
     }
 }
 
