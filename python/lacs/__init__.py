@@ -328,8 +328,8 @@ class RunResult:
         t: output times (s), a NumPy array (the ``t_s`` column).
         metrics: the run metrics as in ``metrics.json`` (``rmsd_pct``, ``overshoot_pct``,
             ``settling_time_s``, ``final_error``, ``max_abs_u``, ``diverged_at_s``, …).
-        status: ``completed``, ``diverged``, ``step-size-underflow``, ``step-budget-exhausted``
-            or ``invalid-input``.
+        status: ``completed``, ``diverged``, ``step-size-underflow``,
+            ``history-limit-reached``, ``step-budget-exhausted`` or ``invalid-input``.
         reason: how the run ended, in words.
         at_s: when the run stopped early (s), ``None`` if it ran to the horizon.
         integrator: integrator work (``solver``, ``accepted_steps``, ``rejected_steps``,

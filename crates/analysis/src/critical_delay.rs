@@ -146,8 +146,8 @@ pub struct DelayRun {
     /// True when the run completed the horizon within the bound.
     pub stable: bool,
     /// How it ended ([`lacs_sim::Outcome::status`]): `completed`, `diverged` (the bound was
-    /// exceeded or the state became non-finite), `step-budget-exhausted`, `step-size-underflow`
-    /// or `invalid-input`.
+    /// exceeded or the state became non-finite), `step-budget-exhausted`, `step-size-underflow`,
+    /// `history-limit-reached` or `invalid-input`.
     pub outcome: &'static str,
     /// Time the integration stopped (s): the horizon, or the divergence time.
     pub ended_at_s: f64,

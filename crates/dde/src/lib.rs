@@ -81,8 +81,8 @@
 //! present are dropped, so memory is bounded by the largest delay, not by the horizon, and the
 //! ring's slots are reused once it reached its steady size (no allocation per step). How many
 //! steps that is depends on the step size: a collapsing run can take steps far below `h_max`, so
-//! [`Options::max_history_steps`] bounds them (a run that would hold more stops as a step-size
-//! underflow) and [`history_bytes`] gives the memory that bound allows. Lookups are
+//! [`Options::max_history_steps`] bounds them (a run that would hold more stops:
+//! [`Outcome::HistoryLimitReached`]) and [`history_bytes`] gives the memory that bound allows. Lookups are
 //! a binary search over the stored steps with a cached last-hit index. Because
 //! [`DdeProblem::rhs`] takes the problem mutably, the history cannot call back into
 //! [`DdeProblem::initial_history`] during a step: the initial history is tabulated once, before
@@ -104,7 +104,8 @@
 //!
 //! Every stop is an [`Outcome`]: completed; diverged (monitor norm above
 //! [`Options::divergence_bound`] after an accepted step, or any non-finite state or derivative);
-//! step-size underflow; maximum number of steps; or invalid input, refused before the first step.
+//! step-size underflow; the delay history's limit reached; maximum number of steps; or invalid
+//! input, refused before the first step.
 
 mod breakpoints;
 mod history;

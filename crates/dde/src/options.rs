@@ -67,7 +67,7 @@ pub struct Options {
     /// Most accepted steps the dense history may hold over the longest delay (default
     /// unlimited). Steps older than the longest delay are dropped, so the history holds
     /// delay / (mean step) of them; when the steps become so small that it would hold this many,
-    /// the run stops with [`crate::Outcome::StepSizeUnderflow`] at the step reached, and the
+    /// the run stops with [`crate::Outcome::HistoryLimitReached`] at the step reached, and the
     /// history's memory stays below [`history_bytes`] of this many steps.
     pub max_history_steps: usize,
 }

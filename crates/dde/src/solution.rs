@@ -36,6 +36,14 @@ pub enum Outcome {
         /// The step size that was too small (seconds).
         h: f64,
     },
+    /// The delay history held [`crate::Options::max_history_steps`] steps: the steps became too
+    /// small for the longest delay to keep its history within its memory limit.
+    HistoryLimitReached {
+        /// Time reached (seconds).
+        t: f64,
+        /// Steps the history held.
+        steps: usize,
+    },
     /// [`crate::Options::max_steps`] steps were attempted.
     MaxStepsReached {
         /// Time reached (seconds).
@@ -52,13 +60,14 @@ impl Outcome {
     }
 
     /// The outcome's one spelling in every output (JSON `status`, CSV cells, figure titles):
-    /// `completed`, `diverged`, `step-size-underflow`, `step-budget-exhausted` or
-    /// `invalid-input`.
+    /// `completed`, `diverged`, `step-size-underflow`, `history-limit-reached`,
+    /// `step-budget-exhausted` or `invalid-input`.
     pub fn status(&self) -> &'static str {
         match self {
             Outcome::Completed => "completed",
             Outcome::Diverged { .. } => "diverged",
             Outcome::StepSizeUnderflow { .. } => "step-size-underflow",
+            Outcome::HistoryLimitReached { .. } => "history-limit-reached",
             Outcome::MaxStepsReached { .. } => "step-budget-exhausted",
             Outcome::InvalidInput(_) => "invalid-input",
         }
@@ -79,6 +88,7 @@ impl Outcome {
         match *self {
             Outcome::Diverged { t, .. }
             | Outcome::StepSizeUnderflow { t, .. }
+            | Outcome::HistoryLimitReached { t, .. }
             | Outcome::MaxStepsReached { t } => Some(t),
             Outcome::Completed | Outcome::InvalidInput(_) => None,
         }
@@ -109,6 +119,10 @@ impl fmt::Display for Outcome {
             Outcome::StepSizeUnderflow { t, h } => write!(
                 f,
                 "stopped at t = {t:.3} s: the step size fell to {h:.3e} s (a stiff or singular loop)"
+            ),
+            Outcome::HistoryLimitReached { t, steps } => write!(
+                f,
+                "stopped at t = {t:.3} s: the delay history reached its limit of {steps} steps (the steps became too small for the longest delay)"
             ),
             Outcome::MaxStepsReached { t } => write!(
                 f,

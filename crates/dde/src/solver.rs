@@ -323,7 +323,6 @@ impl Run<'_> {
         first_stage: Option<(&mut Work, usize)>,
     ) -> Result<(), Outcome> {
         let stale_fsal = self.history.hit_jump();
-        let h = t_new - self.t;
         self.t = t_new;
         self.history.set_now(t_new, &self.x);
         let changed = problem.after_step(t_new, &mut self.x);
@@ -339,7 +338,10 @@ impl Run<'_> {
         if self.history.len() >= self.opts.max_history_steps {
             // The next step would exceed the history's limit: the steps are too small for the
             // longest delay.
-            return Err(Outcome::StepSizeUnderflow { t: t_new, h });
+            return Err(Outcome::HistoryLimitReached {
+                t: t_new,
+                steps: self.history.len(),
+            });
         }
         if changed && !all_finite(&self.x) {
             return Err(non_finite(t_new));

@@ -59,7 +59,7 @@ fn streamed_samples_are_those_of_solve() {
 }
 
 /// Steps forced to 10⁻⁴ over a delay of 1 put 10⁴ steps in the history; a limit of 1024 stops
-/// the run as a step-size underflow with at most that many held.
+/// the run (`history-limit-reached`) with at most that many held.
 #[test]
 fn the_history_limit_stops_a_run_whose_steps_are_too_small() {
     let opts = Options {
@@ -73,9 +73,9 @@ fn the_history_limit_stops_a_run_whose_steps_are_too_small() {
     };
     let sol = solve(&mut p, 0.0, 3.0, &[], &opts);
     match sol.outcome {
-        Outcome::StepSizeUnderflow { t, h } => {
+        Outcome::HistoryLimitReached { t, steps } => {
             assert!(t < 0.2, "stopped at {t}");
-            assert!(h <= 1.000_001e-4, "{h}");
+            assert_eq!(steps, 1024);
         }
         other => panic!("{other:?}"),
     }

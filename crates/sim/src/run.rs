@@ -142,8 +142,8 @@ impl SimResult {
 }
 
 /// The memory the dense delay history of a run may take (bytes): 128 MB. A run whose steps
-/// shrink so far that the history over its longest delay would need more stops as a step-size
-/// underflow ([`Outcome::StepSizeUnderflow`]) instead of growing without bound; no built-in
+/// shrink so far that the history over its longest delay would need more stops
+/// ([`Outcome::HistoryLimitReached`]) instead of growing without bound; no built-in
 /// preset comes near it (the rover's collapse at t = 0.43 s peaks at 53 517 steps, 61 MB).
 pub const MAX_HISTORY_BYTES: f64 = 128e6;
 
