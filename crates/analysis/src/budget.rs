@@ -545,7 +545,11 @@ mod tests {
             // Far more steps than delay / min(h_max, hold), the old estimate.
             assert!(held > 10 * 501, "{set:?}: {held} steps");
             if held + 1 >= estimate.count as usize {
-                assert_eq!(record.outcome().status(), "history-limit-reached", "{set:?}");
+                assert_eq!(
+                    record.outcome().status(),
+                    "history-limit-reached",
+                    "{set:?}"
+                );
                 assert!(estimate.bytes <= 2.0 * held_bytes, "{set:?}");
             }
         }

@@ -1195,7 +1195,7 @@ impl Sweep {
             Ok(Some(cells))
         };
         let continuation = self.spec.metric.continuation;
-        chains.par_iter().try_for_each(|chain| {
+        let run_chain = |chain: &Vec<usize>| -> Result<(), SweepError> {
             // the critical delay of the chain's previous point: the next search's guess
             let mut guess: Option<f64> = None;
             for &index in chain {
@@ -1210,6 +1210,17 @@ impl Sweep {
                     Some(Cell::Num(d)) if continuation => Some(*d),
                     _ => None,
                 };
+            }
+            Ok(())
+        };
+        // One queue in grid order, each worker taking the next chain when it is free, rather
+        // than splitting the list in halves: the last chains to start are then the last in the
+        // grid, and no worker waits while another still has a backlog of them.
+        let next = AtomicUsize::new(0);
+        let workers = rayon::current_num_threads().clamp(1, chains.len().max(1));
+        (0..workers).into_par_iter().try_for_each(|_| {
+            while let Some(chain) = chains.get(next.fetch_add(1, Ordering::SeqCst)) {
+                run_chain(chain)?;
             }
             Ok::<(), SweepError>(())
         })?;
