@@ -255,7 +255,7 @@ impl DdeLinear {
     }
 
     /// The collocation of the generator reduced to the history components the delayed terms
-    /// see, of size n + kN with k ≤ n from [`DdeLinear::delayed_factors`]: with `A_k = U_k V`,
+    /// see, of size n + kN with k ≤ n from `DdeLinear::delayed_factors`: with `A_k = U_k V`,
     /// the unknowns are the state at θ = 0 (n) and `V φ(θ_j)` at the other N nodes (k each).
     /// Its eigenvalues are those of [`DdeLinear::collocation_matrix`] without the n − k copies
     /// of the eigenvalues of the bare differentiation block, which the full matrix carries for
