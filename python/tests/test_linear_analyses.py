@@ -76,7 +76,10 @@ def test_pade_bound_equals_the_cli(run_cli):
 def test_the_gil_is_released_during_an_analysis():
     box = {}
     worker = threading.Thread(
-        target=lambda: box.setdefault("r", lacs.hopf("scalar-l1", range=(100.0, 5000.0), tau_max=1.0))
+        # 48 seeds: about 0.2 s, long enough to see the main thread run meanwhile
+        target=lambda: box.setdefault(
+            "r", lacs.hopf("scalar-l1", range=(100.0, 5000.0), tau_max=1.0, seeds=48, roots=24)
+        )
     )
     ticks = 0
     start = time.perf_counter()
