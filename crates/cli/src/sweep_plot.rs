@@ -6,7 +6,6 @@ use anyhow::{Context, Result};
 use lacs_analysis::sweep::write_atomic;
 use lacs_report::{Figure, LineStyle, Panel, Series, render_svg};
 use serde_json::Value;
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The file written next to `results.json`.
@@ -46,7 +45,8 @@ fn sweep_figure(json: &Value) -> Option<Figure> {
         .copied()
         .filter(|c| *c != "index" && *c != "status" && !params.contains(c))
         .find(|c| rows.iter().any(|r| r[*c].is_f64()))?;
-    let mut groups: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    // one series per combination of the later parameters, in grid order (rows come by index)
+    let mut groups: Vec<(String, Points)> = Vec::new();
     for row in rows {
         let Some(x) = row[x_key].as_f64() else {
             continue;
@@ -56,13 +56,20 @@ fn sweep_figure(json: &Value) -> Option<Figure> {
             .map(|k| format!("{} = {}", axis_label(short(k)), display(&row[*k])))
             .collect::<Vec<_>>()
             .join(", ");
-        let (xs, ys) = groups.entry(label).or_default();
+        let k = match groups.iter().position(|(l, _)| *l == label) {
+            Some(k) => k,
+            None => {
+                groups.push((label, Default::default()));
+                groups.len() - 1
+            }
+        };
+        let (xs, ys) = &mut groups[k].1;
         xs.push(x);
         ys.push(row[metric].as_f64().unwrap_or(f64::NAN));
     }
     let xs: Vec<f64> = groups
-        .values()
-        .flat_map(|(x, _)| x.iter().copied())
+        .iter()
+        .flat_map(|(_, (x, _))| x.iter().copied())
         .collect();
     let (lo, hi) = xs
         .iter()
@@ -98,6 +105,9 @@ fn sweep_figure(json: &Value) -> Option<Figure> {
     })
 }
 
+/// The (x, y) values of one series.
+type Points = (Vec<f64>, Vec<f64>);
+
 /// Unit suffixes of key and metric names and how an axis writes them.
 const UNITS: [(&str, &str); 5] = [
     ("_rad_s", "rad/s"),
@@ -131,8 +141,27 @@ fn short(key: &str) -> &str {
 fn display(v: &Value) -> String {
     match v {
         Value::String(s) => s.clone(),
+        Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), four_digits),
         other => other.to_string(),
     }
+}
+
+/// A legend value to four significant digits: `316.2`, `3.162e6`, `1e8`, `10.0`.
+fn four_digits(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x:?}");
+    }
+    let e = x.abs().log10().floor() as i32;
+    if !(-3..5).contains(&e) {
+        let s = format!("{x:.3e}");
+        let (mantissa, exp) = s.split_once('e').unwrap_or((&s, "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        return format!("{mantissa}e{exp}");
+    }
+    let rounded = format!("{x:.*}", (3 - e).max(0) as usize)
+        .parse::<f64>()
+        .unwrap_or(x);
+    format!("{rounded:?}")
 }
 
 #[cfg(test)]
@@ -171,6 +200,33 @@ mod tests {
         assert_eq!(panel.series[0].y, vec![1.5, 2.5]);
         assert!(panel.series[1].y[0].is_nan());
         assert_eq!(panel.series[1].y[1], 3.5);
+    }
+
+    /// Legend values: four significant digits, in grid order rather than sorted as text.
+    #[test]
+    fn legend_values_are_short_and_in_grid_order() {
+        assert_eq!(four_digits(316.22776601683796), "316.2");
+        assert_eq!(four_digits(3162277.6601683795), "3.162e6");
+        assert_eq!(four_digits(1e8), "1e8");
+        assert_eq!(four_digits(10.0), "10.0");
+        assert_eq!(four_digits(5e-4), "5e-4");
+        assert_eq!(four_digits(0.0125), "0.0125");
+        let rows: Vec<_> = [100.0, 316.22776601683796, 1000.0]
+            .iter()
+            .enumerate()
+            .map(|(i, g)| json!({"index": i, "k": 10.0, "controller.gamma": g, "d_s": 0.01}))
+            .collect();
+        let doc = json!({
+            "spec": {"scenario_name": "x", "params": [{"key": "k"}, {"key": "controller.gamma"}]},
+            "columns": ["index", "k", "controller.gamma", "d_s"],
+            "rows": rows
+        });
+        let labels: Vec<String> = sweep_figure(&doc).unwrap().panels[0]
+            .series
+            .iter()
+            .map(|s| s.label.clone())
+            .collect();
+        assert_eq!(labels, ["Γ = 100.0", "Γ = 316.2", "Γ = 1000.0"]);
     }
 
     #[test]
