@@ -338,7 +338,7 @@ fn memory_budget_flag_sets_and_lifts_the_limit() {
     );
 }
 
-// Issue item 2: valid inputs too large to run are refused with the estimate.
+// Valid inputs too large to run are refused with the estimate (the resource budget).
 
 #[test]
 fn run_output_rows_over_disk_budget() {
