@@ -161,20 +161,30 @@ pub fn split_a_m(a_m: &DMatrix<f64>) -> Result<(f64, DMatrix<f64>, DMatrix<f64>)
     Ok((a, a0, p0))
 }
 
-fn check_inputs(inp: &ConditionInputs) -> Result<(), NetworkError> {
+/// The checks every condition makes of its design constants: k > 0, 0 < ω_l ≤ ω_h, and a
+/// finite non-negative delay T (s).
+pub(crate) fn check_design(
+    k: f64,
+    omega_l: f64,
+    omega_h: f64,
+    delay_s: f64,
+) -> Result<(), NetworkError> {
     let ok = |v: f64| v.is_finite() && v > 0.0;
-    if !(ok(inp.k) && ok(inp.omega_l) && ok(inp.omega_h) && inp.omega_l <= inp.omega_h) {
+    if !(ok(k) && ok(omega_l) && ok(omega_h) && omega_l <= omega_h) {
         return Err(NetworkError::Numerics(format!(
-            "need k > 0 and 0 < ω_l ≤ ω_h (k = {}, ω_l = {}, ω_h = {})",
-            inp.k, inp.omega_l, inp.omega_h
+            "need k > 0 and 0 < ω_l ≤ ω_h (k = {k}, ω_l = {omega_l}, ω_h = {omega_h})"
         )));
     }
-    if !(inp.delay_s.is_finite() && inp.delay_s >= 0.0) {
+    if !(delay_s.is_finite() && delay_s >= 0.0) {
         return Err(NetworkError::Delay(format!(
-            "delay {} s must be finite and non-negative",
-            inp.delay_s
+            "delay {delay_s} s must be finite and non-negative"
         )));
     }
+    Ok(())
+}
+
+fn check_inputs(inp: &ConditionInputs) -> Result<(), NetworkError> {
+    check_design(inp.k, inp.omega_l, inp.omega_h, inp.delay_s)?;
     if !(inp.p.is_finite() && inp.p >= 1.0) {
         return Err(NetworkError::Numerics(format!("p = {} must be ≥ 1", inp.p)));
     }

@@ -401,19 +401,7 @@ fn check(inp: &KInputs, graph: &Digraph) -> Result<(), NetworkError> {
             graph.nodes()
         )));
     }
-    let ok = |v: f64| v.is_finite() && v > 0.0;
-    if !(ok(inp.k) && ok(inp.omega_l) && ok(inp.omega_h) && inp.omega_l <= inp.omega_h) {
-        return Err(NetworkError::Numerics(format!(
-            "need k > 0 and 0 < ω_l ≤ ω_h (k = {}, ω_l = {}, ω_h = {})",
-            inp.k, inp.omega_l, inp.omega_h
-        )));
-    }
-    if !(inp.delay_s.is_finite() && inp.delay_s >= 0.0) {
-        return Err(NetworkError::Delay(format!(
-            "delay {} s must be finite and non-negative",
-            inp.delay_s
-        )));
-    }
+    crate::conditions::check_design(inp.k, inp.omega_l, inp.omega_h, inp.delay_s)?;
     let e = &inp.eta;
     let nonneg = |v: f64| v.is_finite() && v >= 0.0;
     if !(nonneg(e.d0) && nonneg(e.d1) && nonneg(e.z) && nonneg(e.q_bar) && nonneg(e.r2))

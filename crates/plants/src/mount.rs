@@ -282,6 +282,20 @@ impl TreeCore {
         }
     }
 
+    /// The state x = (q, q̇) and the inputs u of the plant's coordinate order in the multibody
+    /// model's order: q, q̇, and τ with the actuated joints' entries set from u, the rest zero.
+    fn to_model_order(&self, x: &[f64], u: &[f64], q: &mut [f64], qd: &mut [f64], tau: &mut [f64]) {
+        let n = self.nq();
+        for (i, &m) in self.to_model.iter().enumerate() {
+            q[m] = x[i];
+            qd[m] = x[n + i];
+            tau[m] = 0.0;
+        }
+        for (k, &uk) in u.iter().enumerate() {
+            tau[self.to_model[k]] = uk;
+        }
+    }
+
     /// [`TreeCore::rhs`] with M and h from generated code: the platform forces Q from the
     /// force model (multibody order, permuted), then the generated accelerations.
     fn rhs_generated(&self, g: &GeneratedDynamics, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
@@ -294,14 +308,7 @@ impl TreeCore {
         let Scratch {
             q, qd, tau, force, ..
         } = &mut *guard;
-        for (i, &m) in self.to_model.iter().enumerate() {
-            q[m] = x[i];
-            qd[m] = x[n + i];
-            tau[m] = 0.0;
-        }
-        for (k, &uk) in u.iter().enumerate() {
-            tau[self.to_model[k]] = uk;
-        }
+        self.to_model_order(x, u, q, qd, tau);
         if self.forces.add_to(t, q, qd, tau).is_err() {
             dx.fill(f64::NAN);
             return;
@@ -329,14 +336,7 @@ impl TreeCore {
         let Scratch {
             data, q, qd, tau, ..
         } = &mut *guard;
-        for (i, &m) in self.to_model.iter().enumerate() {
-            q[m] = x[i];
-            qd[m] = x[n + i];
-            tau[m] = 0.0;
-        }
-        for (k, &uk) in u.iter().enumerate() {
-            tau[self.to_model[k]] = uk;
-        }
+        self.to_model_order(x, u, q, qd, tau);
         match forward_dynamics_forced(&self.model, data, &self.forces, t, q, qd, tau) {
             Ok(qdd) => {
                 dx[..n].copy_from_slice(&x[n..]);

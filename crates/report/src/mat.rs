@@ -39,21 +39,9 @@ pub fn write_mat(names: &[String], columns: &[Vec<f64>]) -> Result<Vec<u8>, Repo
             columns: columns.len(),
         });
     }
+    check_names(names)?;
     let rows = columns.first().map_or(0, Vec::len);
-    let mut seen = std::collections::HashSet::new();
     for (name, column) in names.iter().zip(columns) {
-        if !is_identifier(name) {
-            return Err(ReportError::Header {
-                reason: format!(
-                    "{name:?} is not a MATLAB variable name (a letter, then letters, digits or _, at most {MAX_NAME_LEN})"
-                ),
-            });
-        }
-        if !seen.insert(name.as_str()) {
-            return Err(ReportError::Header {
-                reason: format!("column name {name:?} appears twice"),
-            });
-        }
         if column.len() != rows {
             return Err(ReportError::ColumnLength {
                 name: name.clone(),
